@@ -1,0 +1,4 @@
+#include "commands.hpp"
+namespace hymesh::app {
+void register_quality(CLI::App&) {}
+}

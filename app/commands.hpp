@@ -1,0 +1,10 @@
+#pragma once
+// Each sub-command of the hymesh program lives in its own file and registers itself here.
+#include <CLI/CLI.hpp>
+
+namespace hymesh::app {
+
+void register_quality(CLI::App& app);
+void register_convert(CLI::App& app);
+
+}  // namespace hymesh::app

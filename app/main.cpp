@@ -1,0 +1,26 @@
+// hymesh: mesh, solve, adapt, verify. Sub-commands are in app/cmd_*.cpp.
+#include <exception>
+#include <fmt/core.h>
+
+#include "commands.hpp"
+#include "hymesh/error.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"hymesh: adaptive hybrid meshing and Euler solutions in 2D"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "hymesh 0.1.0");
+  hymesh::app::register_quality(app);
+  hymesh::app::register_convert(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const hymesh::InputError& e) {
+    fmt::print(stderr, "hymesh: error: {}\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "hymesh: error: {}\n", e.what());
+    return 2;
+  }
+  return 0;
+}

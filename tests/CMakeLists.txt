@@ -1,0 +1,39 @@
+include(GoogleTest)
+# One test driver per module source file: tests/<module>/test_<concept>.cpp.
+function(hymesh_test_dir dir lib)
+  file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/test_*.cpp)
+  foreach(src ${tests})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_link_libraries(${name} PRIVATE ${lib} GTest::gtest GTest::gtest_main)
+    target_compile_definitions(${name} PRIVATE
+      HYMESH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+      HYMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+      HYMESH_BINARY="$<TARGET_FILE:hymesh>")
+    add_dependencies(${name} hymesh)
+    hymesh_warnings(${name})
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+  endforeach()
+endfunction()
+hymesh_test_dir(mesher hymesh_mesher)
+hymesh_test_dir(solver hymesh_solver)
+hymesh_test_dir(adapt hymesh_adapt)
+
+# Tests that drive the hymesh program and real outside clients (gmsh, meshio): tests/cli/*.sh.
+file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
+foreach(script ${cli_tests})
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME cli_${name} COMMAND bash ${script} $<TARGET_FILE:hymesh> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli_${name} PROPERTIES LABELS cli)
+endforeach()
+
+if(HYMESH_BENCH)
+  find_package(benchmark REQUIRED)
+  file(GLOB benches CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_*.cpp)
+  foreach(src ${benches})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_link_libraries(${name} PRIVATE hymesh_adapt benchmark::benchmark)
+    hymesh_warnings(${name})
+  endforeach()
+endif()
