@@ -1,4 +1,67 @@
+// hymesh convert IN OUT: reads a mesh in any readable format and writes it in the format of OUT's
+// extension (io.hpp). A .vtu output also gets the per-cell quality fields, so ParaView can colour
+// the mesh by them.
+#include <fmt/format.h>
+#include <memory>
+#include <string>
+
 #include "commands.hpp"
+#include "hymesh/io.hpp"
+#include "hymesh/quality.hpp"
+
 namespace hymesh::app {
-void register_convert(CLI::App&) {}
+
+namespace {
+
+struct ConvertOptions {
+  std::string input;
+  std::string output;
+  bool triangulate = false;
+};
+
+void run_convert(const ConvertOptions& opt) {
+  // Unknown output extensions are refused before the input is read.
+  const MeshFormat out_format = format_from_path(opt.output);
+  MeshData data = read_mesh_file(opt.input);
+  if (opt.triangulate) data = triangulate_cells(data);
+  if (out_format == MeshFormat::vtu) add_quality_fields(data);
+
+  const Mesh& m = data.mesh;
+  Index tri = 0, quad = 0, poly = 0;
+  for (Index c = 0; c < m.num_cells(); ++c) {
+    const Index n = m.cell_size(c);
+    (n == 3 ? tri : n == 4 ? quad : poly) += 1;
+  }
+  std::vector<Index> edges(m.markers.size(), 0);
+  for (const auto& e : m.boundary)
+    if (e.marker >= 0) ++edges[static_cast<std::size_t>(e.marker)];
+
+  write_mesh_file(opt.output, data);
+
+  std::string markers;
+  for (std::size_t k = 0; k < m.markers.size(); ++k)
+    markers += fmt::format("{}{} {}", k ? ", " : "", m.markers[k], edges[k]);
+  std::string note;
+  if (poly > 0 && (out_format == MeshFormat::su2 || out_format == MeshFormat::gmsh))
+    note += fmt::format("; {} polygons written as triangles", poly);
+  for (const auto& [key, value] : data.metadata)
+    if (key == "reoriented_clockwise_cells") note += fmt::format("; {} clockwise cells reversed on reading", value);
+  fmt::print("{} -> {}: {} points, {} cells ({} triangles, {} quads, {} polygons), {} markers ({}){}\n",
+             opt.input, opt.output, m.num_points(), m.num_cells(), tri, quad, poly, m.markers.size(),
+             markers.empty() ? "none" : markers, note);
 }
+
+}  // namespace
+
+void register_convert(CLI::App& app) {
+  auto opt = std::make_shared<ConvertOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "convert", "Convert a mesh between formats, chosen by extension: .su2, .msh (Gmsh 4.1), .h5/.xdmf, "
+                 ".vtu (write only, with quality fields)");
+  cmd->add_option("input", opt->input, "mesh to read (.su2, .msh, .h5, .hdf5, .xdmf)")->required();
+  cmd->add_option("output", opt->output, "mesh to write (.su2, .msh, .h5, .hdf5, .xdmf, .vtu)")->required();
+  cmd->add_flag("--triangulate", opt->triangulate, "split every quad and polygon into triangles");
+  cmd->callback([opt] { run_convert(*opt); });
+}
+
+}  // namespace hymesh::app

@@ -1,4 +1,84 @@
+// hymesh quality FILE [--json OUT]: per-region quality table (Verdict metrics, quality.hpp) and the
+// validity check (validity.hpp) of a mesh in any readable format.
+#include <cstdio>
+#include <fmt/core.h>
+#include <fmt/format.h>
+#include <memory>
+#include <string>
+
 #include "commands.hpp"
+#include "hymesh/atomic_file.hpp"
+#include "hymesh/error.hpp"
+#include "hymesh/io.hpp"
+#include "hymesh/quality_report.hpp"
+
 namespace hymesh::app {
-void register_quality(CLI::App&) {}
+
+namespace {
+
+constexpr int kExitInvalid = 3;
+
+struct QualityArgs {
+  std::string input;
+  std::string json;
+  double area_tol = 1e-10;
+  bool crossings = false;
+};
+
+void run_quality(const QualityArgs& a) {
+  if (!(a.area_tol >= 0.0))
+    throw InputError("--area-tol", fmt::format("must be a non-negative number, got {}", a.area_tol));
+  const MeshData data = read_mesh_file(a.input);
+  const Mesh& mesh = data.mesh;
+  const QualitySummary summary = summarize_quality(mesh);
+  const ValidityReport validity = check_mesh(mesh);
+  bool valid = validity.ok(a.area_tol);
+
+  fmt::print("{}\n{}", a.input, quality_table(mesh, summary, validity));
+  nlohmann::json j = quality_json(mesh, summary, validity);
+  j["file"] = a.input;
+  j["valid"]["area_tolerance"] = a.area_tol;
+  j["valid"]["ok"] = valid;
+  if (a.crossings) {
+    const CrossingReport cr = find_crossing_edges(mesh);
+    fmt::print("crossing or touching edge pairs: {}\n", cr.count);
+    for (const auto& p : cr.pairs) fmt::print("  edge {}-{} meets edge {}-{}\n", p[0], p[1], p[2], p[3]);
+    j["valid"]["crossing_edges"] = cr.count;
+    if (cr.count > 0) {
+      valid = false;
+      j["valid"]["ok"] = false;
+    }
+  }
+  fmt::print("{}: {}\n", a.input, valid ? "valid" : "INVALID");
+  if (!a.json.empty()) {
+    write_file_atomically(a.json, [&](std::ostream& os) { os << j.dump(2) << '\n'; });
+    fmt::print("wrote {}\n", a.json);
+  }
+  std::fflush(stdout);
+  // CLI11 passes a RuntimeError's exit code through main without printing anything.
+  if (!valid) throw CLI::RuntimeError(kExitInvalid);
 }
+
+}  // namespace
+
+void register_quality(CLI::App& app) {
+  auto args = std::make_shared<QualityArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "quality", "Mesh quality table (Verdict metrics per region) and validity check");
+  cmd->add_option("file", args->input, "Mesh file (.su2, .msh, .h5, .xdmf)")->required();
+  cmd->add_option("--json", args->json, "Also write the numbers as JSON to this file");
+  cmd->add_option("--area-tol", args->area_tol,
+                  "Accepted relative difference between the cells' total area and the area the "
+                  "boundary loops enclose")
+      ->capture_default_str();
+  cmd->add_flag("--crossings", args->crossings,
+                "Also count pairs of edges that cross or touch (exact predicates)");
+  cmd->footer(
+      "Exit status: 0 when the mesh is valid, 3 when it was read but is invalid (negative, "
+      "clockwise or degenerate cells, duplicate points, non-manifold or unmatched boundary edges, "
+      "open boundary loops, area mismatch, or crossing edges with --crossings), 1 when the file "
+      "cannot be read.");
+  cmd->callback([args] { run_quality(*args); });
+}
+
+}  // namespace hymesh::app

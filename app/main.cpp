@@ -11,6 +11,9 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "hymesh 0.1.0");
   hymesh::app::register_quality(app);
   hymesh::app::register_convert(app);
+  hymesh::app::register_mms(app);
+  hymesh::app::register_plot(app);
+  hymesh::app::register_mesh(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "hymesh/box.hpp"
 #include "hymesh/vec2.hpp"
 
 namespace hymesh {
@@ -20,6 +21,12 @@ struct Loop {
   std::vector<int> segment_marker;  // marker id per segment, indices into Geometry::markers
   bool is_outer = false;
   double first_height = 0.0;     // viscous first-layer height h0 for bodies (0: no layers)
+  double growth = 0.2;           // viscous growth rate r of equation 5.1, h = h0 (1 + r)^n
+  // Where the points came from, for messages: the file (empty when generated in code) and the
+  // file line of each point (empty, or one per point).
+  std::string source;
+  std::vector<long> source_line;
+  bool reversed = false;         // validate_geometry reversed the loop into the convention
 };
 
 struct Geometry {
@@ -33,5 +40,16 @@ struct Geometry {
     return static_cast<int>(markers.size()) - 1;
   }
 };
+
+// Number of segments of a loop (equal to its number of points: the closing segment is implied).
+inline Index num_segments(const Loop& loop) { return static_cast<Index>(loop.points.size()); }
+// Axis-aligned bounding box of a loop, and of every loop of a geometry.
+Box bounding_box(const Loop& loop);
+Box bounding_box(const Geometry& geometry);
+// "file:line: body 'main' point 12" (or without file:line for generated loops): the `where` of
+// an InputError about point i of the loop, also used for segment i (which starts at point i).
+std::string point_location(const Loop& loop, Index i);
+// Reverses the loop's direction, keeping each segment's marker on the same piece of boundary.
+void reverse_loop(Loop& loop);
 
 }  // namespace hymesh

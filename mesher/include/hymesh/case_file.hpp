@@ -1,0 +1,84 @@
+#pragma once
+// Case files: cases/NAME/case.toml (schema in cases/README.md). A case places bodies read from
+// loop files, defines the outer boundary (a generated circle or box at a distance in chords, or a
+// loop file), spacing boxes, meshes whose spacing to mimic, the mesh options and the pictures'
+// zoom windows. Unknown keys are errors naming the key; paths are relative to the case folder.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "hymesh/background_mesh.hpp"
+#include "hymesh/geometry.hpp"
+#include "hymesh/metric.hpp"
+#include "hymesh/split_tree.hpp"
+
+namespace hymesh {
+
+struct CaseBody {
+  std::filesystem::path file;  // resolved against the case folder
+  std::string name;            // default: the file's stem
+  double scale = 1.0;          // about the origin, first
+  double rotation_deg = 0.0;   // counter-clockwise about the origin, second (angle of attack
+                               // alpha nose-up is rotation = -alpha)
+  Vec2 translation{0.0, 0.0};  // last
+  std::string boundary = "wall";  // marker of its segments where the file names none
+  double first_height = 0.0;   // viscous first-layer height (0: no layers)
+  double growth = 0.2;         // viscous growth rate
+};
+
+struct OuterBoundary {
+  enum class Kind { circle, box, file } kind = Kind::circle;
+  double distance = 100.0;     // circle: radius; box: margin around the bodies; in chords
+  Index segments = 0;          // circle: segments around (0: 128); box: per side (0: 16)
+  std::string boundary = "farfield";
+  // box only: per-side markers (empty: `boundary`)
+  std::string left, right, bottom, top;
+  std::filesystem::path file;  // file: the loop (its third column may name boundaries)
+  std::optional<Vec2> center;  // circle centre (default: centre of the bodies' box)
+};
+
+struct ZoomWindow {
+  std::string name;
+  Box box;
+};
+
+struct MeshSpacingSource {
+  std::filesystem::path file;  // a mesh whose cells' implied metrics are sources
+  ExtentOptions extent{ExtentKind::exact, 0.0, 0.0};
+};
+
+struct CaseMeshOptions {
+  SplitTreeOptions tree;
+  SegmentMetricOptions segment_metric;
+  OutputForm output = OutputForm::polygon;
+  std::vector<std::string> formats{"h5"};  // extensions of the mesh files to write
+  double root_margin = 0.05;  // the root voxel is the geometry's box grown by this fraction
+};
+
+struct Case {
+  std::filesystem::path file;  // the case.toml
+  std::filesystem::path dir;   // its folder
+  std::string name;
+  std::optional<double> chord;  // reference length; default: x-extent of all bodies
+  std::vector<CaseBody> bodies;
+  OuterBoundary outer;
+  std::vector<SpacingBox> spacing_boxes;
+  std::vector<MeshSpacingSource> spacing_meshes;
+  CaseMeshOptions mesh;
+  std::vector<ZoomWindow> zoom;
+};
+
+// `path` is a case folder (holding case.toml) or a .toml file.
+Case read_case(const std::filesystem::path& path);
+// From text; `file` names it in messages and its folder resolves relative paths.
+Case parse_case(std::string_view text, const std::filesystem::path& file);
+
+// Reads the body files, places them, and makes the outer boundary. Not yet validated: call
+// validate_geometry on the result.
+Geometry build_geometry(const Case& c);
+// The reference length: c.chord, else the x-extent of the bodies of `g`.
+double case_chord(const Case& c, const Geometry& g);
+
+}  // namespace hymesh

@@ -1,0 +1,60 @@
+#pragma once
+// PNG pictures of a mesh (cairo): cells filled by region (as the thesis's figures: viscous green,
+// background red, stitch blue, light fills with dark edges) or by a per-cell scalar with a colour
+// bar, boundary edges drawn thicker in a colour per marker, optional title and overlay polylines.
+// Cells whose bounding box misses the window are culled, so zoomed views of 10^6-cell meshes are
+// fast. The file is written atomically.
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "hymesh/mesh.hpp"
+
+namespace hymesh {
+
+struct PlotWindow {
+  double xmin, xmax, ymin, ymax;
+};
+
+struct PlotOptions {
+  std::optional<PlotWindow> window;  // default: the mesh's bounding box with a small margin
+  int width = 1600;                  // pixels
+  int height = 0;                    // 0: from the window's aspect ratio
+  std::string title;
+  enum class Colour { region, scalar, none } colour = Colour::region;
+  std::vector<double> scalar;  // one value per cell, when colour == Colour::scalar
+  std::string scalar_name;     // colour-bar label
+  bool edges = true;           // draw cell edges
+  double line_width = 0.6;     // cell edge width in pixels; boundary edges are drawn 3x thicker
+  std::vector<std::vector<Vec2>> overlay_polylines;  // drawn on top in black
+};
+
+// The window write_mesh_png uses when options.window is empty: the bounding box of the points,
+// widened by 2% on every side.
+PlotWindow default_window(const Mesh& mesh);
+
+// Throws InputError for a bad window (empty or not finite), a bad size, a scalar array of the wrong
+// length, or when the file cannot be written.
+void write_mesh_png(const std::filesystem::path& path, const Mesh& mesh, const PlotOptions& options);
+
+// A PNG read back (for tests and picture checks): 8-bit RGB, row-major from the top-left.
+struct RgbImage {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> rgb;  // 3 bytes per pixel
+  std::array<std::uint8_t, 3> pixel(int x, int y) const {
+    const std::size_t i = 3 * (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
+                               static_cast<std::size_t>(x));
+    return {rgb[i], rgb[i + 1], rgb[i + 2]};
+  }
+};
+// Throws InputError when the file is missing or not a PNG.
+RgbImage read_png(const std::filesystem::path& path);
+
+// The fill and edge colours of a region's cells, 8-bit RGB (light fills, dark edges).
+std::array<std::uint8_t, 3> region_fill_rgb(Region r);
+std::array<std::uint8_t, 3> region_edge_rgb(Region r);
+
+}  // namespace hymesh

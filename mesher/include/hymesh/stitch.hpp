@@ -1,0 +1,107 @@
+#pragma once
+// Stitching (thesis chapter 6, "Triangulation"): a constrained Delaunay triangulation of the gap
+// between the fronts left by carving (the exposed voxel edges with their hanging nodes), the outer
+// front of the viscous layers, and exposed geometry segments.
+//
+// The thesis triangulates the gap without adding points. Beyond it (its future-work item on the
+// quality of the stitching layer), `StitchOptions::steiner` (on by default) refines the gap with
+// interior Steiner points by Delaunay refinement (Ruppert's circumcentre insertion with Ungor's
+// off-centres, "Off-centers: a new type of Steiner points for computing size-optimal
+// quality-guaranteed Delaunay triangulations", LATIN 2004) under one extra rule: a candidate point
+// that encroaches a front edge (lies inside its diametral circle) or falls outside the gap is
+// rejected instead of splitting the edge, so no front edge is ever split and the stitch stays
+// conforming with the voxels and the viscous layers. A size field interpolated linearly from the
+// front spacing (each front node's mean adjacent front-edge length) also splits triangles much
+// larger than the local spacing, which grades sizes smoothly from the fine viscous front to the
+// coarser voxels across a wide gap.
+//
+// Triangles below the target angle remain only where the fronts forbid better: an angle formed
+// by two front edges, or a triangle whose refinement point would encroach a front edge (a gap
+// narrower than the front spacing). StitchResult counts them.
+//
+// CGAL (Constrained_Delaunay_triangulation_2 over Exact_predicates_inexact_constructions_kernel)
+// is used inside stitch_cdt.cpp only; no CGAL type crosses this interface.
+#include <cstdint>
+#include <span>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "hymesh/mesh.hpp"
+
+namespace hymesh {
+
+struct StitchOptions {
+  bool steiner = true;         // insert interior Steiner points (never on a front edge)
+  double min_angle_deg = 20.0; // refinement target; must lie in (0, 30]: Delaunay refinement
+                               // terminates for bounds up to about 20.7 degrees (off-centres and
+                               // the encroachment rule keep it finite beyond, as does the cap)
+  double size_ratio = 1.5;     // split triangles whose longest edge exceeds this times the
+                               // interpolated front spacing; 0 disables the size criterion
+  Index max_steiner = -1;      // cap on inserted points; -1: 10 * front nodes + 10000
+};
+
+struct StitchResult {
+  // points: the input points (same ids) followed by the Steiner points; cells: the gap's
+  // triangles, counter-clockwise, tagged Region::stitch; boundary: the `boundary` edges passed in
+  // (with `markers`).
+  Mesh mesh;
+  Index num_input_points = 0;
+  Index num_steiner = 0;
+  double min_angle_deg = 0.0;       // over the stitch triangles
+  Index below_target = 0;           // triangles with an angle below options.min_angle_deg
+  Index front_angle_limited = 0;    // of those: the small angle lies between two front edges
+  Index encroach_limited = 0;       // of those: every refinement point would encroach a front
+                                    // edge or leave the gap
+  bool hit_cap = false;             // refinement stopped at max_steiner
+};
+
+// Triangulates the region between the closed `loops` (node ids into `points`; the closing edge is
+// implied; every loop oriented with the gap on its left: the voxel front around the gap, viscous
+// fronts and body loops clockwise around their body). Points not used by a loop are carried along
+// but not triangulated. `boundary` lists front edges that are also outer boundary edges (as
+// CarveResult::front_boundary), copied into the result with `markers`.
+// Throws InputError when a loop has fewer than 3 nodes or an id out of range, two ids share a
+// position, fronts cross or touch (a front node on another front edge, an edge used twice), or
+// the loops are not consistently oriented with a bounded gap on their left.
+StitchResult stitch_gap(std::span<const Vec2> points, std::span<const std::vector<Index>> loops,
+                        const StitchOptions& options = {},
+                        std::span<const BoundaryEdge> boundary = {},
+                        std::span<const std::string> markers = {});
+
+// Delaunay triangulation of a point set (its convex hull), for meshes built in code such as
+// jittered-triangle meshes. Triangles are counter-clockwise, tagged Region::stitch, over the given
+// point ids; no boundary edges are marked (use mark_open_edges). Throws InputError for fewer than
+// 3 points, a non-finite coordinate, a duplicate point, or all points collinear.
+Mesh delaunay_of_points(std::span<const Vec2> points);
+
+// Gathers the fronts of several parts into one point array for stitch_gap, merging nodes with
+// identical coordinates (so a node shared by two parts becomes one id).
+class GapBuilder {
+public:
+  // Adds `loops` (node ids into mesh.points) and `boundary` edges (same numbering, markers into
+  // mesh.markers).
+  void add(const Mesh& mesh, std::span<const std::vector<Index>> loops,
+           std::span<const BoundaryEdge> boundary = {});
+  // Adds loops given by coordinates (e.g. body loops without viscous layers: exposed geometry).
+  void add(std::span<const std::vector<Vec2>> loops);
+
+  const std::vector<Vec2>& points() const { return points_; }
+  const std::vector<std::vector<Index>>& loops() const { return loops_; }
+  const std::vector<BoundaryEdge>& boundary() const { return boundary_; }
+  const std::vector<std::string>& markers() const { return markers_; }
+
+  StitchResult stitch(const StitchOptions& options = {}) const {
+    return stitch_gap(points_, loops_, options, boundary_, markers_);
+  }
+
+private:
+  Index point_id(Vec2 p);
+  std::vector<Vec2> points_;
+  std::vector<std::vector<Index>> loops_;
+  std::vector<BoundaryEdge> boundary_;
+  std::vector<std::string> markers_;
+  std::unordered_map<std::uint64_t, std::vector<Index>> by_position_;
+};
+
+}  // namespace hymesh

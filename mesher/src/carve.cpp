@@ -1,0 +1,298 @@
+#include "hymesh/carve.hpp"
+
+#include <cmath>
+#include <deque>
+#include <fmt/format.h>
+#include <limits>
+#include <numbers>
+#include <unordered_map>
+
+#include "hymesh/error.hpp"
+#include "hymesh/predicates.hpp"
+#include "hymesh/segment_tree.hpp"
+
+namespace hymesh {
+
+namespace {
+
+inline std::uint64_t edge_key(Index a, Index b) {
+  const auto lo = static_cast<std::uint32_t>(std::min(a, b));
+  const auto hi = static_cast<std::uint32_t>(std::max(a, b));
+  return (static_cast<std::uint64_t>(hi) << 32) | lo;
+}
+
+inline std::uint64_t directed_key(Index a, Index b) {
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
+         static_cast<std::uint32_t>(b);
+}
+
+// Closed segment [p, q] meets the closed axis-aligned box: an endpoint inside, or a crossing of
+// one of the four sides (exact predicates; the box corners are the given doubles).
+bool segment_meets_box(Vec2 p, Vec2 q, const Box& b) {
+  if (b.contains(p) || b.contains(q)) return true;
+  const Vec2 c0 = b.lo, c1{b.hi.x, b.lo.y}, c2 = b.hi, c3{b.lo.x, b.hi.y};
+  return segments_intersect(p, q, c0, c1) || segments_intersect(p, q, c1, c2) ||
+         segments_intersect(p, q, c2, c3) || segments_intersect(p, q, c3, c0);
+}
+
+// Closed segment [p, q] meets the closed CCW polygon of cell c.
+bool segment_meets_cell(Vec2 p, Vec2 q, const Mesh& mesh, Index c) {
+  const auto nodes = mesh.cell(c);
+  const std::size_t n = nodes.size();
+  std::vector<Vec2> poly(n);
+  for (std::size_t i = 0; i < n; ++i) poly[i] = mesh.points[nodes[i]];
+  for (std::size_t i = 0; i < n; ++i)
+    if (segments_intersect(p, q, poly[i], poly[(i + 1) % n])) return true;
+  // No edge is touched: the segment is wholly inside or wholly outside.
+  return winding_number(poly, p) != 0;
+}
+
+}  // namespace
+
+int winding_number(std::span<const Vec2> loop, Vec2 p) {
+  // Crossings of the upward ray from p, signed by edge direction; the half-open rule on y and the
+  // exact orientation make each crossing count exactly once.
+  int w = 0;
+  const std::size_t n = loop.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 a = loop[i], b = loop[(i + 1) % n];
+    if (a.y <= p.y) {
+      if (b.y > p.y && orient2d(a, b, p) > 0) ++w;
+    } else if (b.y <= p.y && orient2d(a, b, p) < 0) {
+      --w;
+    }
+  }
+  return w;
+}
+
+std::vector<std::vector<Index>> chain_loops(std::span<const Vec2> points,
+                                            std::span<const std::array<Index, 2>> edges) {
+  // CSR of outgoing edges per node.
+  const Index np = static_cast<Index>(points.size());
+  std::vector<Index> out_offsets(static_cast<std::size_t>(np) + 1, 0);
+  std::vector<Index> in_degree(static_cast<std::size_t>(np), 0);
+  for (const auto& e : edges) {
+    if (e[0] < 0 || e[0] >= np || e[1] < 0 || e[1] >= np)
+      throw InputError("chain_loops", fmt::format("edge {}-{} has a node out of range", e[0], e[1]));
+    ++out_offsets[e[0] + 1];
+    ++in_degree[e[1]];
+  }
+  for (Index v = 0; v < np; ++v) {
+    if (out_offsets[v + 1] != in_degree[v])
+      throw InputError("chain_loops",
+                       fmt::format("node {} at ({}, {}) has {} incoming and {} outgoing front edges; "
+                                   "the front is not closed",
+                                   v, points[v].x, points[v].y, in_degree[v], out_offsets[v + 1]));
+    out_offsets[v + 1] += out_offsets[v];
+  }
+  std::vector<Index> out_edge(edges.size());
+  {
+    std::vector<Index> fill(out_offsets.begin(), out_offsets.end() - 1);
+    for (std::size_t k = 0; k < edges.size(); ++k) out_edge[fill[edges[k][0]]++] = static_cast<Index>(k);
+  }
+  std::vector<char> used(edges.size(), 0);
+
+  // Angle turned counter-clockwise from direction `back` (pointing back along the incoming edge)
+  // to `out`, in [0, 2 pi): the largest is the sharpest left turn, a U-turn scores 0. This only
+  // chooses between valid chainings, never decides geometry, so floating point is fine here.
+  auto ccw_angle = [](Vec2 back, Vec2 out) {
+    double t = std::atan2(cross(back, out), dot(back, out));
+    if (t < 0.0) t += 2.0 * std::numbers::pi;
+    return t;
+  };
+
+  std::vector<std::vector<Index>> loops;
+  for (std::size_t start = 0; start < edges.size(); ++start) {
+    if (used[start]) continue;
+    std::vector<Index> loop;
+    std::size_t k = start;
+    const Index first = edges[start][0];
+    while (true) {
+      used[k] = 1;
+      const Index u = edges[k][0], v = edges[k][1];
+      loop.push_back(u);
+      if (v == first) break;
+      std::size_t best = edges.size();
+      double best_angle = -1.0;
+      for (Index j = out_offsets[v]; j < out_offsets[v + 1]; ++j) {
+        const auto cand = static_cast<std::size_t>(out_edge[j]);
+        if (used[cand]) continue;
+        const double t = ccw_angle(points[u] - points[v], points[edges[cand][1]] - points[v]);
+        if (t > best_angle) {
+          best_angle = t;
+          best = cand;
+        }
+      }
+      if (best == edges.size()) break;  // degree balance guarantees v == first here
+      k = best;
+    }
+    loops.push_back(std::move(loop));
+  }
+  return loops;
+}
+
+CarveResult carve_background(const Mesh& background, std::span<const std::vector<Vec2>> barriers,
+                             const CarveOptions& options) {
+  if (!(options.tolerance >= 0.0) || !std::isfinite(options.tolerance))
+    throw InputError("carve options", fmt::format("tolerance {} must be finite and >= 0",
+                                                  options.tolerance));
+  std::vector<Segment> segments;
+  std::vector<double> loop_area(barriers.size(), 0.0);
+  for (std::size_t l = 0; l < barriers.size(); ++l) {
+    const auto& loop = barriers[l];
+    if (loop.size() < 3)
+      throw InputError(fmt::format("barrier {}", l),
+                       fmt::format("a closed curve needs at least 3 points, got {}", loop.size()));
+    for (std::size_t i = 0; i < loop.size(); ++i) {
+      const Vec2 p = loop[i], q = loop[(i + 1) % loop.size()];
+      if (!std::isfinite(p.x) || !std::isfinite(p.y))
+        throw InputError(fmt::format("barrier {} point {}", l, i), "coordinate is not finite");
+      segments.push_back({p, q});
+      loop_area[l] += cross(p - loop[0], q - loop[0]);
+    }
+  }
+  const SegmentTree tree(segments);
+  const Index nc = background.num_cells();
+
+  // Stage 1: the cut.
+  std::vector<CarveState> state(static_cast<std::size_t>(nc), CarveState::kept);
+#pragma omp parallel for schedule(dynamic, 256)
+  for (Index c = 0; c < nc; ++c) {
+    const auto nodes = background.cell(c);
+    Box box;
+    for (Index v : nodes) box.include(background.points[v]);
+    const Box grown = box.grown(options.tolerance * box.width(), options.tolerance * box.height());
+    bool hit = false;
+    tree.visit_overlapping(grown, [&](Index s) {
+      const Segment& g = segments[s];
+      hit = options.tolerance > 0.0 ? segment_meets_box(g.a, g.b, grown)
+                                    : segment_meets_cell(g.a, g.b, background, c);
+      return !hit;
+    });
+    if (hit) state[c] = CarveState::cut;
+  }
+
+  // Cell adjacency across shared edges.
+  std::unordered_map<std::uint64_t, std::array<Index, 2>> edge_cells;
+  edge_cells.reserve(background.cell_nodes.size());
+  for (Index c = 0; c < nc; ++c) {
+    const auto nodes = background.cell(c);
+    for (std::size_t i = 0; i < nodes.size(); ++i) {
+      auto [it, inserted] = edge_cells.try_emplace(edge_key(nodes[i], nodes[(i + 1) % nodes.size()]),
+                                                   std::array<Index, 2>{c, kNoCell});
+      if (inserted) continue;
+      if (it->second[1] != kNoCell)
+        throw InputError(fmt::format("background cell {}", c),
+                         fmt::format("edge {}-{} is shared by more than two cells", nodes[i],
+                                     nodes[(i + 1) % nodes.size()]));
+      it->second[1] = c;
+    }
+  }
+  auto neighbour = [&](Index c, Index a, Index b) {
+    const auto& pair = edge_cells.at(edge_key(a, b));
+    return pair[0] == c ? pair[1] : pair[0];
+  };
+
+  // Stage 2: the flood fill of Figure 6.1 with a queue. Blocks never cross a cut cell.
+  std::vector<Index> block(static_cast<std::size_t>(nc), kNoCell);
+  std::vector<Index> block_seed;
+  std::deque<Index> queue;
+  for (Index start = 0; start < nc; ++start) {
+    if (state[start] != CarveState::kept || block[start] != kNoCell) continue;
+    const Index id = static_cast<Index>(block_seed.size());
+    block_seed.push_back(start);
+    block[start] = id;
+    queue.push_back(start);
+    while (!queue.empty()) {
+      const Index c = queue.front();
+      queue.pop_front();
+      const auto nodes = background.cell(c);
+      for (std::size_t i = 0; i < nodes.size(); ++i) {
+        const Index d = neighbour(c, nodes[i], nodes[(i + 1) % nodes.size()]);
+        if (d == kNoCell || state[d] != CarveState::kept || block[d] != kNoCell) continue;
+        block[d] = id;
+        queue.push_back(d);
+      }
+    }
+  }
+  // One exact point-in-loop test per block: a node of an uncut cell is off every barrier (the
+  // cut test is closed), and the whole block lies on one side of each barrier.
+  std::vector<char> block_inside(block_seed.size(), 0);
+#pragma omp parallel for schedule(dynamic, 1)
+  for (std::size_t b = 0; b < block_seed.size(); ++b) {
+    const Vec2 p = background.points[background.cell(block_seed[b])[0]];
+    for (std::size_t l = 0; l < barriers.size(); ++l) {
+      const int w = winding_number(barriers[l], p);
+      const int domain_w = loop_area[l] > 0.0 ? 1 : 0;
+      if (w != domain_w) {
+        block_inside[b] = 1;
+        break;
+      }
+    }
+  }
+  for (Index c = 0; c < nc; ++c)
+    if (state[c] == CarveState::kept && block_inside[block[c]]) state[c] = CarveState::enclosed;
+
+  // Front edges: edges of removed cells not shared with another removed cell, in the removed
+  // cell's own (CCW) direction, so the removed region is on their left.
+  std::vector<std::array<Index, 2>> front_edges;
+  for (Index c = 0; c < nc; ++c) {
+    if (state[c] == CarveState::kept) continue;
+    const auto nodes = background.cell(c);
+    for (std::size_t i = 0; i < nodes.size(); ++i) {
+      const Index a = nodes[i], b = nodes[(i + 1) % nodes.size()];
+      const Index d = neighbour(c, a, b);
+      if (d == kNoCell || state[d] == CarveState::kept) front_edges.push_back({a, b});
+    }
+  }
+
+  // Compaction.
+  CarveResult result;
+  result.num_blocks = static_cast<Index>(block_seed.size());
+  std::vector<Index> new_id(background.points.size(), kNoCell);
+  auto use = [&](Index v) {
+    if (new_id[v] == kNoCell) {
+      new_id[v] = static_cast<Index>(result.point_from.size());
+      result.point_from.push_back(v);
+    }
+    return new_id[v];
+  };
+  Mesh& kept = result.kept;
+  kept.markers = background.markers;
+  std::vector<Index> buffer;
+  for (Index c = 0; c < nc; ++c) {
+    if (state[c] != CarveState::kept) continue;
+    buffer.clear();
+    for (Index v : background.cell(c)) buffer.push_back(use(v));
+    kept.add_cell(buffer, background.cell_region[c]);
+    result.kept_from_cell.push_back(c);
+  }
+  for (auto& e : front_edges) e = {use(e[0]), use(e[1])};
+  kept.points.resize(result.point_from.size());
+  for (std::size_t k = 0; k < result.point_from.size(); ++k)
+    kept.points[k] = background.points[result.point_from[k]];
+
+  // Marked boundary edges: those of kept cells carry over; those of removed cells on the outer
+  // boundary become front_boundary with their marker.
+  std::unordered_map<std::uint64_t, int> marker_of;
+  for (const auto& e : background.boundary) marker_of[directed_key(e.a, e.b)] = e.marker;
+  for (Index c = 0; c < nc; ++c) {
+    const auto nodes = background.cell(c);
+    for (std::size_t i = 0; i < nodes.size(); ++i) {
+      const Index a = nodes[i], b = nodes[(i + 1) % nodes.size()];
+      if (neighbour(c, a, b) != kNoCell) continue;
+      const auto it = marker_of.find(directed_key(a, b));
+      const int marker = it == marker_of.end() ? kNoMarker : it->second;
+      if (state[c] == CarveState::kept) {
+        if (marker != kNoMarker) kept.add_boundary_edge(new_id[a], new_id[b], marker);
+      } else {
+        result.front_boundary.push_back({new_id[a], new_id[b], marker});
+      }
+    }
+  }
+  result.fronts = chain_loops(kept.points, front_edges);
+  result.state = std::move(state);
+  return result;
+}
+
+}  // namespace hymesh

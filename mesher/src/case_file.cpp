@@ -1,0 +1,364 @@
+#include "hymesh/case_file.hpp"
+
+#include <cmath>
+#include <fmt/format.h>
+#include <fstream>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "hymesh/error.hpp"
+#include "hymesh/geometry_io.hpp"
+
+namespace hymesh {
+
+namespace {
+
+struct Reader {
+  std::string file;
+
+  std::string at(const toml::node& n) const {
+    return file_line(file, static_cast<long>(n.source().begin.line));
+  }
+
+  void allow(const toml::table& t, std::initializer_list<std::string_view> keys,
+             std::string_view section) const {
+    for (auto&& [k, v] : t) {
+      bool known = false;
+      for (const std::string_view a : keys) known = known || k.str() == a;
+      if (!known) {
+        std::string list;
+        for (const std::string_view a : keys) list += fmt::format("{}{}", list.empty() ? "" : ", ", a);
+        throw InputError(at(v), fmt::format("unknown key '{}' in {} (known: {})", k.str(),
+                                            section, list));
+      }
+    }
+  }
+
+  std::optional<double> number(const toml::table& t, std::string_view key) const {
+    const toml::node* n = t.get(key);
+    if (!n) return std::nullopt;
+    if (!n->is_number())
+      throw InputError(at(*n), fmt::format("'{}' must be a number", key));
+    const double v = n->value<double>().value();
+    if (!std::isfinite(v)) throw InputError(at(*n), fmt::format("'{}' must be finite", key));
+    return v;
+  }
+  double number(const toml::table& t, std::string_view key, double fallback) const {
+    return number(t, key).value_or(fallback);
+  }
+  double positive(const toml::table& t, std::string_view key, double fallback) const {
+    const double v = number(t, key, fallback);
+    if (!(v > 0.0))
+      throw InputError(at(*t.get(key)), fmt::format("'{}' must be positive, got {}", key, v));
+    return v;
+  }
+  double non_negative(const toml::table& t, std::string_view key, double fallback) const {
+    const double v = number(t, key, fallback);
+    if (!(v >= 0.0))
+      throw InputError(at(*t.get(key)), fmt::format("'{}' must not be negative, got {}", key, v));
+    return v;
+  }
+  std::optional<std::string> string(const toml::table& t, std::string_view key) const {
+    const toml::node* n = t.get(key);
+    if (!n) return std::nullopt;
+    if (!n->is_string()) throw InputError(at(*n), fmt::format("'{}' must be a string", key));
+    std::string s = n->value<std::string>().value();
+    if (s.empty()) throw InputError(at(*n), fmt::format("'{}' must not be empty", key));
+    return s;
+  }
+  bool boolean(const toml::table& t, std::string_view key, bool fallback) const {
+    const toml::node* n = t.get(key);
+    if (!n) return fallback;
+    if (!n->is_boolean()) throw InputError(at(*n), fmt::format("'{}' must be true or false", key));
+    return n->value<bool>().value();
+  }
+  std::optional<Vec2> pair(const toml::table& t, std::string_view key) const {
+    const toml::node* n = t.get(key);
+    if (!n) return std::nullopt;
+    const toml::array* a = n->as_array();
+    if (!a || a->size() != 2 || !(*a)[0].is_number() || !(*a)[1].is_number())
+      throw InputError(at(*n), fmt::format("'{}' must be a pair of numbers [x, y]", key));
+    const Vec2 v{(*a)[0].value<double>().value(), (*a)[1].value<double>().value()};
+    if (!std::isfinite(v.x) || !std::isfinite(v.y))
+      throw InputError(at(*n), fmt::format("'{}' must be finite", key));
+    return v;
+  }
+  Box box(const toml::table& t, std::string_view what) const {
+    const auto lo = pair(t, "min"), hi = pair(t, "max");
+    if (!lo || !hi)
+      throw InputError(at(t), fmt::format("{} needs 'min = [x, y]' and 'max = [x, y]'", what));
+    if (!(lo->x < hi->x && lo->y < hi->y))
+      throw InputError(at(t), fmt::format("{}: min must be below and left of max", what));
+    return {*lo, *hi};
+  }
+  // An array of tables under `key` (TOML [[key]]); a single table is accepted as one.
+  std::vector<const toml::table*> tables(const toml::table& t, std::string_view key) const {
+    std::vector<const toml::table*> out;
+    const toml::node* n = t.get(key);
+    if (!n) return out;
+    if (const toml::table* one = n->as_table()) return {one};
+    const toml::array* a = n->as_array();
+    if (!a) throw InputError(at(*n), fmt::format("'{}' must be a table or [[{}]] tables", key, key));
+    for (const toml::node& e : *a) {
+      if (!e.is_table()) throw InputError(at(e), fmt::format("each '{}' must be a table", key));
+      out.push_back(e.as_table());
+    }
+    return out;
+  }
+  const toml::table* table(const toml::table& t, std::string_view key) const {
+    const toml::node* n = t.get(key);
+    if (!n) return nullptr;
+    if (!n->is_table()) throw InputError(at(*n), fmt::format("'{}' must be a table [{}]", key, key));
+    return n->as_table();
+  }
+};
+
+}  // namespace
+
+Case parse_case(std::string_view text, const std::filesystem::path& file) {
+  Reader r{file.string()};
+  toml::table root;
+  try {
+    root = toml::parse(text, file.string());
+  } catch (const toml::parse_error& e) {
+    throw InputError(file_line(file.string(), static_cast<long>(e.source().begin.line)),
+                     std::string(e.description()));
+  }
+  Case c;
+  c.file = file;
+  c.dir = file.parent_path();
+  c.name = file.parent_path().filename().string();
+  r.allow(root, {"name", "chord", "body", "outer", "spacing_box", "spacing_mesh", "mesh", "zoom"},
+          "the case file");
+  if (auto s = r.string(root, "name")) c.name = *s;
+  if (root.get("chord")) c.chord = r.positive(root, "chord", 1.0);
+
+  for (const toml::table* t : r.tables(root, "body")) {
+    r.allow(*t, {"file", "name", "scale", "rotation", "translation", "boundary", "first_height",
+                 "growth"},
+            "[[body]]");
+    CaseBody b;
+    const auto f = r.string(*t, "file");
+    if (!f) throw InputError(r.at(*t), "[[body]] needs 'file'");
+    b.file = c.dir / *f;
+    b.name = r.string(*t, "name").value_or(std::filesystem::path(*f).stem().string());
+    b.scale = r.positive(*t, "scale", 1.0);
+    b.rotation_deg = r.number(*t, "rotation", 0.0);
+    b.translation = r.pair(*t, "translation").value_or(Vec2{0.0, 0.0});
+    b.boundary = r.string(*t, "boundary").value_or("wall");
+    b.first_height = r.non_negative(*t, "first_height", 0.0);
+    b.growth = r.positive(*t, "growth", 0.2);
+    c.bodies.push_back(std::move(b));
+  }
+  if (c.bodies.empty()) throw InputError(file.string(), "the case has no [[body]]");
+
+  if (const toml::table* t = r.table(root, "outer")) {
+    r.allow(*t, {"type", "distance", "segments", "boundary", "left", "right", "bottom", "top",
+                 "file", "center"},
+            "[outer]");
+    const std::string type = r.string(*t, "type").value_or("circle");
+    OuterBoundary& o = c.outer;
+    if (type == "circle") o.kind = OuterBoundary::Kind::circle;
+    else if (type == "box") o.kind = OuterBoundary::Kind::box;
+    else if (type == "file") o.kind = OuterBoundary::Kind::file;
+    else
+      throw InputError(r.at(*t->get("type")),
+                       fmt::format("[outer] type must be circle, box or file, got '{}'", type));
+    o.distance = r.positive(*t, "distance", 100.0);
+    if (t->get("segments")) {
+      const double s = r.number(*t, "segments", 0.0);
+      if (!(s >= 4.0 && s <= 1e7 && s == std::floor(s)))
+        throw InputError(r.at(*t->get("segments")), "'segments' must be an integer >= 4");
+      o.segments = static_cast<Index>(s);
+    }
+    o.boundary = r.string(*t, "boundary").value_or("farfield");
+    o.left = r.string(*t, "left").value_or("");
+    o.right = r.string(*t, "right").value_or("");
+    o.bottom = r.string(*t, "bottom").value_or("");
+    o.top = r.string(*t, "top").value_or("");
+    o.center = r.pair(*t, "center");
+    if (auto f = r.string(*t, "file")) o.file = c.dir / *f;
+    if (o.kind == OuterBoundary::Kind::file && o.file.empty())
+      throw InputError(r.at(*t), "[outer] type = \"file\" needs 'file'");
+  }
+
+  for (const toml::table* t : r.tables(root, "spacing_box")) {
+    r.allow(*t, {"min", "max", "spacing", "angle"}, "[[spacing_box]]");
+    SpacingBox s;
+    s.region = r.box(*t, "[[spacing_box]]");
+    const toml::node* sp = t->get("spacing");
+    if (!sp) throw InputError(r.at(*t), "[[spacing_box]] needs 'spacing' (h or [h_along, h_across])");
+    if (sp->is_number()) {
+      s.h_along = s.h_across = r.positive(*t, "spacing", 1.0);
+    } else {
+      const Vec2 h = r.pair(*t, "spacing").value();
+      s.h_along = h.x;
+      s.h_across = h.y;
+      if (!(h.x > 0.0 && h.y > 0.0)) throw InputError(r.at(*sp), "spacings must be positive");
+    }
+    s.angle_deg = r.number(*t, "angle", 0.0);
+    c.spacing_boxes.push_back(s);
+  }
+  for (const toml::table* t : r.tables(root, "spacing_mesh")) {
+    r.allow(*t, {"file", "grow_percent", "grow_by"}, "[[spacing_mesh]]");
+    MeshSpacingSource m;
+    const auto f = r.string(*t, "file");
+    if (!f) throw InputError(r.at(*t), "[[spacing_mesh]] needs 'file'");
+    m.file = c.dir / *f;
+    m.extent.grow_percent = r.non_negative(*t, "grow_percent", 0.0);
+    m.extent.grow_by = r.non_negative(*t, "grow_by", 0.0);
+    c.spacing_meshes.push_back(m);
+  }
+  if (const toml::table* t = r.table(root, "mesh")) {
+    r.allow(*t, {"aspect_ratio_limit", "min_spacing", "max_spacing", "output", "formats",
+                 "corner_gradation", "anisotropic_gradation", "cross_cell_gradation", "extent",
+                 "extent_grow_percent", "extent_grow_by", "normal_ratio", "root_margin"},
+            "[mesh]");
+    CaseMeshOptions& m = c.mesh;
+    m.tree.aspect_ratio_limit = r.number(*t, "aspect_ratio_limit", 4.0);
+    if (!(m.tree.aspect_ratio_limit >= 1.0 && m.tree.aspect_ratio_limit <= 128.0))
+      throw InputError(r.at(*t->get("aspect_ratio_limit")),
+                       "'aspect_ratio_limit' must be between 1 and 128");
+    m.tree.min_spacing = r.non_negative(*t, "min_spacing", 0.0);
+    if (t->get("max_spacing")) m.tree.max_spacing = r.positive(*t, "max_spacing", 1.0);
+    m.tree.corner_gradation = r.boolean(*t, "corner_gradation", true);
+    m.tree.anisotropic_gradation = r.boolean(*t, "anisotropic_gradation", true);
+    m.tree.cross_cell_gradation = r.boolean(*t, "cross_cell_gradation", true);
+    if (auto o = r.string(*t, "output")) {
+      const auto f = output_form_from_name(*o);
+      if (!f)
+        throw InputError(r.at(*t->get("output")),
+                         fmt::format("'output' must be polygon, mixed or triangles, got '{}'", *o));
+      m.output = *f;
+    }
+    if (const toml::node* n = t->get("formats")) {
+      const toml::array* a = n->as_array();
+      if (!a) throw InputError(r.at(*n), "'formats' must be an array of strings");
+      m.formats.clear();
+      for (const toml::node& e : *a) {
+        const auto s = e.value<std::string>();
+        if (!s || (*s != "h5" && *s != "su2" && *s != "msh" && *s != "vtu"))
+          throw InputError(r.at(e), "each format must be one of \"h5\", \"su2\", \"msh\", \"vtu\"");
+        m.formats.push_back(*s);
+      }
+    }
+    if (auto e = r.string(*t, "extent")) {
+      if (*e == "exact") m.segment_metric.extent.kind = ExtentKind::exact;
+      else if (*e == "circle") m.segment_metric.extent.kind = ExtentKind::circle;
+      else
+        throw InputError(r.at(*t->get("extent")),
+                         fmt::format("'extent' must be exact or circle, got '{}'", *e));
+    }
+    m.segment_metric.extent.grow_percent = r.non_negative(*t, "extent_grow_percent", 0.0);
+    m.segment_metric.extent.grow_by = r.non_negative(*t, "extent_grow_by", 0.0);
+    m.segment_metric.normal_ratio = r.positive(*t, "normal_ratio", 1.0);
+    m.root_margin = r.non_negative(*t, "root_margin", 0.05);
+  }
+  Index k = 0;
+  for (const toml::table* t : r.tables(root, "zoom")) {
+    r.allow(*t, {"name", "min", "max"}, "[[zoom]]");
+    ++k;
+    c.zoom.push_back({r.string(*t, "name").value_or(fmt::format("zoom{}", k)), r.box(*t, "[[zoom]]")});
+  }
+  return c;
+}
+
+Case read_case(const std::filesystem::path& path) {
+  std::filesystem::path file = path;
+  if (std::filesystem::is_directory(path)) file = path / "case.toml";
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file.string(), "cannot open the case file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return parse_case(ss.str(), file);
+}
+
+namespace {
+
+Loop loop_from_raw(const RawLoop& raw, const std::string& source, const std::string& name,
+                   const std::string& boundary, Geometry& g) {
+  Loop l;
+  l.name = name;
+  l.points = raw.points;
+  l.source = source;
+  l.source_line = raw.lines;
+  l.segment_marker.reserve(raw.points.size());
+  for (const std::string& s : raw.segment_names) l.segment_marker.push_back(g.marker_id(s.empty() ? boundary : s));
+  return l;
+}
+
+}  // namespace
+
+double case_chord(const Case& c, const Geometry& g) {
+  if (c.chord) return *c.chord;
+  Box b;
+  for (const Loop& l : g.loops)
+    if (!l.is_outer) b.include(bounding_box(l));
+  return b.empty() || !(b.width() > 0.0) ? 1.0 : b.width();
+}
+
+Geometry build_geometry(const Case& c) {
+  Geometry g;
+  std::vector<Loop> bodies;
+  for (const CaseBody& b : c.bodies) {
+    const LoopFile f = read_loop_file(b.file);
+    for (std::size_t k = 0; k < f.loops.size(); ++k) {
+      const std::string name = f.loops.size() == 1 ? fmt::format("body '{}'", b.name)
+                                                   : fmt::format("body '{}' loop {}", b.name, k);
+      Loop l = loop_from_raw(f.loops[k], b.file.string(), name, b.boundary, g);
+      const double t = b.rotation_deg * (M_PI / 180.0), ct = std::cos(t), st = std::sin(t);
+      for (Vec2& p : l.points) {
+        const Vec2 q = b.scale * p;
+        p = Vec2{ct * q.x - st * q.y, st * q.x + ct * q.y} + b.translation;
+      }
+      l.first_height = b.first_height;
+      l.growth = b.growth;
+      bodies.push_back(std::move(l));
+    }
+  }
+  Box bb;
+  for (const Loop& l : bodies) bb.include(bounding_box(l));
+  Geometry tmp;
+  tmp.loops = bodies;
+  const double chord = case_chord(c, tmp);
+  const OuterBoundary& o = c.outer;
+  Loop outer;
+  outer.is_outer = true;
+  outer.name = "outer boundary";
+  if (o.kind == OuterBoundary::Kind::circle) {
+    const Index n = o.segments > 0 ? o.segments : 128;
+    const Vec2 centre = o.center.value_or(bb.center());
+    const double r = o.distance * chord;
+    const int m = g.marker_id(o.boundary);
+    for (Index k = 0; k < n; ++k) {
+      const double t = 2.0 * M_PI * static_cast<double>(k) / static_cast<double>(n);
+      outer.points.push_back({centre.x + r * std::cos(t), centre.y + r * std::sin(t)});
+      outer.segment_marker.push_back(m);
+    }
+  } else if (o.kind == OuterBoundary::Kind::box) {
+    const Index n = o.segments > 0 ? o.segments : 16;
+    const Box box = bb.grown(o.distance * chord, o.distance * chord);
+    const Vec2 corners[4] = {box.lo, {box.hi.x, box.lo.y}, box.hi, {box.lo.x, box.hi.y}};
+    const std::string* names[4] = {&o.bottom, &o.right, &o.top, &o.left};
+    for (int side = 0; side < 4; ++side) {
+      const int m = g.marker_id(names[side]->empty() ? o.boundary : *names[side]);
+      const Vec2 a = corners[side], b = corners[(side + 1) % 4];
+      for (Index k = 0; k < n; ++k) {
+        outer.points.push_back(a + (static_cast<double>(k) / static_cast<double>(n)) * (b - a));
+        outer.segment_marker.push_back(m);
+      }
+    }
+  } else {
+    const LoopFile f = read_loop_file(o.file);
+    if (f.loops.size() != 1)
+      throw InputError(o.file.string(), fmt::format("the outer boundary file must hold one loop, "
+                                                    "it holds {}", f.loops.size()));
+    outer = loop_from_raw(f.loops[0], o.file.string(), "outer boundary", o.boundary, g);
+    outer.is_outer = true;
+  }
+  g.loops.push_back(std::move(outer));
+  for (Loop& l : bodies) g.loops.push_back(std::move(l));
+  return g;
+}
+
+}  // namespace hymesh

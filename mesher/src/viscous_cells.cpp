@@ -1,0 +1,235 @@
+// Cells between neighbouring stacks, removal of negative and over-skewed cells, orphan-free layer
+// counts, the outer fronts and the final compact mesh.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+
+#include "hymesh/predicates.hpp"
+#include "viscous_detail.hpp"
+
+namespace hymesh::viscous_detail {
+
+namespace {
+
+// Strictly convex, counter-clockwise, and every angle within [min_angle, max_angle] (cosine
+// bounds max_cos > min_cos).
+bool cell_is_good(std::span<const Vec2> p, double max_cos, double min_cos) {
+  const std::size_t n = p.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 u = p[(i + n - 1) % n];
+    const Vec2 v = p[i];
+    const Vec2 w = p[(i + 1) % n];
+    if (orient2d(u, v, w) <= 0) return false;
+    const Vec2 e1 = u - v;
+    const Vec2 e2 = w - v;
+    const double c = dot(e1, e2);
+    const double l = norm(e1) * norm(e2);
+    if (c > max_cos * l || c < min_cos * l) return false;
+  }
+  return true;
+}
+
+bool same_node(const Plan& plan, const FrontNode& a, const FrontNode& b) {
+  if (a.level == 0 && b.level == 0) return plan.wall_node[a.stack] == plan.wall_node[b.stack];
+  return a.stack == b.stack && a.level == b.level;
+}
+
+}  // namespace
+
+void cap_strips_by_cells(Plan& plan, const ViscousOptions& options) {
+  const Index ns = plan.num_stacks();
+  const double max_cos = std::cos(options.min_cell_angle_deg * std::numbers::pi / 180.0);
+  const double min_cos = std::cos(options.max_cell_angle_deg * std::numbers::pi / 180.0);
+  plan.strip_cap.assign(ns, 0);
+  for (Index s = 0; s < ns; ++s) {
+    const Index t = plan.next_stack(s);
+    const int most = std::min(plan.wanted[s], plan.wanted[t]);
+    int cap = most;
+    for (int k = 0; k < most; ++k) {
+      const std::array<Vec2, 4> quad{plan.node_at(s, k), plan.node_at(t, k), plan.node_at(t, k + 1),
+                                     plan.node_at(s, k + 1)};
+      // The first cell of a fan strip is the triangle (corner, t_1, s_1).
+      const bool good =
+          plan.fan_strip[s] && k == 0
+              ? cell_is_good(std::array<Vec2, 3>{quad[0], quad[2], quad[3]}, max_cos, min_cos)
+              : cell_is_good(quad, max_cos, min_cos);
+      if (!good) {
+        cap = k;
+        ++plan.stats.strips_truncated;
+        break;
+      }
+    }
+    plan.strip_cap[s] = cap;
+  }
+}
+
+void settle(Plan& plan) {
+  const Index ns = plan.num_stacks();
+  plan.strip_layers.assign(ns, 0);
+  for (Index s = 0; s < ns; ++s)
+    plan.strip_layers[s] =
+        std::min({plan.wanted[s], plan.wanted[plan.next_stack(s)], plan.strip_cap[s]});
+
+  // Neighbouring strips differ by at most max_layer_step layers, also after collisions cut
+  // some of them: lower the taller one (cyclic sweeps until nothing changes).
+  if (plan.max_layer_step >= 0) {
+    for (const Body& b : plan.bodies) {
+      const Index first = b.first_stack, count = b.num_stacks;
+      auto at = [&](Index k) -> int& {
+        return plan.strip_layers[first + ((k % count) + count) % count];
+      };
+      for (bool changed = true; changed;) {
+        changed = false;
+        for (Index k = 0; k < 2 * count; ++k)
+          if (at(k) > at(k - 1) + plan.max_layer_step) at(k) = at(k - 1) + plan.max_layer_step, changed = true;
+        for (Index k = 2 * count; k > 0; --k)
+          if (at(k) > at(k + 1) + plan.max_layer_step) at(k) = at(k + 1) + plan.max_layer_step, changed = true;
+      }
+    }
+  }
+
+  // A fan whose strips drop to the wall more than once (counting the wall strips on either side)
+  // would make the front pass through the corner node twice; empty the fan between the first and
+  // the last empty strip so it passes once.
+  for (Index s = 0; s < ns; ++s) {
+    if (!plan.fan_strip[s] || plan.fan_strip[plan.prev_stack(s)]) continue;
+    std::vector<Index> seq{plan.prev_stack(s)};  // wall strip in, fan strips, wall strip out
+    Index t = s;
+    while (plan.fan_strip[t]) {
+      seq.push_back(t);
+      t = plan.next_stack(t);
+    }
+    seq.push_back(t);
+    int runs = 0;
+    std::size_t first_zero = seq.size(), last_zero = 0;
+    for (std::size_t k = 0; k < seq.size(); ++k) {
+      if (plan.strip_layers[seq[k]] != 0) continue;
+      if (k == 0 || plan.strip_layers[seq[k - 1]] != 0) ++runs;
+      first_zero = std::min(first_zero, k);
+      last_zero = k;
+    }
+    if (runs > 1)
+      for (std::size_t k = first_zero; k <= last_zero; ++k) plan.strip_layers[seq[k]] = 0;
+  }
+
+  plan.stack_layers.assign(ns, 0);
+  for (Index s = 0; s < ns; ++s)
+    plan.stack_layers[s] = std::max(plan.strip_layers[plan.prev_stack(s)], plan.strip_layers[s]);
+}
+
+std::vector<Index> level_bases(const Plan& plan) {
+  std::vector<Index> lb(plan.num_stacks());
+  Index next = plan.num_wall_nodes;
+  for (Index s = 0; s < plan.num_stacks(); ++s) {
+    lb[s] = next;
+    next += plan.stack_layers[s];
+  }
+  return lb;
+}
+
+std::vector<FrontNode> walk_front(const Plan& plan, Index b) {
+  const Body& body = plan.bodies[b];
+  std::vector<FrontNode> front;
+  for (Index t = body.first_stack; t < body.first_stack + body.num_stacks; ++t) {
+    // Arrive at stack t across the top of the strip before it, then climb or descend t to the
+    // level of the strip after it.
+    const int from = plan.strip_layers[plan.prev_stack(t)];
+    const int to = plan.strip_layers[t];
+    const int step = from <= to ? 1 : -1;
+    for (int lev = from;; lev += step) {
+      FrontNode f{t, lev, -1, -1};
+      if (lev == from) f.edge_strip = plan.prev_stack(t);
+      else f.edge_stack = t;
+      if (front.empty() || !same_node(plan, front.back(), f)) front.push_back(f);
+      if (lev == to) break;
+    }
+  }
+  if (front.size() > 1 && same_node(plan, front.back(), front.front())) {
+    front.front().edge_stack = front.back().edge_stack;
+    front.front().edge_strip = front.back().edge_strip;
+    front.pop_back();
+  }
+  return front;
+}
+
+ViscousResult build_result(const Plan& plan, const Geometry& geometry) {
+  ViscousResult r;
+  Mesh& mesh = r.layers;
+  mesh.markers = geometry.markers;
+  const Index ns = plan.num_stacks();
+  const std::vector<Index> lb = level_bases(plan);
+  auto id = [&](Index s, int k) { return k == 0 ? plan.wall_node[s] : lb[s] + k - 1; };
+
+  Index total = plan.num_wall_nodes;
+  for (Index s = 0; s < ns; ++s) total += plan.stack_layers[s];
+  mesh.points.reserve(total);
+  for (const Body& b : plan.bodies)
+    for (const Vec2 p : geometry.loops[b.loop].points) mesh.points.push_back(p);
+  for (Index s = 0; s < ns; ++s)
+    for (int k = 1; k <= plan.stack_layers[s]; ++k) mesh.points.push_back(plan.node_at(s, k));
+
+  int wall_marker = kNoMarker;
+  for (Index s = 0; s < ns; ++s) {
+    const Index t = plan.next_stack(s);
+    const int m = plan.strip_layers[s];
+    for (int k = 0; k < m; ++k) {
+      if (plan.fan_strip[s] && k == 0) {
+        mesh.add_cell({id(s, 0), id(t, 1), id(s, 1)}, Region::viscous);
+        ++r.stats.triangles;
+      } else {
+        mesh.add_cell({id(s, k), id(t, k), id(t, k + 1), id(s, k + 1)}, Region::viscous);
+        ++r.stats.quads;
+      }
+    }
+    if (m > 0 && !plan.fan_strip[s]) {
+      const Loop& loop = geometry.loops[plan.bodies[plan.body[s]].loop];
+      const Index seg = plan.strip_segment[s];
+      int marker = seg < static_cast<Index>(loop.segment_marker.size()) ? loop.segment_marker[seg]
+                                                                         : kNoMarker;
+      if (marker == kNoMarker) {
+        if (wall_marker == kNoMarker) wall_marker = mesh.marker_id("wall");
+        marker = wall_marker;
+      }
+      mesh.add_boundary_edge(id(s, 0), id(t, 0), marker);
+    }
+  }
+
+  for (Index b = 0; b < static_cast<Index>(plan.bodies.size()); ++b) {
+    const std::vector<FrontNode> front = walk_front(plan, b);
+    std::vector<Index> ids;
+    ids.reserve(front.size());
+    for (const FrontNode& f : front) ids.push_back(id(f.stack, f.level));
+    const Loop& loop = geometry.loops[plan.bodies[b].loop];
+    for (std::size_t j = 0; j < front.size(); ++j) {
+      const FrontNode& f = front[j];
+      if (f.level != 0 || f.edge_strip < 0 || plan.fan_strip[f.edge_strip]) continue;
+      const Index seg = plan.strip_segment[f.edge_strip];
+      int marker = seg < static_cast<Index>(loop.segment_marker.size()) ? loop.segment_marker[seg]
+                                                                         : kNoMarker;
+      if (marker == kNoMarker) marker = mesh.marker_id("wall");
+      r.exposed.push_back({plan.bodies[b].loop, seg, ids[(j + ids.size() - 1) % ids.size()],
+                           ids[j], marker});
+    }
+    r.fronts.push_back(std::move(ids));
+    r.front_loop.push_back(plan.bodies[b].loop);
+  }
+
+  for (Index s = 0; s < ns; ++s) {
+    for (int k = 0; k <= plan.stack_layers[s]; ++k) r.stack_nodes.push_back(id(s, k));
+    r.stack_offsets.push_back(static_cast<Index>(r.stack_nodes.size()));
+    r.stack_loop.push_back(plan.bodies[plan.body[s]].loop);
+    r.stack_adjusted.push_back(plan.stack_layers[s] != plan.raw_aspect_layers[s] ? 1 : 0);
+    r.stack_in_fan.push_back(plan.in_fan[s]);
+    r.stats.max_layers = std::max<Index>(r.stats.max_layers, plan.stack_layers[s]);
+  }
+  const ViscousStats keep = r.stats;
+  r.stats = plan.stats;
+  r.stats.quads = keep.quads;
+  r.stats.triangles = keep.triangles;
+  r.stats.max_layers = keep.max_layers;
+  r.stats.exposed_segments = static_cast<Index>(r.exposed.size());
+  return r;
+}
+
+}  // namespace hymesh::viscous_detail

@@ -1,0 +1,197 @@
+// Collision avoidance: test vectors against the geometry (thesis Figures 5.5-5.7), then exact
+// checks of the outer fronts of all stacks against each other until none touches another.
+#include <algorithm>
+
+#include "hymesh/predicates.hpp"
+#include "hymesh/segment_tree.hpp"
+#include "viscous_detail.hpp"
+
+namespace hymesh::viscous_detail {
+
+namespace {
+
+struct GeometrySegments {
+  std::vector<Segment> segments;
+  std::vector<Index> loop;
+  std::vector<Index> index;  // segment index within its loop
+};
+
+GeometrySegments all_geometry_segments(const Geometry& geometry) {
+  GeometrySegments g;
+  for (Index li = 0; li < static_cast<Index>(geometry.loops.size()); ++li) {
+    const auto& pts = geometry.loops[li].points;
+    const Index n = static_cast<Index>(pts.size());
+    for (Index i = 0; i < n; ++i) {
+      g.segments.push_back({pts[i], pts[(i + 1) % n]});
+      g.loop.push_back(li);
+      g.index.push_back(i);
+    }
+  }
+  return g;
+}
+
+// True when closed segments (a0, a1) and (b0, b1), whose node ids are given, meet anywhere other
+// than at the nodes they share: shared nodes are where neighbouring front edges are meant to meet.
+bool segments_conflict(Vec2 a0, Vec2 a1, Index ia0, Index ia1, Vec2 b0, Vec2 b1, Index ib0,
+                       Index ib1) {
+  const bool s00 = ia0 == ib0, s01 = ia0 == ib1, s10 = ia1 == ib0, s11 = ia1 == ib1;
+  const int shared = int(s00) + int(s01) + int(s10) + int(s11);
+  if (shared >= 2) return false;  // the same edge
+  if (shared == 0) return segments_intersect(a0, a1, b0, b1);
+  // One shared node: the two edges meet elsewhere only if they overlap along a common line.
+  const Vec2 c = (s00 || s01) ? a0 : a1;
+  const Vec2 pa = (s00 || s01) ? a1 : a0;
+  const Vec2 pb = (s00 || s10) ? b1 : b0;
+  return orient2d(c, pa, pb) == 0 && dot(pa - c, pb - c) > 0.0;
+}
+
+}  // namespace
+
+void reduce_by_test_vectors(Plan& plan, const Geometry& geometry, const ViscousOptions& options) {
+  const GeometrySegments g = all_geometry_segments(geometry);
+  const SegmentTree tree(g.segments);
+  const Index ns = plan.num_stacks();
+  for (Index s = 0; s < ns; ++s) {
+    if (plan.wanted[s] == 0) continue;
+    const Index loop = plan.bodies[plan.body[s]].loop;
+    const Index n = static_cast<Index>(geometry.loops[loop].points.size());
+    const Index i = plan.loop_point[s];
+    const Index before = (i + n - 1) % n;
+    bool reduced = false;
+    while (plan.wanted[s] > 0) {
+      const double h = plan.height(s, plan.wanted[s]);
+      const Segment test{plan.base[s], plan.base[s] + options.test_vector_factor * h * plan.dir[s]};
+      const bool clear = tree.visit_near(test, [&](Index item) {
+        // The two segments at the base touch the vector at its start by construction.
+        if (g.loop[item] == loop && (g.index[item] == i || g.index[item] == before)) return true;
+        const Segment& q = g.segments[item];
+        return !segments_intersect(test.a, test.b, q.a, q.b);
+      });
+      if (clear) break;
+      plan.wanted[s] = plan.layers_within(s, h / options.reduction);
+      reduced = true;
+    }
+    plan.stats.reduced_by_geometry += reduced ? 1 : 0;
+  }
+}
+
+void resolve_front_conflicts(Plan& plan, const Geometry& geometry, const ViscousOptions& options) {
+  // Geometry of loops without layers takes part in the checks; layered loops are represented by
+  // their fronts (which include their exposed segments).
+  std::vector<Segment> bare;
+  std::vector<std::array<Index, 2>> bare_ids;
+  {
+    // Ids past every stack node the plan can still create (counts only shrink from here).
+    Index next_id = plan.num_wall_nodes;
+    for (const int w : plan.wanted) next_id += w;
+    std::vector<std::uint8_t> layered(geometry.loops.size(), 0);
+    for (const Body& b : plan.bodies) layered[b.loop] = 1;
+    for (std::size_t li = 0; li < geometry.loops.size(); ++li) {
+      if (layered[li]) continue;
+      const auto& pts = geometry.loops[li].points;
+      const Index n = static_cast<Index>(pts.size());
+      for (Index i = 0; i < n; ++i) {
+        bare.push_back({pts[i], pts[(i + 1) % n]});
+        bare_ids.push_back({next_id + i, next_id + (i + 1) % n});
+      }
+      next_id += n;
+    }
+  }
+
+  const int max_rounds = 64;
+  for (int round = 0;; ++round) {
+    settle(plan);
+    plan.stats.front_iterations = round + 1;
+    const std::vector<Index> lb = level_bases(plan);
+
+    // Front edges of all bodies, each with what to shorten if it is in a conflict.
+    std::vector<Segment> segs = bare;
+    std::vector<std::array<Index, 2>> ids = bare_ids;
+    std::vector<Index> owner_stack(bare.size(), -1);
+    std::vector<Index> owner_strip(bare.size(), -1);
+    for (Index b = 0; b < static_cast<Index>(plan.bodies.size()); ++b) {
+      const std::vector<FrontNode> front = walk_front(plan, b);
+      const std::size_t m = front.size();
+      if (m < 2) continue;
+      for (std::size_t j = 0; j < m; ++j) {
+        const FrontNode& from = front[(j + m - 1) % m];
+        const FrontNode& to = front[j];
+        segs.push_back({plan.node_at(from.stack, from.level), plan.node_at(to.stack, to.level)});
+        ids.push_back({node_id(plan, lb, from), node_id(plan, lb, to)});
+        owner_stack.push_back(to.edge_stack);
+        owner_strip.push_back(to.edge_strip >= 0 && to.level > 0 ? to.edge_strip : -1);
+      }
+    }
+    const SegmentTree tree(segs);
+
+    std::vector<std::uint8_t> cut_stack(plan.num_stacks(), 0);
+    std::vector<std::uint8_t> cut_strip(plan.num_stacks(), 0);
+    bool any = false;
+    // Height of what would be shortened for an edge: its stack, or its strip's top; -1 for
+    // geometry, which cannot move.
+    auto owner_height = [&](Index item) {
+      if (owner_stack[item] >= 0) return plan.height(owner_stack[item], plan.stack_layers[owner_stack[item]]);
+      if (owner_strip[item] >= 0) return plan.height(owner_strip[item], plan.strip_layers[owner_strip[item]]);
+      return -1.0;
+    };
+    auto cut = [&](Index item) {
+      if (owner_stack[item] >= 0) cut_stack[owner_stack[item]] = 1, any = true;
+      if (owner_strip[item] >= 0) cut_strip[owner_strip[item]] = 1, any = true;
+    };
+    // Shorten the taller of the two (both when equal): cutting both by the reduction factor at
+    // every conflict over-shortens one side, e.g. the two walls of a concave corner.
+    auto blame = [&](Index i, Index j) {
+      const double hi = owner_height(i), hj = owner_height(j);
+      if (hi >= hj) cut(i);
+      if (hj >= hi) cut(j);
+    };
+    const Index count = static_cast<Index>(segs.size());
+    for (Index i = 0; i < count; ++i) {
+      tree.visit_near(segs[i], [&](Index j) {
+        if (j <= i) return true;
+        if (segments_conflict(segs[i].a, segs[i].b, ids[i][0], ids[i][1], segs[j].a, segs[j].b,
+                              ids[j][0], ids[j][1])) {
+          blame(i, j);
+        }
+        return true;
+      });
+    }
+    // Room for stitching: the extension of each stack beyond its top must not reach any front.
+    if (options.front_clearance > 0.0) {
+      for (Index s = 0; s < plan.num_stacks(); ++s) {
+        const int n = plan.stack_layers[s];
+        if (n == 0 || cut_stack[s]) continue;
+        const Vec2 top = plan.node_at(s, n);
+        const Index top_id = lb[s] + n - 1;
+        const Segment ext{top, top + options.front_clearance * plan.height(s, n) * plan.dir[s]};
+        const double h = plan.height(s, n);
+        tree.visit_near(ext, [&](Index j) {
+          if (ids[j][0] == top_id || ids[j][1] == top_id) return true;
+          if (!segments_intersect(ext.a, ext.b, segs[j].a, segs[j].b)) return true;
+          if (h >= owner_height(j)) cut_stack[s] = 1, any = true;
+          if (owner_height(j) >= h) cut(j);
+          return !cut_stack[s];
+        });
+      }
+    }
+    if (!any) break;
+
+    // Divide the offending heights by the reduction factor; after many rounds (a pathological
+    // tangle) drop them outright so the loop always ends.
+    const bool drastic = round >= max_rounds;
+    for (Index s = 0; s < plan.num_stacks(); ++s) {
+      if (cut_stack[s]) {
+        const double h = plan.height(s, plan.stack_layers[s]) / options.reduction;
+        plan.wanted[s] = drastic ? 0 : std::min(plan.wanted[s], plan.layers_within(s, h));
+        ++plan.stats.reduced_by_fronts;
+      }
+      if (cut_strip[s]) {
+        const double h = plan.height(s, plan.strip_layers[s]) / options.reduction;
+        plan.strip_cap[s] = drastic ? 0 : std::min(plan.strip_cap[s], plan.layers_within(s, h));
+        ++plan.stats.reduced_by_fronts;
+      }
+    }
+  }
+}
+
+}  // namespace hymesh::viscous_detail

@@ -1,0 +1,60 @@
+#pragma once
+// Block-sparse (4x4 blocks) matrices in CSR form on the cell adjacency graph, a block ILU(0)
+// factorisation on the same pattern, and restarted right-preconditioned GMRES (Saad and Schultz
+// 1986; Saad, "Iterative Methods for Sparse Linear Systems", 2nd ed., alg. 9.5 and 10.4).
+//
+// Vectors are flat: 4 values per block row.
+#include <span>
+#include <vector>
+
+#include "hymesh/euler_flux.hpp"
+#include "hymesh/fv_geometry.hpp"
+
+namespace hymesh {
+
+struct BlockCsr {
+  std::vector<Index> row_offsets;  // size rows + 1
+  std::vector<Index> cols;         // sorted within each row
+  std::vector<Index> diag;         // position of the diagonal block of each row
+  std::vector<Block4> blocks;
+  Index rows() const { return static_cast<Index>(row_offsets.size()) - 1; }
+  // Position of block (i, j), or -1.
+  Index find(Index i, Index j) const;
+};
+
+// The pattern of the cell graph: row c holds c and its face neighbours; blocks zeroed.
+BlockCsr cell_graph_pattern(const FvGeometry& g);
+
+// y = A x (OpenMP over rows).
+void multiply(const BlockCsr& A, std::span<const double> x, std::span<double> y);
+
+// Block ILU(0): L (unit block lower) and U on A's pattern, the inverted diagonal blocks of U kept.
+struct BlockIlu0 {
+  BlockCsr lu;
+  std::vector<Block4> inv_diag;
+};
+// Throws std::runtime_error naming the row when a pivot block is singular.
+void factorize_ilu0(const BlockCsr& A, BlockIlu0& ilu);
+// x = (LU)^-1 b.
+void apply_ilu0(const BlockIlu0& ilu, std::span<const double> b, std::span<double> x);
+
+struct GmresOptions {
+  int restart = 40;
+  int max_iterations = 80;
+  double relative_tolerance = 1e-2;
+};
+struct GmresResult {
+  int iterations = 0;
+  double relative_residual = 1.0;
+};
+// Krylov basis and scratch vectors kept between solves: fresh allocations of this size cost
+// page faults on every call.
+struct GmresWorkspace {
+  std::vector<std::vector<double>> basis;
+  std::vector<double> w, z, r;
+};
+// Solves A x = b with right preconditioning by ilu, starting from x = 0.
+GmresResult gmres(const BlockCsr& A, const BlockIlu0& ilu, std::span<const double> b, std::span<double> x,
+                  const GmresOptions& opt, GmresWorkspace& ws);
+
+}  // namespace hymesh

@@ -1,0 +1,34 @@
+#pragma once
+// The finite-volume view of a mesh: faces with unit normals, lengths and midpoints, cell areas
+// and centroids, and the cell -> face lists (CSR) used to gather face fluxes per cell.
+//
+// Normals point out of faces.left[f] (into faces.right[f] for interior faces, out of the domain
+// for boundary faces). cell_face_sign[k] is +1 where the cell is the face's left cell, -1 where
+// it is its right cell, so the outward flux of a cell through its k-th face is sign * flux.
+#include <vector>
+
+#include "hymesh/mesh.hpp"
+
+namespace hymesh {
+
+struct FvGeometry {
+  Faces faces;
+  std::vector<Vec2> normal;       // unit, per face
+  std::vector<double> length;     // per face
+  std::vector<Vec2> face_center;  // per face
+  std::vector<double> area;       // per cell, > 0
+  std::vector<Vec2> centroid;     // per cell
+  std::vector<Index> cell_face_offsets;  // CSR, size num_cells + 1
+  std::vector<Index> cell_faces;
+  std::vector<signed char> cell_face_sign;
+  std::vector<std::string> markers;  // copied from the mesh: marker id -> name
+
+  Index num_cells() const { return static_cast<Index>(area.size()); }
+  Index num_faces() const { return faces.num_faces(); }
+};
+
+// Throws InputError naming the cell for a cell of zero or negative area and, through
+// build_faces, for broken connectivity or unmarked boundary edges.
+FvGeometry build_fv_geometry(const Mesh& mesh);
+
+}  // namespace hymesh

@@ -1,0 +1,81 @@
+#pragma once
+// Steady solution of an EulerProblem by pseudo-time marching with local time steps
+// dt_c = CFL A_c / sum_f (|u.n| + c) length_f.
+//
+//   explicit  SSP Runge-Kutta (Shu and Osher 1988; 1, 2 or 3 stages)
+//   implicit  backward Euler, linearised with the first-order Jacobian (jacobian.hpp):
+//             (A/dt + dR1/dU) dU = -R(U), solved by block-ILU(0)-preconditioned GMRES, with
+//             the CFL number ramped geometrically from cfl to cfl_max; a step that would leave a
+//             cell unphysical is retried with half the CFL number.
+//
+// Stops when the residual norm (residual_norm) has dropped by residual_drop_orders from the
+// first iteration, or after max_iterations. A non-physical state (NaN, rho <= 0 or p <= 0) that
+// cannot be avoided ends the run: the state is left at the last good iterate and the result
+// names the cell.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "hymesh/block_sparse.hpp"
+#include "hymesh/forces.hpp"
+#include "hymesh/residual.hpp"
+
+namespace hymesh {
+
+enum class TimeScheme { explicit_rk, implicit_euler };
+
+struct SolverOptions {
+  TimeScheme scheme = TimeScheme::implicit_euler;
+  int max_iterations = 1000;
+  double residual_drop_orders = 10.0;
+  double cfl = 1.0;        // explicit: the CFL number; implicit: the starting CFL number
+  double cfl_max = 1e5;    // implicit only
+  double cfl_growth = 1.5; // implicit only: factor per successful iteration
+  // Implicit only: when the residual grows by more than this factor in one iteration, the CFL
+  // number is divided by 4 (not below cfl).
+  double cfl_backoff_ratio = 2.0;
+  int rk_stages = 3;
+  // The limiter is frozen (phi kept) once the residual has dropped this many orders
+  // (<= 0: never frozen).
+  double freeze_limiter_orders = 4.0;
+  GmresOptions gmres;
+  ForceReference forces;   // for the far-field vortex correction and the history
+  // Called after every iteration (progress lines, logging); may be empty.
+  std::function<void(int iteration, double residual, double drop_orders, double cfl, const Forces&)> on_iteration;
+};
+
+struct IterationRecord {
+  int iteration = 0;
+  double residual = 0.0;  // residual_norm before the update of this iteration
+  double cl = 0.0, cd = 0.0, cm = 0.0;
+  double cfl = 0.0;
+  int linear_iterations = 0;
+  double time_s = 0.0;
+};
+
+struct SolveResult {
+  int iterations = 0;
+  bool converged = false;
+  bool diverged = false;
+  std::string message;     // why the run stopped; names the cell when it diverged
+  Index bad_cell = kNoCell;
+  double initial_residual = 0.0;
+  double final_residual = 0.0;
+  double drop_orders = 0.0;
+  double time_s = 0.0;
+  Forces forces;
+  std::vector<IterationRecord> history;
+  std::vector<WallPoint> wall_cp;  // at the final state
+};
+
+// Marches `state` (one Conserved per cell; the initial guess on entry) to steady state.
+// Throws InputError for an invalid problem (validate_problem) or a state of the wrong size.
+SolveResult solve_steady(const EulerProblem& problem, const SolverOptions& options,
+                         std::vector<Conserved>& state);
+
+// First cell (lowest index) whose state is not physical, or kNoCell.
+Index first_unphysical_cell(std::span<const Conserved> U);
+// "cell 12 at (0.51, 0.02): negative pressure -3.1e-02" style description.
+std::string describe_bad_cell(const FvGeometry& g, std::span<const Conserved> U, Index c);
+
+}  // namespace hymesh

@@ -1,0 +1,209 @@
+#include "parallel.hpp"
+#include "hymesh/steady_solver.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+
+#include "hymesh/error.hpp"
+#include "hymesh/jacobian.hpp"
+
+namespace hymesh {
+
+Index first_unphysical_cell(std::span<const Conserved> U) {
+  const Index n = static_cast<Index>(U.size());
+  Index bad = n;
+#pragma omp parallel for reduction(min : bad) schedule(static) if (n > kMinParallelLoop)
+  for (Index c = 0; c < n; ++c)
+    if (!is_physical(U[c]) && c < bad) bad = c;
+  return bad == n ? kNoCell : bad;
+}
+
+std::string describe_bad_cell(const FvGeometry& g, std::span<const Conserved> U, Index c) {
+  const Conserved& u = U[c];
+  std::string what;
+  if (!std::isfinite(u[0]) || !std::isfinite(u[1]) || !std::isfinite(u[2]) || !std::isfinite(u[3]))
+    what = "state is not a number";
+  else if (!(u[0] > 0.0))
+    what = fmt::format("negative density {:.4g}", u[0]);
+  else
+    what = fmt::format("negative pressure {:.4g}", pressure(u));
+  return fmt::format("cell {} at ({:.6g}, {:.6g}): {}", c, g.centroid[c].x, g.centroid[c].y, what);
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// U_out = a U0 + b (U1 - dt/A R1) per cell: one SSP Runge-Kutta combination.
+void rk_combine(const FvGeometry& g, double cfl, std::span<const double> spectral, double a,
+                std::span<const Conserved> U0, double b, std::span<const Conserved> U1,
+                std::span<const Conserved> R1, std::span<Conserved> out) {
+  const Index nc = g.num_cells();
+#pragma omp parallel for schedule(static) if (nc > kMinParallelLoop)
+  for (Index c = 0; c < nc; ++c) {
+    const double dt_over_a = cfl / spectral[c];
+    for (int k = 0; k < 4; ++k) out[c][k] = a * U0[c][k] + b * (U1[c][k] - dt_over_a * R1[c][k]);
+  }
+}
+
+}  // namespace
+
+SolveResult solve_steady(const EulerProblem& problem_in, const SolverOptions& opt,
+                         std::vector<Conserved>& U) {
+  validate_problem(problem_in);
+  const FvGeometry& g = *problem_in.geometry;
+  const Index nc = g.num_cells();
+  if (U.size() != static_cast<std::size_t>(nc))
+    throw InputError("initial state", fmt::format("{} states for {} cells", U.size(), nc));
+  if (const Index bad = first_unphysical_cell(U); bad != kNoCell)
+    throw InputError("initial state", describe_bad_cell(g, U, bad));
+  if (opt.scheme == TimeScheme::explicit_rk && (opt.rk_stages < 1 || opt.rk_stages > 3))
+    throw InputError("solver options", fmt::format("rk_stages must be 1, 2 or 3, not {}", opt.rk_stages));
+  if (!(opt.cfl > 0.0)) throw InputError("solver options", "cfl must be positive");
+
+  // The vortex correction needs the current lift inside the boundary conditions: work on a copy.
+  bool vortex = false;
+  for (const auto& bc : problem_in.boundary) vortex = vortex || (bc.kind == BcKind::farfield && bc.vortex_correction);
+  EulerProblem local;
+  if (vortex) local = problem_in;
+  const EulerProblem& problem = vortex ? local : problem_in;
+
+  const auto t0 = Clock::now();
+  SolveResult result;
+  ResidualWorkspace ws;
+  std::vector<Conserved> R(nc), U0(nc), U1(nc), R1(nc);
+  std::vector<double> diag(nc), rhs(4 * static_cast<std::size_t>(nc)), dU(rhs.size());
+  BlockCsr J;
+  BlockIlu0 ilu;
+  GmresWorkspace gmres_ws;
+  if (opt.scheme == TimeScheme::implicit_euler) J = cell_graph_pattern(g);
+  double cfl = opt.cfl;
+  double res0 = 0.0, res_prev = 0.0;
+
+  for (int it = 0;; ++it) {
+    compute_residual(problem, U, R, ws);
+    const double res = residual_norm(g, R);
+    if (it == 0) res0 = res;
+    // A residual that jumps up means the CFL number outran what the first-order linearisation
+    // of the (second-order) residual supports: back off, then ramp again.
+    if (opt.scheme == TimeScheme::implicit_euler && it > 0 && res > opt.cfl_backoff_ratio * res_prev)
+      cfl = std::max(opt.cfl, 0.25 * cfl);
+    res_prev = res;
+    const double drop = res0 > 0.0 && res > 0.0 ? std::log10(res0 / res) : (res == 0.0 ? 16.0 : 0.0);
+    const Forces forces = compute_forces(problem, ws, opt.forces);
+    if (vortex)
+      for (auto& bc : local.boundary)
+        if (bc.kind == BcKind::farfield && bc.vortex_correction) bc.vortex_cl = forces.cl;
+    IterationRecord rec;
+    rec.iteration = it;
+    rec.residual = res;
+    rec.cl = forces.cl;
+    rec.cd = forces.cd;
+    rec.cm = forces.cm;
+    rec.cfl = cfl;
+    result.iterations = it;
+    result.final_residual = res;
+    result.drop_orders = drop;
+    result.forces = forces;
+    if (!std::isfinite(res)) {
+      result.diverged = true;
+      result.message = fmt::format("residual is not finite at iteration {}", it);
+      break;
+    }
+    if (drop >= opt.residual_drop_orders || res == 0.0) {
+      result.converged = true;
+      result.message = fmt::format("converged: residual dropped {:.2f} orders in {} iterations", drop, it);
+      rec.time_s = seconds_since(t0);
+      result.history.push_back(rec);
+      if (opt.on_iteration) opt.on_iteration(it, res, drop, cfl, forces);
+      break;
+    }
+    if (it >= opt.max_iterations) {
+      result.message = fmt::format("stopped at the iteration limit {}: residual dropped {:.2f} orders", it, drop);
+      rec.time_s = seconds_since(t0);
+      result.history.push_back(rec);
+      if (opt.on_iteration) opt.on_iteration(it, res, drop, cfl, forces);
+      break;
+    }
+    if (opt.freeze_limiter_orders > 0.0 && drop >= opt.freeze_limiter_orders) ws.freeze_limiter = true;
+
+    if (opt.scheme == TimeScheme::explicit_rk) {
+      U0 = U;
+      const std::vector<double> spectral = ws.spectral;  // dt from the first stage, as usual
+      Index bad = kNoCell;
+      // Shu-Osher SSP forms: RK2 (1/2, 1/2), RK3 (3/4, 1/4), (1/3, 2/3).
+      rk_combine(g, cfl, spectral, 0.0, U0, 1.0, U0, R, U);
+      bad = first_unphysical_cell(U);
+      if (bad == kNoCell && opt.rk_stages >= 2) {
+        compute_residual(problem, U, R1, ws);
+        U1 = U;
+        if (opt.rk_stages == 2)
+          rk_combine(g, cfl, spectral, 0.5, U0, 0.5, U1, R1, U);
+        else
+          rk_combine(g, cfl, spectral, 0.75, U0, 0.25, U1, R1, U);
+        bad = first_unphysical_cell(U);
+      }
+      if (bad == kNoCell && opt.rk_stages == 3) {
+        compute_residual(problem, U, R1, ws);
+        U1 = U;
+        rk_combine(g, cfl, spectral, 1.0 / 3.0, U0, 2.0 / 3.0, U1, R1, U);
+        bad = first_unphysical_cell(U);
+      }
+      if (bad != kNoCell) {
+        result.diverged = true;
+        result.bad_cell = bad;
+        result.message = fmt::format("diverged at iteration {}: {}", it, describe_bad_cell(g, U, bad));
+        U = U0;
+        break;
+      }
+    } else {
+      for (Index c = 0; c < nc; ++c)
+        for (int k = 0; k < 4; ++k) rhs[4 * static_cast<std::size_t>(c) + k] = -R[c][k];
+      bool accepted = false;
+      Index bad = kNoCell;
+      for (int attempt = 0; attempt < 10 && !accepted; ++attempt) {
+#pragma omp parallel for schedule(static) if (nc > kMinParallelLoop)
+        for (Index c = 0; c < nc; ++c) diag[c] = ws.spectral[c] / cfl;
+        assemble_jacobian(problem, U, diag, J);
+        factorize_ilu0(J, ilu);
+        const GmresResult lin = gmres(J, ilu, rhs, dU, opt.gmres, gmres_ws);
+        rec.linear_iterations += lin.iterations;
+#pragma omp parallel for schedule(static) if (nc > kMinParallelLoop)
+        for (Index c = 0; c < nc; ++c)
+          for (int k = 0; k < 4; ++k) U1[c][k] = U[c][k] + dU[4 * static_cast<std::size_t>(c) + k];
+        bad = first_unphysical_cell(U1);
+        if (bad == kNoCell) {
+          accepted = true;
+        } else {
+          cfl = std::max(0.5 * cfl, 1e-3);
+        }
+      }
+      if (!accepted) {
+        result.diverged = true;
+        result.bad_cell = bad;
+        result.message = fmt::format("diverged at iteration {}: {} even with CFL reduced to {:.3g}", it,
+                                     describe_bad_cell(g, U1, bad), cfl);
+        break;
+      }
+      U.swap(U1);
+      cfl = std::min(cfl * opt.cfl_growth, opt.cfl_max);
+    }
+    rec.time_s = seconds_since(t0);
+    result.history.push_back(rec);
+    if (opt.on_iteration) opt.on_iteration(it, res, drop, rec.cfl, forces);
+  }
+  result.initial_residual = res0;
+  result.time_s = seconds_since(t0);
+  // Wall data at the returned state.
+  compute_residual(problem, U, R, ws);
+  result.forces = compute_forces(problem, ws, opt.forces);
+  result.wall_cp = wall_pressure_coefficients(problem, ws);
+  return result;
+}
+
+}  // namespace hymesh

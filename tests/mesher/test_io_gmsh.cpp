@@ -1,0 +1,137 @@
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+
+#include "hymesh/error.hpp"
+#include "hymesh/io.hpp"
+#include "hymesh/validity.hpp"
+#include "io_test_support.hpp"
+
+namespace hymesh {
+namespace {
+
+using test::TempDir;
+
+std::array<double, kNumRegions> area_by_region(const Mesh& m) {
+  std::array<double, kNumRegions> a{};
+  for (Index c = 0; c < m.num_cells(); ++c) a[static_cast<std::size_t>(m.cell_region[c])] += cell_area(m, c);
+  return a;
+}
+
+TEST(IoGmsh, MixedMeshKeepsRegionsMarkersFieldsAndArea) {
+  const TempDir dir;
+  const MeshData d = test::mixed_mesh();
+  write_gmsh(dir / "mixed.msh", d);
+  const MeshData back = read_gmsh(dir / "mixed.msh");
+  const Mesh& m = back.mesh;
+  EXPECT_EQ(m.points, d.mesh.points);
+  EXPECT_EQ(m.num_cells(), 11);
+  EXPECT_EQ(test::count_cells_of_size(m, 4), 3);
+  EXPECT_EQ(test::count_cells_of_size(m, 3), 8);
+  EXPECT_DOUBLE_EQ(test::total_area(m), 6.0);
+  const auto before = area_by_region(d.mesh), after = area_by_region(m);
+  for (int r = 0; r < kNumRegions; ++r) EXPECT_DOUBLE_EQ(after[r], before[r]) << region_name(static_cast<Region>(r));
+  EXPECT_EQ(m.markers, d.mesh.markers);
+  for (const auto& name : d.mesh.markers)
+    EXPECT_EQ(test::edges_of_marker(m, name), test::edges_of_marker(d.mesh, name)) << name;
+  const ValidityReport v = check_mesh(m);
+  EXPECT_TRUE(v.ok()) << v.summary();
+
+  // Each piece of the pentagon carries the pentagon's field values; other cells keep theirs.
+  ASSERT_EQ(back.fields.size(), 2u);
+  const CellField* rho = back.find_field("density");
+  const CellField* vel = back.find_field("velocity");
+  ASSERT_NE(rho, nullptr);
+  ASSERT_NE(vel, nullptr);
+  EXPECT_EQ(vel->components, 2);
+  // Cells keep their order, the pentagon's pieces in its place (cells 2, 3, 4).
+  const std::vector<Index> parent{0, 1, 2, 2, 2, 3, 4, 5, 6, 7, 8};
+  for (Index c = 0; c < m.num_cells(); ++c) {
+    const auto p = static_cast<std::size_t>(parent[static_cast<std::size_t>(c)]);
+    EXPECT_EQ(rho->values[static_cast<std::size_t>(c)], d.fields[0].values[p]) << "cell " << c;
+    EXPECT_EQ(vel->values[2 * static_cast<std::size_t>(c) + 1], d.fields[1].values[2 * p + 1]) << "cell " << c;
+    EXPECT_EQ(m.cell_region[c], d.mesh.cell_region[parent[static_cast<std::size_t>(c)]]) << "cell " << c;
+  }
+}
+
+TEST(IoGmsh, MeshWithoutPolygonsRoundTripsExactly) {
+  const TempDir dir;
+  MeshData d = triangulate_cells(test::mixed_mesh());
+  d.fields[0].values[3] = std::nan("");  // undefined values (a triangle's skew) survive too
+  write_gmsh(dir / "tri.msh", d);
+  const MeshData back = read_gmsh(dir / "tri.msh");
+  test::expect_same_mesh(d.mesh, back.mesh);
+  ASSERT_EQ(back.fields.size(), d.fields.size());
+  for (std::size_t k = 0; k < d.fields.size(); ++k) {
+    EXPECT_EQ(back.fields[k].name, d.fields[k].name);
+    ASSERT_EQ(back.fields[k].values.size(), d.fields[k].values.size());
+    for (std::size_t i = 0; i < d.fields[k].values.size(); ++i) {
+      if (std::isnan(d.fields[k].values[i])) EXPECT_TRUE(std::isnan(back.fields[k].values[i]));
+      else EXPECT_EQ(back.fields[k].values[i], d.fields[k].values[i]) << d.fields[k].name << " " << i;
+    }
+  }
+}
+
+TEST(IoGmsh, ReadsAFileWrittenByGmsh484) {
+  // Point elements, parametric coordinates, no physical surface, an unnamed physical curve.
+  const MeshData d = read_gmsh(std::filesystem::path(HYMESH_TEST_DATA) / "gmsh484_hole_quads.msh");
+  const Mesh& m = d.mesh;
+  EXPECT_EQ(m.num_points(), 175);
+  EXPECT_EQ(m.num_cells(), 150);
+  EXPECT_EQ(test::count_cells_of_size(m, 4), 150);
+  EXPECT_EQ(test::edges_of_marker(m, "farfield"), 24);
+  EXPECT_EQ(test::edges_of_marker(m, "physical_7"), 8);
+  EXPECT_EQ(test::edges_of_marker(m, "wall"), 16);
+  for (Index c = 0; c < m.num_cells(); ++c) {
+    EXPECT_EQ(m.cell_region[c], Region::background);
+    EXPECT_GT(cell_area(m, c), 0.0);
+  }
+  // The square minus the 16-gon inscribed in the hole of radius 0.5.
+  const double hole = 0.5 * 16 * 0.25 * std::sin(2.0 * M_PI / 16);
+  EXPECT_NEAR(test::total_area(m), 16.0 - hole, 1e-9);
+  const ValidityReport v = check_mesh(m);
+  EXPECT_TRUE(v.ok()) << v.summary();
+  EXPECT_NO_THROW(build_faces(m));
+}
+
+TEST(IoGmsh, ReadsNodesAndElementsInAnyTagOrder) {
+  const TempDir dir;
+  // Sparse node tags listed out of order, cells listed out of tag order, no $Entities.
+  const auto path = dir.write("order.msh",
+                              "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n"
+                              "$Comments\nanything at all\n$EndComments\n"
+                              "$Nodes\n2 4 10 40\n"
+                              "2 1 0 2\n40\n10\n0 1 0\n0 0 0\n"
+                              "2 1 0 2\n30\n20\n1 1 0\n1 0 0\n$EndNodes\n"
+                              "$Elements\n2 6 1 6\n"
+                              "2 1 2 2\n6 10 30 40\n5 10 20 30\n"
+                              "1 9 1 4\n1 10 20\n2 20 30\n3 30 40\n4 40 10\n$EndElements\n");
+  const MeshData d = read_gmsh(path);
+  const Mesh& m = d.mesh;
+  ASSERT_EQ(m.num_points(), 4);
+  EXPECT_EQ(m.points[0], (Vec2{0, 0}));  // tag 10
+  EXPECT_EQ(m.points[1], (Vec2{1, 0}));  // tag 20
+  EXPECT_EQ(m.points[3], (Vec2{0, 1}));  // tag 40
+  ASSERT_EQ(m.num_cells(), 2);
+  EXPECT_EQ(std::vector<Index>(m.cell(0).begin(), m.cell(0).end()), (std::vector<Index>{0, 1, 2}));  // tag 5
+  EXPECT_EQ(m.markers, std::vector<std::string>{"curve_9"});
+  EXPECT_TRUE(check_mesh(m).ok()) << check_mesh(m).summary();
+}
+
+TEST(IoGmsh, RefusesOtherVersionsAndBinary) {
+  const TempDir dir;
+  for (const char* header : {"2.2 0 8", "4.1 1 8", "4 0 8"}) {
+    const auto path = dir.write("old.msh", std::string("$MeshFormat\n") + header + "\n$EndMeshFormat\n");
+    try {
+      read_gmsh(path);
+      ADD_FAILURE() << header << " accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("only ASCII MSH 4.1 is supported"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("old.msh:2"), std::string::npos) << e.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace hymesh

@@ -1,0 +1,361 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fmt/format.h>
+#include <iostream>
+#include <map>
+#include <numbers>
+#include <set>
+
+#include "hymesh/error.hpp"
+#include "hymesh/plot.hpp"
+#include "hymesh/predicates.hpp"
+#include "hymesh/quality.hpp"
+#include "hymesh/validity.hpp"
+#include "hymesh/viscous.hpp"
+#include "viscous_cases.hpp"
+
+using hymesh::Geometry;
+using hymesh::Index;
+using hymesh::Mesh;
+using hymesh::Vec2;
+using hymesh::ViscousOptions;
+using hymesh::ViscousResult;
+
+namespace {
+
+const std::filesystem::path kData = HYMESH_TEST_DATA;
+
+// Properties every viscous result must have, whatever the geometry.
+void expect_valid_layers(const Geometry& g, const ViscousResult& r, const std::string& label) {
+  SCOPED_TRACE(label);
+  const Mesh& m = r.layers;
+  ASSERT_GT(m.num_cells(), 0);
+
+  // Every cell strictly convex and counter-clockwise (exact orientation of every corner).
+  Index bad = 0;
+  for (Index c = 0; c < m.num_cells(); ++c) {
+    const auto nodes = m.cell(c);
+    const std::size_t n = nodes.size();
+    for (std::size_t i = 0; i < n; ++i)
+      if (hymesh::orient2d(m.points[nodes[(i + n - 1) % n]], m.points[nodes[i]],
+                           m.points[nodes[(i + 1) % n]]) <= 0) {
+        ++bad;
+        break;
+      }
+    EXPECT_EQ(m.cell_region[c], hymesh::Region::viscous);
+  }
+  EXPECT_EQ(bad, 0) << "non-convex or negative viscous cells";
+
+  // No two edges (cells of all bodies, walls, exposed segments) meet except at shared nodes.
+  Mesh with_exposed = m;
+  for (const auto& e : r.exposed) with_exposed.add_boundary_edge(e.a, e.b, e.marker);
+  EXPECT_EQ(hymesh::count_crossing_edges(with_exposed), 0);
+
+  // Closed by its fronts, the layer mesh is watertight and its area matches its outline.
+  Mesh closed = m;
+  hymesh::mark_open_edges(closed, "front");
+  const auto report = hymesh::check_mesh(closed);
+  EXPECT_EQ(report.negative_cells, 0);
+  EXPECT_EQ(report.degenerate_cells, 0);
+  EXPECT_EQ(report.nonmanifold_edges, 0);
+  EXPECT_TRUE(report.watertight) << report.summary();
+  EXPECT_LT(report.area_relative_error, 1e-10) << report.summary();
+
+  // Fronts: closed, each id once, every edge either a cell edge with the cell on its right (the
+  // cell runs b -> a) or an exposed geometry segment; together they are exactly the open edges.
+  std::set<std::pair<Index, Index>> cell_edges;
+  for (Index c = 0; c < m.num_cells(); ++c) {
+    const auto nodes = m.cell(c);
+    for (std::size_t i = 0; i < nodes.size(); ++i)
+      cell_edges.insert({nodes[i], nodes[(i + 1) % nodes.size()]});
+  }
+  std::set<std::pair<Index, Index>> exposed;
+  for (const auto& e : r.exposed) exposed.insert({e.a, e.b});
+  ASSERT_EQ(r.fronts.size(), r.front_loop.size());
+  Index front_cell_edges = 0;
+  for (std::size_t f = 0; f < r.fronts.size(); ++f) {
+    const auto& front = r.fronts[f];
+    ASSERT_GE(front.size(), 3u);
+    EXPECT_EQ(std::set<Index>(front.begin(), front.end()).size(), front.size())
+        << "front " << f << " repeats a node";
+    for (std::size_t j = 0; j < front.size(); ++j) {
+      const Index a = front[j];
+      const Index b = front[(j + 1) % front.size()];
+      ASSERT_NE(a, b);
+      const bool is_cell_edge = cell_edges.count({b, a}) == 1 && cell_edges.count({a, b}) == 0;
+      const bool is_exposed = exposed.count({a, b}) == 1;
+      EXPECT_TRUE(is_cell_edge != is_exposed) << "front " << f << " edge " << a << "->" << b;
+      front_cell_edges += is_cell_edge ? 1 : 0;
+    }
+    EXPECT_FALSE(g.loops[r.front_loop[f]].is_outer);
+  }
+  Index open = 0;
+  for (const auto& e : closed.boundary)
+    if (closed.markers[e.marker] == "front") ++open;
+  EXPECT_EQ(open, front_cell_edges) << "front edges and open cell edges differ";
+
+  // Every layer: first height h0, then ratio 1 + r, along every stack (truncated or not).
+  double worst_first = 0.0, worst_ratio = 0.0;
+  for (std::size_t s = 0; s + 1 < r.stack_offsets.size(); ++s) {
+    const hymesh::Loop& loop = g.loops[r.stack_loop[s]];
+    const Index b = r.stack_offsets[s], e = r.stack_offsets[s + 1];
+    for (Index k = b + 1; k < e; ++k) {
+      const double h = norm(m.points[r.stack_nodes[k]] - m.points[r.stack_nodes[k - 1]]);
+      if (k == b + 1) {
+        worst_first = std::max(worst_first, std::abs(h / loop.first_height - 1.0));
+      } else {
+        const double prev =
+            norm(m.points[r.stack_nodes[k - 1]] - m.points[r.stack_nodes[k - 2]]);
+        worst_ratio = std::max(worst_ratio, std::abs(h / prev / (1.0 + loop.growth) - 1.0));
+      }
+    }
+  }
+  EXPECT_LT(worst_first, 1e-9);
+  EXPECT_LT(worst_ratio, 1e-9);
+}
+
+// The region table (the thesis's Tables 7.1-7.4, viscous column) on stdout.
+void print_quality(const Mesh& m, const std::string& label) {
+  const auto summary = hymesh::summarize_quality(m);
+  const auto& v = summary.region[static_cast<int>(hymesh::Region::viscous)];
+  std::cout << fmt::format("{}: viscous cells {} (quads {}, triangles {}), points {}, negative {}\n",
+                           label, v.cells, v.quads, v.triangles, v.points, v.negative_cells);
+  const auto& names = hymesh::quality_metric_names();
+  for (int k = 0; k < hymesh::kNumQualityMetrics; ++k)
+    std::cout << fmt::format("  {:16s} min {:12.6g} mean {:12.6g} max {:12.6g}\n", names[k],
+                             v[k].min, v[k].mean, v[k].max);
+  EXPECT_EQ(v.negative_cells, 0);
+}
+
+// Smallest angle of the quads whose nodes all lie farther than `radius` from every convex
+// corner turning more than 60 degrees (sharp trailing edges, slat cusps, star tips).
+double min_quad_angle_away_from_sharp_corners(const Geometry& g, const Mesh& m, double radius) {
+  std::vector<Vec2> sharp;
+  for (const auto& loop : g.loops) {
+    if (loop.first_height <= 0) continue;
+    const std::size_t n = loop.points.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec2 e0 = loop.points[i] - loop.points[(i + n - 1) % n];
+      const Vec2 e1 = loop.points[(i + 1) % n] - loop.points[i];
+      if (std::atan2(cross(e0, e1), dot(e0, e1)) < -std::numbers::pi / 3) sharp.push_back(loop.points[i]);
+    }
+  }
+  double worst = 180.0;
+  for (Index c = 0; c < m.num_cells(); ++c) {
+    if (m.cell_size(c) != 4) continue;
+    bool near = false;
+    for (const Index v : m.cell(c))
+      for (const Vec2 s : sharp) near = near || norm(m.points[v] - s) < radius;
+    if (near) continue;
+    worst = std::min(worst, hymesh::cell_quality(m, c).min_angle_deg);
+  }
+  return worst;
+}
+
+void maybe_write_pictures(const Mesh& m, const std::string& name,
+                          const std::vector<std::pair<std::string, hymesh::PlotWindow>>& views) {
+  const char* dir = std::getenv("HYMESH_PICTURES");
+  if (dir == nullptr || *dir == '\0') return;
+  std::filesystem::create_directories(dir);
+  for (const auto& [view, window] : views) {
+    hymesh::PlotOptions o;
+    o.window = window;
+    o.width = 1200;
+    o.title = name + ": " + view;
+    o.line_width = 0.5;
+    hymesh::write_mesh_png(std::filesystem::path(dir) / (name + "_" + view + ".png"), m, o);
+  }
+}
+
+hymesh::PlotWindow around(Vec2 c, double half_width, double aspect = 0.75) {
+  return {c.x - half_width, c.x + half_width, c.y - aspect * half_width, c.y + aspect * half_width};
+}
+
+}  // namespace
+
+TEST(Viscous, BluntNaca0012) {
+  const Geometry g = viscous_cases::naca0012(kData, 5e-5);
+  const ViscousResult r = hymesh::extrude_layers(g, {});
+  expect_valid_layers(g, r, "naca0012");
+  EXPECT_EQ(r.fronts.size(), 1u);
+  EXPECT_EQ(r.stats.fan_corners, 2);  // the two 90-degree corners of the blunt base
+  EXPECT_EQ(r.exposed.size(), 0u);
+  EXPECT_GE(min_quad_angle_away_from_sharp_corners(g, r.layers, 0.0), 10.0);
+  print_quality(r.layers, "naca0012 blunt");
+  maybe_write_pictures(r.layers, "naca0012",
+                       {{"leading_edge", around({0.0, 0.0}, 0.03)},
+                        {"trailing_edge", around({1.0, 0.0}, 0.01)}});
+}
+
+TEST(Viscous, Rae2822SharpTrailingEdgeAndCusp) {
+  const Geometry g = viscous_cases::rae2822(kData, 5e-5);
+  const ViscousResult r = hymesh::extrude_layers(g, {});
+  expect_valid_layers(g, r, "rae2822");
+  EXPECT_EQ(r.stats.fan_corners, 1);
+  EXPECT_GT(r.stats.triangles, 0);
+  EXPECT_GE(min_quad_angle_away_from_sharp_corners(g, r.layers, 0.0), 10.0);
+  print_quality(r.layers, "rae2822");
+  maybe_write_pictures(r.layers, "rae2822",
+                       {{"leading_edge", around({0.0, 0.0}, 0.03)},
+                        {"trailing_edge", around({1.0, 0.0}, 0.01)}});
+
+  // Without fans the thesis's behaviour: the strips at the sharp edge fan out over the whole
+  // turn, their skewed cells are removed, and the layers stay valid.
+  ViscousOptions no_fans;
+  no_fans.fans = false;
+  const ViscousResult plain = hymesh::extrude_layers(g, no_fans);
+  expect_valid_layers(g, plain, "rae2822 without fans");
+  maybe_write_pictures(plain.layers, "rae2822_no_fans",
+                       {{"trailing_edge", around({1.0, 0.0}, 0.01)}});
+  EXPECT_EQ(plain.stats.triangles, 0);
+  EXPECT_GT(plain.stats.strips_truncated, 0);
+  EXPECT_GT(plain.exposed.size(), 0u);
+}
+
+TEST(Viscous, ThirtyP30NThreeElements) {
+  const Geometry g = viscous_cases::p30p30n(kData, 2e-5);
+  const ViscousResult r = hymesh::extrude_layers(g, {});
+  expect_valid_layers(g, r, "30p30n");
+  EXPECT_EQ(r.fronts.size(), 3u);
+  EXPECT_GT(r.stats.reduced_by_geometry, 0);  // slat cove, flap gap
+  EXPECT_GT(r.stats.blended_nodes, 0);        // the main element's cove corner
+  EXPECT_GE(min_quad_angle_away_from_sharp_corners(g, r.layers, 0.0), 10.0);
+  print_quality(r.layers, "30p30n");
+  maybe_write_pictures(r.layers, "30p30n",
+                       {{"overview", around({0.4, -0.05}, 0.7)},
+                        {"slat", around({-0.035, -0.05}, 0.07)},
+                        {"slat_cove", around({-0.02, -0.06}, 0.03)},
+                        {"slat_trailing_edge", around({0.0188, 0.005}, 0.006)},
+                        {"slat_cusp", around({-0.026, -0.1086}, 0.006)},
+                        {"main_leading_edge", around({0.05, -0.02}, 0.03)},
+                        {"main_cove_corner", around({0.70, 0.025}, 0.02)},
+                        {"flap_gap", around({0.875, 0.012}, 0.025)},
+                        {"main_trailing_edge", around({0.874, 0.031}, 0.004)},
+                        {"flap_trailing_edge", around({1.1308, -0.1405}, 0.006)}});
+}
+
+TEST(Viscous, BiplaneLayersDoNotTouch) {
+  const Geometry g = viscous_cases::biplane(kData, 5e-5);
+  const ViscousResult r = hymesh::extrude_layers(g, {});
+  expect_valid_layers(g, r, "biplane");
+  EXPECT_EQ(r.fronts.size(), 2u);
+  // The two bodies are identical and far apart (one chord): identical stacks.
+  Index cells0 = 0;
+  for (std::size_t s = 0; s + 1 < r.stack_offsets.size(); ++s)
+    if (r.stack_loop[s] == r.front_loop[0]) cells0 += r.stack_offsets[s + 1] - r.stack_offsets[s];
+  EXPECT_EQ(2 * cells0, static_cast<Index>(r.stack_nodes.size()));
+}
+
+TEST(Viscous, CloseRodsReduceInTheGaps) {
+  // 3 x 4 staggered rods of radius 0.1, gaps of 0.02 between neighbours.
+  const Geometry g = viscous_cases::rods(3, 4, 0.1, 0.22, 64, 1e-4);
+  const ViscousResult r = hymesh::extrude_layers(g, {});
+  expect_valid_layers(g, r, "rods");
+  EXPECT_EQ(r.fronts.size(), 12u);
+  EXPECT_GT(r.stats.reduced_by_geometry, 0);
+  // The test vector rule: no stack is taller than a third of the 0.02 gap where it faces a
+  // neighbour, and rods on the outside of the cluster keep full stacks.
+  double tallest = 0.0, shortest = 1e9;
+  for (std::size_t s = 0; s + 1 < r.stack_offsets.size(); ++s) {
+    const Index b = r.stack_offsets[s], e = r.stack_offsets[s + 1];
+    const double h = norm(r.layers.points[r.stack_nodes[e - 1]] - r.layers.points[r.stack_nodes[b]]);
+    tallest = std::max(tallest, h);
+    shortest = std::min(shortest, h);
+  }
+  EXPECT_GT(tallest, 0.02);
+  EXPECT_LT(shortest, 0.02 / 3.0);
+  EXPECT_GE(min_quad_angle_away_from_sharp_corners(g, r.layers, 0.0), 10.0);
+  print_quality(r.layers, "rods");
+  maybe_write_pictures(r.layers, "rods", {{"gap", around({0.22, 0.0}, 0.08)}});
+}
+
+TEST(Viscous, SharpConcaveStar) {
+  const Geometry g = viscous_cases::star(6, 0.45, 24, 2e-4);
+  const ViscousResult r = hymesh::extrude_layers(g, {});
+  expect_valid_layers(g, r, "star");
+  EXPECT_EQ(r.stats.fan_corners, 6);
+  EXPECT_GT(r.stats.blended_nodes, 0);
+  EXPECT_GE(min_quad_angle_away_from_sharp_corners(g, r.layers, 0.0), 10.0);
+  print_quality(r.layers, "star");
+  maybe_write_pictures(r.layers, "star",
+                       {{"overview", around({0.0, 0.0}, 1.2)},
+                        {"tip", around({1.0, 0.0}, 0.1)},
+                        {"notch", around({0.45 * std::cos(std::numbers::pi / 6),
+                                          0.45 * std::sin(std::numbers::pi / 6)}, 0.1)}});
+}
+
+// The stack stops at the first layer whose aspect ratio against the surface spacing is within
+// the tolerance, on stacks that nothing shortened.
+TEST(Viscous, StacksStopNearUnitAspectRatio) {
+  const Geometry g = viscous_cases::naca0012(kData, 5e-5);
+  ViscousOptions o;
+  o.aspect_tolerance = 0.1;
+  const ViscousResult r = hymesh::extrude_layers(g, o);
+  std::map<Index, double> spacing;  // wall node id -> mean length of its two segments
+  const auto& pts = g.loops[r.front_loop[0]].points;
+  const std::size_t n = pts.size();
+  for (std::size_t i = 0; i < n; ++i)
+    spacing[static_cast<Index>(i)] =
+        0.5 * (norm(pts[i] - pts[(i + n - 1) % n]) + norm(pts[(i + 1) % n] - pts[i]));
+  Index checked = 0;
+  for (std::size_t s = 0; s + 1 < r.stack_offsets.size(); ++s) {
+    if (r.stack_adjusted[s]) continue;
+    const Index b = r.stack_offsets[s], e = r.stack_offsets[s + 1];
+    ASSERT_GE(e - b, 2);
+    const auto& p = r.layers.points;
+    const double target = spacing.at(r.stack_nodes[b]) / 1.1;
+    const double last = norm(p[r.stack_nodes[e - 1]] - p[r.stack_nodes[e - 2]]);
+    EXPECT_GE(last, target);
+    if (e - b >= 3) {
+      EXPECT_LT(norm(p[r.stack_nodes[e - 2]] - p[r.stack_nodes[e - 3]]), target);
+    }
+    ++checked;
+  }
+  EXPECT_GT(checked, 100);
+}
+
+TEST(Viscous, BadParametersAreRefused) {
+  const Geometry g = viscous_cases::naca0012(kData, 5e-5);
+  auto refused = [&](Geometry geo, ViscousOptions o, const std::string& words) {
+    try {
+      (void)hymesh::extrude_layers(geo, o);
+    } catch (const hymesh::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+      return;
+    }
+    ADD_FAILURE() << "accepted: " << words;
+  };
+  ViscousOptions o;
+  o.reduction = 1.0;
+  refused(g, o, "reduction factor");
+  o.reduction = 0.5;
+  refused(g, o, "reduction factor");
+  o.reduction = std::nan("");
+  refused(g, o, "reduction factor");
+
+  Geometry bad = g;
+  bad.loops[1].growth = 0.0;
+  refused(bad, {}, "growth rate");
+  bad.loops[1].growth = -0.2;
+  refused(bad, {}, "growth rate");
+  bad = g;
+  bad.loops[1].first_height = -1e-5;
+  refused(bad, {}, "first-layer height");
+  bad.loops[1].first_height = std::numeric_limits<double>::infinity();
+  refused(bad, {}, "first-layer height");
+  bad.loops[1].first_height = 1.5;  // the chord is 1
+  refused(bad, {}, "not smaller than the body");
+  bad = g;
+  bad.loops[0].first_height = 1e-4;  // the far field
+  refused(bad, {}, "outer boundary");
+
+  // A first height of zero means no layers on that body.
+  bad = g;
+  bad.loops[1].first_height = 0.0;
+  const ViscousResult none = hymesh::extrude_layers(bad, {});
+  EXPECT_EQ(none.layers.num_cells(), 0);
+  EXPECT_TRUE(none.fronts.empty());
+}

@@ -1,0 +1,126 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <omp.h>
+
+#include "hymesh/error.hpp"
+#include "hymesh/mesh_generators.hpp"
+#include "hymesh/steady_solver.hpp"
+
+using namespace hymesh;
+
+namespace {
+
+struct RampCase {
+  FvGeometry geometry;
+  EulerProblem problem;
+};
+
+// A coarse M 3 ramp channel: supersonic inflow left, outflow right, wall below, free stream above.
+std::unique_ptr<RampCase> ramp_case(int nx, int ny, int order) {
+  RampChannelOptions ro;
+  ro.nx = nx;
+  ro.ny = ny;
+  auto rc = std::make_unique<RampCase>();
+  rc->geometry = build_fv_geometry(ramp_channel(ro));
+  EulerProblem& p = rc->problem;
+  p.geometry = &rc->geometry;
+  p.disc.order = order;
+  const Primitive inf = freestream_state(3.0, 0.0);
+  p.reference = inf;
+  p.boundary.resize(rc->geometry.markers.size());
+  for (std::size_t m = 0; m < rc->geometry.markers.size(); ++m) {
+    const std::string& name = rc->geometry.markers[m];
+    BoundaryCondition bc;
+    bc.state = inf;
+    bc.kind = name == "wall" ? BcKind::slip_wall
+              : name == "inflow" ? BcKind::supersonic_inflow
+              : name == "outflow" ? BcKind::supersonic_outflow
+                                  : BcKind::farfield;
+    p.boundary[m] = bc;
+  }
+  return rc;
+}
+
+}  // namespace
+
+TEST(SteadySolver, ImplicitConvergesTheRampAndFindsTheShock) {
+  auto rc = ramp_case(36, 24, 2);
+  std::vector<Conserved> U(rc->geometry.num_cells(), to_conserved(rc->problem.reference));
+  SolverOptions so;
+  so.residual_drop_orders = 8.0;
+  so.max_iterations = 200;
+  so.cfl = 5.0;
+  const SolveResult r = solve_steady(rc->problem, so, U);
+  EXPECT_TRUE(r.converged) << r.message;
+  EXPECT_GE(r.drop_orders, 8.0);
+  // Mean wall pressure on the ramp's second half, against the oblique-shock value 6.356.
+  double sum = 0.0;
+  int count = 0;
+  for (const WallPoint& w : r.wall_cp)
+    if (w.x.x > 1.0) {
+      sum += w.cp;
+      ++count;
+    }
+  ASSERT_GT(count, 0);
+  const Primitive& inf = rc->problem.reference;
+  const double q = 0.5 * inf.rho * (inf.u * inf.u + inf.v * inf.v);
+  const double p_ratio = (sum / count * q + inf.p) / inf.p;
+  EXPECT_NEAR(p_ratio, 6.356, 0.1 * 6.356);
+}
+
+TEST(SteadySolver, ExplicitRungeKuttaReducesTheResidual) {
+  auto rc = ramp_case(24, 16, 1);
+  std::vector<Conserved> U(rc->geometry.num_cells(), to_conserved(rc->problem.reference));
+  SolverOptions so;
+  so.scheme = TimeScheme::explicit_rk;
+  so.cfl = 1.0;
+  so.max_iterations = 400;
+  so.residual_drop_orders = 3.0;
+  const SolveResult r = solve_steady(rc->problem, so, U);
+  EXPECT_TRUE(r.converged) << r.message;
+}
+
+TEST(SteadySolver, OneAndTwoThreadsGiveTheSameIterates) {
+  std::vector<std::vector<Conserved>> results;
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    // Big enough that the loops run in parallel (more than 4096 cells).
+    auto rc = ramp_case(96, 48, 2);
+    std::vector<Conserved> U(rc->geometry.num_cells(), to_conserved(rc->problem.reference));
+    SolverOptions so;
+    so.max_iterations = 6;
+    so.cfl = 5.0;
+    solve_steady(rc->problem, so, U);
+    SolverOptions ex;
+    ex.scheme = TimeScheme::explicit_rk;
+    ex.max_iterations = 4;
+    solve_steady(rc->problem, ex, U);
+    results.push_back(U);
+  }
+  for (std::size_t c = 0; c < results[0].size(); ++c)
+    for (int k = 0; k < 4; ++k) ASSERT_EQ(results[0][c][k], results[1][c][k]) << "cell " << c;
+}
+
+TEST(SteadySolver, DivergenceStopsWithTheCellNamedAndTheLastGoodState) {
+  auto rc = ramp_case(24, 16, 2);
+  std::vector<Conserved> U(rc->geometry.num_cells(), to_conserved(rc->problem.reference));
+  SolverOptions so;
+  so.scheme = TimeScheme::explicit_rk;
+  so.rk_stages = 1;
+  so.cfl = 40.0;  // far beyond the explicit stability limit
+  so.max_iterations = 500;
+  const SolveResult r = solve_steady(rc->problem, so, U);
+  EXPECT_TRUE(r.diverged);
+  EXPECT_FALSE(r.converged);
+  EXPECT_NE(r.bad_cell, kNoCell);
+  EXPECT_NE(r.message.find("cell " + std::to_string(r.bad_cell)), std::string::npos) << r.message;
+  EXPECT_EQ(first_unphysical_cell(U), kNoCell);  // the returned state is the last good one
+}
+
+TEST(SteadySolver, UnphysicalInitialStateIsRejected) {
+  auto rc = ramp_case(8, 4, 1);
+  std::vector<Conserved> U(rc->geometry.num_cells(), to_conserved(rc->problem.reference));
+  U[5][0] = -1.0;
+  EXPECT_THROW(solve_steady(rc->problem, SolverOptions{}, U), InputError);
+}
