@@ -9,5 +9,6 @@ void register_convert(CLI::App& app);
 void register_mms(CLI::App& app);
 void register_plot(CLI::App& app);
 void register_mesh(CLI::App& app);
+void register_solve(CLI::App& app);
 
 }  // namespace hymesh::app

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   hymesh::app::register_mms(app);
   hymesh::app::register_plot(app);
   hymesh::app::register_mesh(app);
+  hymesh::app::register_solve(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -15,12 +15,6 @@ namespace hymesh {
 
 namespace {
 
-inline std::uint64_t edge_key(Index a, Index b) {
-  const auto lo = static_cast<std::uint32_t>(std::min(a, b));
-  const auto hi = static_cast<std::uint32_t>(std::max(a, b));
-  return (static_cast<std::uint64_t>(hi) << 32) | lo;
-}
-
 inline std::uint64_t directed_key(Index a, Index b) {
   return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
          static_cast<std::uint32_t>(b);
@@ -45,6 +39,124 @@ bool segment_meets_cell(Vec2 p, Vec2 q, const Mesh& mesh, Index c) {
     if (segments_intersect(p, q, poly[i], poly[(i + 1) % n])) return true;
   // No edge is touched: the segment is wholly inside or wholly outside.
   return winding_number(poly, p) != 0;
+}
+
+// Which cells share each edge, from the cells around each node (CSR): linear to build, and a
+// query scans the few cells at one node, which is cheaper than hashing every edge of 10^6 cells.
+class EdgeCells {
+public:
+  explicit EdgeCells(const Mesh& background) : mesh_(background) {
+    const Index np = background.num_points();
+    offsets_.assign(static_cast<std::size_t>(np) + 1, 0);
+    for (Index v : background.cell_nodes)
+      if (v < 0 || v >= np)
+        throw InputError("background mesh", fmt::format("cell node {} out of range [0, {})", v, np));
+    for (Index v : background.cell_nodes) ++offsets_[v + 1];
+    for (Index v = 0; v < np; ++v) offsets_[v + 1] += offsets_[v];
+    cells_.resize(background.cell_nodes.size());
+    std::vector<Index> fill(offsets_.begin(), offsets_.end() - 1);
+    for (Index c = 0; c < background.num_cells(); ++c)
+      for (Index v : background.cell(c)) cells_[fill[v]++] = c;
+  }
+  // The other cell on edge a-b of cell c, or kNoCell on the outer boundary. Throws InputError
+  // when more than two cells share the edge.
+  Index neighbour(Index c, Index a, Index b) const {
+    Index found = kNoCell;
+    for (Index k = offsets_[a]; k < offsets_[a + 1]; ++k) {
+      const Index d = cells_[k];
+      if (d == c || !has_edge(d, a, b, false)) continue;
+      if (found != kNoCell)
+        throw InputError(fmt::format("background cell {}", c),
+                         fmt::format("edge {}-{} is shared by more than two cells ({}, {}, {})", a, b,
+                                     c, found, d));
+      found = d;
+    }
+    return found;
+  }
+  // The cell with the directed edge a -> b, or kNoCell.
+  Index owner(Index a, Index b) const {
+    for (Index k = offsets_[a]; k < offsets_[a + 1]; ++k)
+      if (has_edge(cells_[k], a, b, true)) return cells_[k];
+    return kNoCell;
+  }
+
+private:
+  bool has_edge(Index d, Index a, Index b, bool directed) const {
+    const auto nodes = mesh_.cell(d);
+    const std::size_t n = nodes.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      if (nodes[i] != a) continue;
+      if (nodes[(i + 1) % n] == b) return true;
+      if (!directed && nodes[(i + n - 1) % n] == b) return true;
+    }
+    return false;
+  }
+  const Mesh& mesh_;
+  std::vector<Index> offsets_, cells_;
+};
+
+// Compaction, carried markers and fronts for the decisions in `state`.
+CarveResult finish_carve(const Mesh& background, const EdgeCells& edge_cells,
+                         std::vector<CarveState> state) {
+  const Index nc = background.num_cells();
+  auto neighbour = [&](Index c, Index a, Index b) { return edge_cells.neighbour(c, a, b); };
+  // Front edges: edges of removed cells not shared with another removed cell, in the removed
+  // cell's own (CCW) direction, so the removed region is on their left. Those on the outer
+  // boundary also go to front_boundary with the background's marker.
+  std::unordered_map<std::uint64_t, int> marker_of;
+  for (const auto& e : background.boundary) marker_of[directed_key(e.a, e.b)] = e.marker;
+  std::vector<std::array<Index, 2>> front_edges;
+  std::vector<BoundaryEdge> front_boundary;
+  for (Index c = 0; c < nc; ++c) {
+    if (state[c] == CarveState::kept) continue;
+    const auto nodes = background.cell(c);
+    for (std::size_t i = 0; i < nodes.size(); ++i) {
+      const Index a = nodes[i], b = nodes[(i + 1) % nodes.size()];
+      const Index d = neighbour(c, a, b);
+      if (d != kNoCell && state[d] != CarveState::kept) continue;
+      front_edges.push_back({a, b});
+      if (d != kNoCell) continue;
+      const auto it = marker_of.find(directed_key(a, b));
+      front_boundary.push_back({a, b, it == marker_of.end() ? kNoMarker : it->second});
+    }
+  }
+
+  // Compaction.
+  CarveResult result;
+  std::vector<Index> new_id(background.points.size(), kNoCell);
+  auto use = [&](Index v) {
+    if (new_id[v] == kNoCell) {
+      new_id[v] = static_cast<Index>(result.point_from.size());
+      result.point_from.push_back(v);
+    }
+    return new_id[v];
+  };
+  Mesh& kept = result.kept;
+  kept.markers = background.markers;
+  std::vector<Index> buffer;
+  for (Index c = 0; c < nc; ++c) {
+    if (state[c] != CarveState::kept) continue;
+    buffer.clear();
+    for (Index v : background.cell(c)) buffer.push_back(use(v));
+    kept.add_cell(buffer, background.cell_region[c]);
+    result.kept_from_cell.push_back(c);
+  }
+  for (auto& e : front_edges) e = {use(e[0]), use(e[1])};
+  kept.points.resize(result.point_from.size());
+  for (std::size_t k = 0; k < result.point_from.size(); ++k)
+    kept.points[k] = background.points[result.point_from[k]];
+
+  // Marked boundary edges of kept cells carry over.
+  for (const auto& e : background.boundary) {
+    if (e.marker == kNoMarker) continue;
+    const Index c = edge_cells.owner(e.a, e.b);
+    if (c != kNoCell && state[c] == CarveState::kept && edge_cells.neighbour(c, e.a, e.b) == kNoCell)
+      kept.add_boundary_edge(new_id[e.a], new_id[e.b], e.marker);
+  }
+  for (const auto& e : front_boundary) result.front_boundary.push_back({new_id[e.a], new_id[e.b], e.marker});
+  result.fronts = chain_loops(kept.points, front_edges);
+  result.state = std::move(state);
+  return result;
 }
 
 }  // namespace
@@ -152,6 +264,7 @@ CarveResult carve_background(const Mesh& background, std::span<const std::vector
     }
   }
   const SegmentTree tree(segments);
+  const EdgeCells edge_cells(background);  // first: it checks the node ids
   const Index nc = background.num_cells();
 
   // Stage 1: the cut.
@@ -172,26 +285,7 @@ CarveResult carve_background(const Mesh& background, std::span<const std::vector
     if (hit) state[c] = CarveState::cut;
   }
 
-  // Cell adjacency across shared edges.
-  std::unordered_map<std::uint64_t, std::array<Index, 2>> edge_cells;
-  edge_cells.reserve(background.cell_nodes.size());
-  for (Index c = 0; c < nc; ++c) {
-    const auto nodes = background.cell(c);
-    for (std::size_t i = 0; i < nodes.size(); ++i) {
-      auto [it, inserted] = edge_cells.try_emplace(edge_key(nodes[i], nodes[(i + 1) % nodes.size()]),
-                                                   std::array<Index, 2>{c, kNoCell});
-      if (inserted) continue;
-      if (it->second[1] != kNoCell)
-        throw InputError(fmt::format("background cell {}", c),
-                         fmt::format("edge {}-{} is shared by more than two cells", nodes[i],
-                                     nodes[(i + 1) % nodes.size()]));
-      it->second[1] = c;
-    }
-  }
-  auto neighbour = [&](Index c, Index a, Index b) {
-    const auto& pair = edge_cells.at(edge_key(a, b));
-    return pair[0] == c ? pair[1] : pair[0];
-  };
+  auto neighbour = [&](Index c, Index a, Index b) { return edge_cells.neighbour(c, a, b); };
 
   // Stage 2: the flood fill of Figure 6.1 with a queue. Blocks never cross a cut cell.
   std::vector<Index> block(static_cast<std::size_t>(nc), kNoCell);
@@ -233,66 +327,18 @@ CarveResult carve_background(const Mesh& background, std::span<const std::vector
   for (Index c = 0; c < nc; ++c)
     if (state[c] == CarveState::kept && block_inside[block[c]]) state[c] = CarveState::enclosed;
 
-  // Front edges: edges of removed cells not shared with another removed cell, in the removed
-  // cell's own (CCW) direction, so the removed region is on their left.
-  std::vector<std::array<Index, 2>> front_edges;
-  for (Index c = 0; c < nc; ++c) {
-    if (state[c] == CarveState::kept) continue;
-    const auto nodes = background.cell(c);
-    for (std::size_t i = 0; i < nodes.size(); ++i) {
-      const Index a = nodes[i], b = nodes[(i + 1) % nodes.size()];
-      const Index d = neighbour(c, a, b);
-      if (d == kNoCell || state[d] == CarveState::kept) front_edges.push_back({a, b});
-    }
-  }
-
-  // Compaction.
-  CarveResult result;
+  CarveResult result = finish_carve(background, edge_cells, std::move(state));
   result.num_blocks = static_cast<Index>(block_seed.size());
-  std::vector<Index> new_id(background.points.size(), kNoCell);
-  auto use = [&](Index v) {
-    if (new_id[v] == kNoCell) {
-      new_id[v] = static_cast<Index>(result.point_from.size());
-      result.point_from.push_back(v);
-    }
-    return new_id[v];
-  };
-  Mesh& kept = result.kept;
-  kept.markers = background.markers;
-  std::vector<Index> buffer;
-  for (Index c = 0; c < nc; ++c) {
-    if (state[c] != CarveState::kept) continue;
-    buffer.clear();
-    for (Index v : background.cell(c)) buffer.push_back(use(v));
-    kept.add_cell(buffer, background.cell_region[c]);
-    result.kept_from_cell.push_back(c);
-  }
-  for (auto& e : front_edges) e = {use(e[0]), use(e[1])};
-  kept.points.resize(result.point_from.size());
-  for (std::size_t k = 0; k < result.point_from.size(); ++k)
-    kept.points[k] = background.points[result.point_from[k]];
-
-  // Marked boundary edges: those of kept cells carry over; those of removed cells on the outer
-  // boundary become front_boundary with their marker.
-  std::unordered_map<std::uint64_t, int> marker_of;
-  for (const auto& e : background.boundary) marker_of[directed_key(e.a, e.b)] = e.marker;
-  for (Index c = 0; c < nc; ++c) {
-    const auto nodes = background.cell(c);
-    for (std::size_t i = 0; i < nodes.size(); ++i) {
-      const Index a = nodes[i], b = nodes[(i + 1) % nodes.size()];
-      if (neighbour(c, a, b) != kNoCell) continue;
-      const auto it = marker_of.find(directed_key(a, b));
-      const int marker = it == marker_of.end() ? kNoMarker : it->second;
-      if (state[c] == CarveState::kept) {
-        if (marker != kNoMarker) kept.add_boundary_edge(new_id[a], new_id[b], marker);
-      } else {
-        result.front_boundary.push_back({new_id[a], new_id[b], marker});
-      }
-    }
-  }
-  result.fronts = chain_loops(kept.points, front_edges);
-  result.state = std::move(state);
   return result;
 }
+
+CarveResult carve_with_state(const Mesh& background, std::vector<CarveState> state) {
+  if (state.size() != static_cast<std::size_t>(background.num_cells()))
+    throw InputError("carve_with_state", fmt::format("{} decisions for {} cells", state.size(),
+                                                       background.num_cells()));
+  const EdgeCells edge_cells(background);
+  return finish_carve(background, edge_cells, std::move(state));
+}
+
 
 }  // namespace hymesh

@@ -31,11 +31,11 @@ using io_detail::append_xml_escaped;
 constexpr std::uint8_t kVtkTriangle = 5;
 constexpr std::uint8_t kVtkPolygon = 7;
 constexpr std::uint8_t kVtkQuad = 9;
-// Base64 characters per line: VTK and meshio ignore the line breaks; editors like them.
-constexpr int kBase64Line = 76;
 
 // Base64 (RFC 4648, with padding) of a byte sequence fed in pieces, so the byte-count header
-// and the values form one stream.
+// and the values form one stream. One line per array: VTK's base64 reader seeks by counting four
+// characters per three bytes from the start of the data, so a line break inside would shift
+// every value after it.
 class Base64Writer {
 public:
   explicit Base64Writer(fmt::memory_buffer& out) : out_(out) {}
@@ -44,12 +44,25 @@ public:
     std::size_t k = 0;
     while (npending_ != 0 && k < size) {  // complete a group left by the previous piece
       pending_[npending_++] = bytes[k++];
-      if (npending_ == 3) emit(3);
+      if (npending_ == 3) {
+        char quad[4];
+        encode(pending_.data(), 3, quad);
+        out_.append(quad, quad + 4);
+        npending_ = 0;
+      }
     }
+    // Whole groups go through a local chunk: appending four characters at a time to the
+    // buffer costs a capacity check each.
+    std::array<char, 4096> chunk{};
+    std::size_t used = 0;
     for (; k + 3 <= size; k += 3) {
-      std::memcpy(pending_.data(), bytes + k, 3);
-      emit(3);
+      encode(bytes + k, 3, chunk.data() + used);
+      if ((used += 4) == chunk.size()) {
+        out_.append(chunk.data(), chunk.data() + used);
+        used = 0;
+      }
     }
+    if (used != 0) out_.append(chunk.data(), chunk.data() + used);
     for (; k < size; ++k) pending_[npending_++] = bytes[k];
   }
   template <class T>
@@ -57,29 +70,29 @@ public:
     add(values, count * sizeof(T));
   }
   void finish() {
-    if (npending_ > 0) emit(npending_);
-    if (on_line_ != 0) out_.push_back('\n');
+    if (npending_ > 0) {
+      char quad[4];
+      encode(pending_.data(), npending_, quad);
+      out_.append(quad, quad + 4);
+      npending_ = 0;
+    }
+    out_.push_back('\n');
   }
 
 private:
-  void emit(int n) {
+  // Four characters for n = 1..3 bytes, padded with '='.
+  static void encode(const unsigned char* in, int n, char* out) {
     static constexpr char kAlphabet[] =
         "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    if (n < 3) std::fill(pending_.begin() + n, pending_.end(), 0);
-    const unsigned v = (unsigned(pending_[0]) << 16) | (unsigned(pending_[1]) << 8) | pending_[2];
-    const char quad[4] = {kAlphabet[(v >> 18) & 63], kAlphabet[(v >> 12) & 63],
-                          n > 1 ? kAlphabet[(v >> 6) & 63] : '=', n > 2 ? kAlphabet[v & 63] : '='};
-    out_.append(quad, quad + 4);
-    npending_ = 0;
-    if ((on_line_ += 4) >= kBase64Line) {
-      out_.push_back('\n');
-      on_line_ = 0;
-    }
+    const unsigned v = (unsigned(in[0]) << 16) | (n > 1 ? unsigned(in[1]) << 8 : 0u) | (n > 2 ? in[2] : 0u);
+    out[0] = kAlphabet[(v >> 18) & 63];
+    out[1] = kAlphabet[(v >> 12) & 63];
+    out[2] = n > 1 ? kAlphabet[(v >> 6) & 63] : '=';
+    out[3] = n > 2 ? kAlphabet[v & 63] : '=';
   }
   fmt::memory_buffer& out_;
   std::array<unsigned char, 3> pending_{};
   int npending_ = 0;
-  int on_line_ = 0;
 };
 
 // One DataArray element: `type` and `count` values of T from `fill(Base64Writer&)`.
@@ -91,8 +104,9 @@ void data_array(fmt::memory_buffer& out, const char* type, std::string_view name
   fmt::format_to(std::back_inserter(out), "\"");
   if (components > 1) fmt::format_to(std::back_inserter(out), " NumberOfComponents=\"{}\"", components);
   fmt::format_to(std::back_inserter(out), " format=\"binary\">\n");
-  Base64Writer b64(out);
   const std::uint64_t bytes = count * sizeof(T);
+  out.reserve(out.size() + (bytes + 8) / 3 * 4 + 256);
+  Base64Writer b64(out);
   b64.add(&bytes, sizeof bytes);
   fill(b64);
   b64.finish();
@@ -127,31 +141,32 @@ void write_vtu(const std::filesystem::path& path, const MeshData& data) {
                  "    <Piece NumberOfPoints=\"{}\" NumberOfCells=\"{}\">\n"
                  "      <Points>\n",
                  std::endian::native == std::endian::little ? "LittleEndian" : "BigEndian", npoints, nc);
-  data_array<double>(out, "Float64", "Points", 3, 3 * npoints, [&](Base64Writer& b) {
-    for (const Vec2& p : m.points) {
-      const double xyz[3] = {p.x, p.y, 0.0};
-      b.add_values(xyz, 3);
-    }
-  });
+  {
+    std::vector<double> xyz;
+    xyz.reserve(3 * npoints);
+    for (const Vec2& p : m.points) xyz.insert(xyz.end(), {p.x, p.y, 0.0});
+    data_array<double>(out, "Float64", "Points", 3, xyz.size(),
+                       [&](Base64Writer& b) { b.add_values(xyz.data(), xyz.size()); });
+  }
   fmt::format_to(it, "      </Points>\n      <Cells>\n");
   data_array<Index>(out, "Int32", "connectivity", 1, m.cell_nodes.size(),
                     [&](Base64Writer& b) { b.add_values(m.cell_nodes.data(), m.cell_nodes.size()); });
   // cell_offsets[c + 1] is where cell c ends: exactly VTK's offset convention.
   data_array<Index>(out, "Int32", "offsets", 1, ncells,
                     [&](Base64Writer& b) { b.add_values(m.cell_offsets.data() + 1, ncells); });
-  data_array<std::uint8_t>(out, "UInt8", "types", 1, ncells, [&](Base64Writer& b) {
-    for (Index c = 0; c < nc; ++c) {
-      const std::uint8_t t = vtk_type(m.cell_size(c));
-      b.add(&t, 1);
-    }
-  });
+  {
+    std::vector<std::uint8_t> types(ncells);
+    for (Index c = 0; c < nc; ++c) types[c] = vtk_type(m.cell_size(c));
+    data_array<std::uint8_t>(out, "UInt8", "types", 1, ncells,
+                             [&](Base64Writer& b) { b.add_values(types.data(), ncells); });
+  }
   fmt::format_to(it, "      </Cells>\n      <CellData Scalars=\"region\">\n");
-  data_array<std::int32_t>(out, "Int32", "region", 1, ncells, [&](Base64Writer& b) {
-    for (const Region r : m.cell_region) {
-      const auto v = static_cast<std::int32_t>(r);
-      b.add(&v, sizeof v);
-    }
-  });
+  {
+    std::vector<std::int32_t> region(ncells);
+    for (std::size_t c = 0; c < ncells; ++c) region[c] = static_cast<std::int32_t>(m.cell_region[c]);
+    data_array<std::int32_t>(out, "Int32", "region", 1, ncells,
+                             [&](Base64Writer& b) { b.add_values(region.data(), ncells); });
+  }
   for (const CellField& f : data.fields)
     data_array<double>(out, "Float64", f.name, f.components, f.values.size(),
                        [&](Base64Writer& b) { b.add_values(f.values.data(), f.values.size()); });

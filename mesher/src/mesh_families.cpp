@@ -4,16 +4,21 @@
 #include <cmath>
 #include <fmt/core.h>
 #include <random>
+#include <vector>
 
+#include "hymesh/background_mesh.hpp"
 #include "hymesh/error.hpp"
+#include "hymesh/io.hpp"
+#include "hymesh/mesh_generators.hpp"
 #include "hymesh/stitch.hpp"
 
 namespace hymesh {
 
 namespace {
 
-constexpr std::array<std::string_view, 4> kFamilyNames{"quads", "perturbed_quads", "triangles",
-                                                       "jittered_triangles"};
+constexpr std::array<std::string_view, 6> kFamilyNames{"quads", "perturbed_quads", "triangles",
+                                                       "jittered_triangles", "polygons",
+                                                       "triangulated_polygons"};
 constexpr double kTwoPi = 6.283185307179586476925;
 
 // Uniform in [0, 1) from the top 53 bits: the standard fixes mt19937_64's sequence but not
@@ -42,18 +47,43 @@ void check_options(int level, const FamilyOptions& o) {
   }
 }
 
-// Splits every quad of a grid mesh into two triangles along its (x+, y+) diagonal (nodes 0 -> 2).
-Mesh split_quads(const Mesh& quads) {
-  Mesh m;
-  m.points = quads.points;
-  m.boundary = quads.boundary;
-  m.markers = quads.markers;
-  for (Index c = 0; c < quads.num_cells(); ++c) {
-    const auto q = quads.cell(c);
-    m.add_cell({q[0], q[1], q[2]});
-    m.add_cell({q[0], q[2], q[3]});
+// The split-tree background of the polygon families: a quad-tree (aspect-ratio limit 1) with
+// leaves of side h0 = side / (base 2^level), refined to h0 / 2 in a band of fixed width around
+// a circle (centre of the square, radius 0.3 side), with the tree's gradation constraints. The
+// band keeps its physical width as h0 halves, so every level has the same proportion of fine
+// cells and the same transitions, and h halves from level to level.
+Mesh split_tree_polygons(int level, const FamilyOptions& o) {
+  const double side = o.domain.hi.x - o.domain.lo.x;
+  const auto where = "mesh family 'polygons'";
+  if (std::abs((o.domain.hi.y - o.domain.lo.y) - side) > 1e-12 * side) {
+    throw InputError(where, "needs a square domain (the split-tree root is a square)");
   }
-  return m;
+  if ((o.base & (o.base - 1)) != 0) {
+    throw InputError(where, fmt::format("needs a power-of-two base (tree leaves halve), got {}", o.base));
+  }
+  const double h0 = side / (o.base * std::exp2(level));
+  Box domain{o.domain.lo, o.domain.hi};
+  SplitTreeOptions to;
+  to.aspect_ratio_limit = 1.0;
+  // Slightly above h0 and h0 / 2, so round-off in the leaf sizes never adds a level.
+  to.max_spacing = 1.01 * h0;
+  const Metric fine = isotropic_metric(0.51 * h0);
+  const Vec2 centre = domain.center();
+  const double radius = 0.3 * side, band = 0.06 * side;
+  constexpr int kSegments = 128;
+  std::vector<MetricSource> sources;
+  sources.reserve(kSegments);
+  for (int i = 0; i < kSegments; ++i) {
+    const double t0 = kTwoPi * i / kSegments, t1 = kTwoPi * (i + 1) / kSegments;
+    const Vec2 a = centre + radius * Vec2{std::cos(t0), std::sin(t0)};
+    const Vec2 b = centre + radius * Vec2{std::cos(t1), std::sin(t1)};
+    sources.push_back({fine, box_of(a, b).grown(band, band)});
+  }
+  const SplitTree tree = build_split_tree(domain, sources, to);
+  BackgroundOptions bo;
+  bo.form = OutputForm::polygon;
+  bo.boundary_marker = o.marker;
+  return background_mesh(tree, bo);
 }
 
 }  // namespace
@@ -62,7 +92,8 @@ std::string_view mesh_family_name(MeshFamily f) { return kFamilyNames[static_cas
 
 std::span<const MeshFamily> all_mesh_families() {
   static constexpr MeshFamily kAll[] = {MeshFamily::quads, MeshFamily::perturbed_quads,
-                                        MeshFamily::triangles, MeshFamily::jittered_triangles};
+                                        MeshFamily::triangles, MeshFamily::jittered_triangles,
+                                        MeshFamily::polygons, MeshFamily::triangulated_polygons};
   return kAll;
 }
 
@@ -75,42 +106,36 @@ std::optional<MeshFamily> mesh_family_from_name(std::string_view name) {
 
 Mesh perturbed_grid(int nx, int ny, const Rectangle& domain, double perturbation,
                     std::uint64_t seed, bool slide_boundary, std::string_view marker) {
-  Mesh m;
+  RectangleGrid grid;
+  grid.lo = domain.lo;
+  grid.hi = domain.hi;
+  grid.nx = nx;
+  grid.ny = ny;
+  grid.markers.fill(std::string(marker));
+  Mesh m = rectangle_quads(grid);
   const double dx = (domain.hi.x - domain.lo.x) / nx;
   const double dy = (domain.hi.y - domain.lo.y) / ny;
   const double radius = perturbation * std::min(dx, dy);
+  if (radius == 0.0) return m;
   std::mt19937_64 gen(seed);
-  m.points.reserve(static_cast<std::size_t>(nx + 1) * static_cast<std::size_t>(ny + 1));
   for (int j = 0; j <= ny; ++j) {
     for (int i = 0; i <= nx; ++i) {
-      // The last row and column are placed exactly on the far sides.
-      Vec2 p{i == nx ? domain.hi.x : domain.lo.x + i * dx, j == ny ? domain.hi.y : domain.lo.y + j * dy};
       const bool edge_x = i == 0 || i == nx;
       const bool edge_y = j == 0 || j == ny;
-      if (radius > 0.0 && !(edge_x && edge_y)) {
-        // Uniform in the disc: sqrt of a uniform radius fraction.
-        const double r = radius * std::sqrt(unit_random(gen));
-        const double t = kTwoPi * unit_random(gen);
-        const Vec2 move{r * std::cos(t), r * std::sin(t)};
-        if (!edge_x && !edge_y) {
-          p += move;
-        } else if (slide_boundary) {
-          if (edge_x) p.y += move.y;
-          else p.x += move.x;
-        }
+      if (edge_x && edge_y) continue;  // corners stay
+      // Uniform in the disc: the square root of a uniform area fraction.
+      const double r = radius * std::sqrt(unit_random(gen));
+      const double t = kTwoPi * unit_random(gen);
+      const Vec2 move{r * std::cos(t), r * std::sin(t)};
+      Vec2& p = m.points[static_cast<std::size_t>(j * (nx + 1) + i)];
+      if (!edge_x && !edge_y) {
+        p += move;
+      } else if (slide_boundary) {
+        if (edge_x) p.y += move.y;
+        else p.x += move.x;
       }
-      m.add_point(p);
     }
   }
-  m.cell_offsets.reserve(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny) + 1);
-  m.cell_nodes.reserve(4 * static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny));
-  for (int j = 0; j < ny; ++j) {
-    for (int i = 0; i < nx; ++i) {
-      const Index a = j * (nx + 1) + i;
-      m.add_cell({a, a + 1, a + nx + 2, a + nx + 1});
-    }
-  }
-  mark_open_edges(m, marker);
   return m;
 }
 
@@ -124,7 +149,14 @@ Mesh family_mesh(MeshFamily family, int level, const FamilyOptions& options) {
     case MeshFamily::perturbed_quads:
       return perturbed_grid(n, n, options.domain, options.perturbation, seed, false, options.marker);
     case MeshFamily::triangles:
-      return split_quads(perturbed_grid(n, n, options.domain, 0.0, seed, false, options.marker));
+    {
+      RectangleGrid grid;
+      grid.lo = options.domain.lo;
+      grid.hi = options.domain.hi;
+      grid.nx = grid.ny = n;
+      grid.markers.fill(options.marker);
+      return rectangle_triangles(grid, Diagonal::rising);
+    }
     case MeshFamily::jittered_triangles: {
       // The Delaunay triangulation of the jittered points; the rectangle is their convex hull
       // (boundary points only slide along their side), so every hull edge is a boundary edge.
@@ -134,6 +166,13 @@ Mesh family_mesh(MeshFamily family, int level, const FamilyOptions& options) {
       for (Region& r : m.cell_region) r = Region::background;
       mark_open_edges(m, options.marker);
       return m;
+    }
+    case MeshFamily::polygons:
+      return split_tree_polygons(level, options);
+    case MeshFamily::triangulated_polygons: {
+      MeshData data;
+      data.mesh = split_tree_polygons(level, options);
+      return triangulate_cells(data).mesh;
     }
   }
   throw InputError("mesh family", "unknown family");

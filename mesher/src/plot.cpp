@@ -170,14 +170,19 @@ void write_mesh_png(const std::filesystem::path& path, const Mesh& mesh, const P
   cairo_paint(cr);
   cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
 
-  // Cull: keep the cells whose bounding box meets the visible area.
+  // Cull: keep the cells whose bounding box meets the visible area. Cells under two pixels
+  // across are "dense": their edges would only paint them solid, so they are filled instead of
+  // stroked, which keeps whole views of 10^6-cell meshes fast.
   const Index nc = mesh.num_cells();
   std::vector<Index> visible;
+  std::vector<std::uint8_t> dense;
   visible.reserve(static_cast<std::size_t>(nc));
+  dense.reserve(static_cast<std::size_t>(nc));
   const Index np = mesh.num_points();
+  const double dense_size = 2.0 / tf.scale;
   for (Index c = 0; c < nc; ++c) {
     double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
-    bool bad = false;
+    bool bad = mesh.cell_size(c) < 2;
     for (Index v : mesh.cell(c)) {
       if (v < 0 || v >= np) { bad = true; break; }
       const Vec2 p = mesh.points[v];
@@ -188,6 +193,7 @@ void write_mesh_png(const std::filesystem::path& path, const Mesh& mesh, const P
     }
     if (bad || !(x1 >= vx0 && x0 <= vx1 && y1 >= vy0 && y0 <= vy1)) continue;
     visible.push_back(c);
+    dense.push_back(std::max(x1 - x0, y1 - y0) < dense_size ? 1 : 0);
   }
   const auto region_of = [&](Index c) {
     return static_cast<std::size_t>(c) < mesh.cell_region.size() ? mesh.cell_region[c]
@@ -201,10 +207,30 @@ void write_mesh_png(const std::filesystem::path& path, const Mesh& mesh, const P
     cairo_close_path(cr);
   };
 
+  // Edges of the non-dense cells, stroked in chunks: cairo's stroker slows down badly on one
+  // path of millions of segments.
+  const auto stroke_cells = [&](Rgb colour, double alpha, auto&& wanted) {
+    constexpr int kChunk = 4096;
+    cairo_set_line_width(cr, opt.line_width);
+    set_colour(cr, colour, alpha);
+    cairo_new_path(cr);
+    int in_path = 0;
+    for (std::size_t i = 0; i < visible.size(); ++i) {
+      if (dense[i] || !wanted(visible[i])) continue;
+      add_cell_path(visible[i]);
+      if (++in_path == kChunk) {
+        cairo_stroke(cr);
+        in_path = 0;
+      }
+    }
+    if (in_path > 0) cairo_stroke(cr);
+    cairo_new_path(cr);
+  };
+
   cairo_save(cr);
   cairo_rectangle(cr, 0, title_h, plot_w, plot_h);
   cairo_clip(cr);
-  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  cairo_set_line_join(cr, CAIRO_LINE_JOIN_BEVEL);
 
   double smin = 0.0, smax = 1.0;
   if (scalar) {
@@ -228,36 +254,28 @@ void write_mesh_png(const std::filesystem::path& path, const Mesh& mesh, const P
       cairo_fill(cr);
     }
     cairo_set_antialias(cr, CAIRO_ANTIALIAS_DEFAULT);
-    if (opt.edges) {
-      cairo_new_path(cr);
-      for (Index c : visible) add_cell_path(c);
-      cairo_set_line_width(cr, opt.line_width);
-      set_colour(cr, {0.1, 0.1, 0.1}, 0.5);
-      cairo_stroke(cr);
-    }
+    if (opt.edges) stroke_cells({0.1, 0.1, 0.1}, 0.5, [](Index) { return true; });
   } else {
-    // One path per region: cells do not overlap, so a single fill per region has no seams.
+    // One fill per region (cells do not overlap, so no seams); dense cells take the edge colour.
+    const bool coloured = opt.colour == PlotOptions::Colour::region;
     for (int r = 0; r < kNumRegions; ++r) {
       const auto region = static_cast<Region>(r);
-      cairo_new_path(cr);
-      bool any = false;
-      for (Index c : visible)
-        if (region_of(c) == region) {
-          add_cell_path(c);
-          any = true;
-        }
-      if (!any) continue;
-      const bool coloured = opt.colour == PlotOptions::Colour::region;
-      if (coloured) {
-        set_colour(cr, to_unit(region_fill_rgb(region)));
-        cairo_fill_preserve(cr);
+      const Rgb fill = coloured ? to_unit(region_fill_rgb(region)) : Rgb{1.0, 1.0, 1.0};
+      const Rgb edge = coloured ? to_unit(region_edge_rgb(region)) : Rgb{0.2, 0.2, 0.2};
+      for (int pass = 0; pass < 2; ++pass) {
+        const bool dense_pass = pass == 1;
+        cairo_new_path(cr);
+        bool any = false;
+        for (std::size_t i = 0; i < visible.size(); ++i)
+          if (region_of(visible[i]) == region && (dense[i] != 0) == dense_pass) {
+            add_cell_path(visible[i]);
+            any = true;
+          }
+        if (!any) continue;
+        set_colour(cr, dense_pass && opt.edges ? edge : fill);
+        cairo_fill(cr);
       }
-      if (opt.edges) {
-        cairo_set_line_width(cr, opt.line_width);
-        set_colour(cr, coloured ? to_unit(region_edge_rgb(region)) : Rgb{0.2, 0.2, 0.2});
-        cairo_stroke(cr);
-      }
-      cairo_new_path(cr);
+      if (opt.edges) stroke_cells(edge, 1.0, [&](Index c) { return region_of(c) == region; });
     }
   }
 
@@ -307,8 +325,17 @@ void write_mesh_png(const std::filesystem::path& path, const Mesh& mesh, const P
     int rows = 0;
     for (std::size_t m = 0; m < marker_drawn.size(); ++m) rows += marker_drawn[m] ? 1 : 0;
     if (rows > 0) {
+      double widest = 0.0;
+      cairo_set_font_size(cr, 14);
+      for (std::size_t m = 0; m < marker_drawn.size(); ++m) {
+        if (!marker_drawn[m]) continue;
+        const std::string name = m == mesh.markers.size() ? std::string("(no marker)") : mesh.markers[m];
+        cairo_text_extents_t ext;
+        cairo_text_extents(cr, name.c_str(), &ext);
+        widest = std::max(widest, ext.x_advance);
+      }
       cairo_set_source_rgba(cr, 1, 1, 1, 0.85);
-      cairo_rectangle(cr, 6, title_h + 6, 190, 20.0 * rows + 8);
+      cairo_rectangle(cr, 6, title_h + 6, 56 + widest, 20.0 * rows + 8);
       cairo_fill(cr);
       for (std::size_t m = 0; m < marker_drawn.size(); ++m) {
         if (!marker_drawn[m]) continue;
@@ -325,13 +352,18 @@ void write_mesh_png(const std::filesystem::path& path, const Mesh& mesh, const P
     }
   }
   // The window's extent, bottom left.
-  cairo_set_source_rgba(cr, 1, 1, 1, 0.85);
-  cairo_rectangle(cr, 0, height - 22, 420, 22);
-  cairo_fill(cr);
-  cairo_set_source_rgb(cr, 0, 0, 0);
-  text(cr, fmt::format("x [{:.6g}, {:.6g}]  y [{:.6g}, {:.6g}]  {} cells shown", vx0, vx1, vy0, vy1,
-                       visible.size()),
-       6, height - 6, 12, 0.0);
+  {
+    const std::string extent = fmt::format("x [{:.6g}, {:.6g}]  y [{:.6g}, {:.6g}]  {} cells shown",
+                                           vx0, vx1, vy0, vy1, visible.size());
+    cairo_set_font_size(cr, 12);
+    cairo_text_extents_t ext;
+    cairo_text_extents(cr, extent.c_str(), &ext);
+    cairo_set_source_rgba(cr, 1, 1, 1, 0.85);
+    cairo_rectangle(cr, 0, height - 20, ext.x_advance + 12, 20);
+    cairo_fill(cr);
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    text(cr, extent, 6, height - 6, 12, 0.0);
+  }
   cairo_restore(cr);
 
   if (!opt.title.empty()) {
@@ -356,8 +388,14 @@ void write_mesh_png(const std::filesystem::path& path, const Mesh& mesh, const P
     cairo_stroke(cr);
     text(cr, fmt::format("{:.4g}", smax), x0 + bw + 6, y0 + 5, 13, 0.0);
     text(cr, fmt::format("{:.4g}", smin), x0 + bw + 6, y1 + 5, 13, 0.0);
-    text(cr, opt.scalar_name.empty() ? std::string("value") : opt.scalar_name,
-         plot_w + 0.5 * bar_w, title_h + 30.0, 14, 0.5);
+    // The label shrinks to fit the band beside the plot.
+    const std::string label = opt.scalar_name.empty() ? std::string("value") : opt.scalar_name;
+    double size = 14.0;
+    cairo_set_font_size(cr, size);
+    cairo_text_extents_t ext;
+    cairo_text_extents(cr, label.c_str(), &ext);
+    if (ext.width > bar_w - 12.0) size *= (bar_w - 12.0) / ext.width;
+    text(cr, label, plot_w + 0.5 * bar_w, title_h + 30.0, size, 0.5);
   }
 
   cairo_surface_flush(surface.get());

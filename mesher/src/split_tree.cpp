@@ -107,7 +107,8 @@ Index SplitTree::locate_units(std::int64_t X, std::int64_t Y, Index start) const
 
 Index SplitTree::locate(Vec2 p) const {
   const Vec2 u = to_units(p);
-  if (!(u.x >= 0.0 && u.y >= 0.0 && u.x < 0x1p30 && u.y < 0x1p30)) return kNoNode;
+  const double side = static_cast<double>(std::int64_t{1} << kTreeBits);
+  if (!(u.x >= 0.0 && u.y >= 0.0 && u.x < side && u.y < side)) return kNoNode;
   return locate_units(static_cast<std::int64_t>(u.x), static_cast<std::int64_t>(u.y), 0);
 }
 
@@ -131,10 +132,14 @@ std::array<std::int64_t, 2> neighbour_point(const SplitNode& n, int k) {
 }
 
 std::array<Index, 12> SplitTree::neighbours(Index n) const {
+  // Consecutive places are adjacent, so each search starts from the previous place's leaf: the
+  // climb is short, and zero when one big neighbour covers both places of a face.
   std::array<Index, 12> out;
+  Index start = n;
   for (int k = 0; k < 12; ++k) {
     const auto p = neighbour_point(nodes_[n], k);
-    out[k] = locate_units(p[0], p[1], n);
+    out[k] = locate_units(p[0], p[1], start);
+    start = out[k] != kNoNode ? out[k] : n;
   }
   return out;
 }
@@ -306,15 +311,26 @@ Index refine_to_metric(SplitTree& tree, std::span<const MetricSource> sources,
 Index enforce_constraints(SplitTree& tree, const SplitTreeOptions& options, int* rounds) {
   const int D = max_level_difference(options);
   Index splits = 0;
+  // Every leaf checks its own twelve places (the pull form: the larger voxel splits); a split
+  // queues the new leaves and the neighbours found. A flag per node keeps a leaf in the queue
+  // once, however many of its neighbours split before it is looked at again.
   std::vector<Index> work;
+  std::vector<std::uint8_t> queued(static_cast<std::size_t>(tree.num_nodes()), 0);
+  auto push = [&](Index n) {
+    if (static_cast<std::size_t>(n) >= queued.size()) queued.resize(2 * static_cast<std::size_t>(n) + 2, 0);
+    if (queued[n]) return;
+    queued[n] = 1;
+    work.push_back(n);
+  };
   for (Index n = 0; n < tree.num_nodes(); ++n)
-    if (tree.is_leaf(n)) work.push_back(n);
+    if (tree.is_leaf(n)) push(n);
   int round = 0;
   for (;;) {
     ++round;
     while (!work.empty()) {
       const Index n = work.back();
       work.pop_back();
+      queued[n] = 0;
       if (!tree.is_leaf(n)) continue;
       const std::array<Index, 12> nb = tree.neighbours(n);
       const SplitCode want = constraint_split(tree, n, nb, options, D);
@@ -323,16 +339,16 @@ Index enforce_constraints(SplitTree& tree, const SplitTreeOptions& options, int*
       if (refine_cell(tree, n, want, D) == kNoNode) continue;
       ++splits;
       for (Index c = before; c < tree.num_nodes(); ++c)
-        if (tree.is_leaf(c)) work.push_back(c);
+        if (tree.is_leaf(c)) push(c);
       for (const Index m : nb)
-        if (m != kNoNode) work.push_back(m);
+        if (m != kNoNode) push(m);
     }
     // A split can upset leaves that are not among its twelve neighbours (small leaves along a
     // face): sweep every leaf until a sweep finds nothing.
     for (Index n = 0; n < tree.num_nodes(); ++n)
       if (tree.is_leaf(n) &&
           constraint_split(tree, n, tree.neighbours(n), options, D) != SplitCode::none)
-        work.push_back(n);
+        push(n);
     if (work.empty()) break;
   }
   if (rounds) *rounds = round;

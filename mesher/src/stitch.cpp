@@ -106,10 +106,12 @@ StitchResult stitch_gap(std::span<const Vec2> points, std::span<const std::vecto
     if (smallest >= target) continue;
     ++result.below_target;
     const Index o = t[at], p = t[(at + 1) % 3], q = t[(at + 2) % 3];
-    if (front_edges.contains(edge_key(o, p)) && front_edges.contains(edge_key(o, q)))
+    if (front_edges.contains(edge_key(o, p)) && front_edges.contains(edge_key(o, q))) {
       ++result.front_angle_limited;
-    else if (options.steiner && !cdt.hit_cap)
-      ++result.encroach_limited;
+      continue;
+    }
+    if (options.steiner && !cdt.hit_cap) ++result.encroach_limited;
+    result.limited_cells.push_back(static_cast<Index>(&t - cdt.triangles.data()));
   }
   result.min_angle_deg = cdt.triangles.empty() ? 0.0 : worst * 180.0 / std::numbers::pi;
   return result;
@@ -167,6 +169,80 @@ void GapBuilder::add(std::span<const std::vector<Vec2>> loops) {
     for (Vec2 p : loop) ids.push_back(point_id(p));
     loops_.push_back(std::move(ids));
   }
+}
+
+CarvedStitch carve_and_stitch(const Mesh& background, std::span<const std::vector<Vec2>> barriers,
+                              const GapFronts& fronts, const CarveOptions& carve,
+                              const StitchOptions& stitch, int max_rounds) {
+  if (max_rounds < 0)
+    throw InputError("carve_and_stitch", fmt::format("max_rounds {} must be >= 0", max_rounds));
+  if (fronts.viscous == nullptr && !fronts.viscous_fronts.empty())
+    throw InputError("carve_and_stitch", "viscous fronts given without the viscous mesh");
+  // Cells around each background node, to release the voxels at a front node.
+  const Index np = background.num_points();
+  std::vector<Index> offsets(static_cast<std::size_t>(np) + 1, 0), cells;
+  for (Index v : background.cell_nodes) ++offsets[v + 1];
+  for (Index v = 0; v < np; ++v) offsets[v + 1] += offsets[v];
+  cells.resize(background.cell_nodes.size());
+  {
+    std::vector<Index> fill(offsets.begin(), offsets.end() - 1);
+    for (Index c = 0; c < background.num_cells(); ++c)
+      for (Index v : background.cell(c)) cells[fill[v]++] = c;
+  }
+
+  auto stitch_of = [&](const CarveResult& carved) {
+    GapBuilder gap;
+    gap.add(carved.kept, carved.fronts, carved.front_boundary);
+    if (fronts.viscous) gap.add(*fronts.viscous, fronts.viscous_fronts);
+    gap.add(fronts.exposed_loops);
+    return gap.stitch(stitch);
+  };
+  auto better = [](const StitchResult& a, const StitchResult& b) {
+    const auto na = a.limited_cells.size(), nb = b.limited_cells.size();
+    return na != nb ? na < nb : a.min_angle_deg > b.min_angle_deg;
+  };
+
+  CarvedStitch best;
+  best.carved = carve_background(background, barriers, carve);
+  best.stitch = stitch_of(best.carved);
+  CarveResult current = best.carved;
+  StitchResult current_stitch = best.stitch;
+  std::vector<CarveState> state = best.carved.state;
+  Index released = 0;
+  for (int round = 1; round <= max_rounds && !current_stitch.limited_cells.empty(); ++round) {
+    // Voxel-front nodes by position (the stitch's ids are GapBuilder's, not the voxels').
+    std::unordered_map<std::uint64_t, std::vector<Index>> voxel_node;
+    for (const auto& loop : current.fronts)
+      for (Index v : loop) voxel_node[detail::position_hash(current.kept.points[v])].push_back(v);
+    Index now = 0;
+    for (Index t : current_stitch.limited_cells)
+      for (Index v : current_stitch.mesh.cell(t)) {
+        const Vec2 p = current_stitch.mesh.points[v];
+        const auto it = voxel_node.find(detail::position_hash(p));
+        if (it == voxel_node.end()) continue;
+        for (Index k : it->second) {
+          if (current.kept.points[k] != p) continue;
+          const Index b = current.point_from[k];
+          for (Index j = offsets[b]; j < offsets[b + 1]; ++j)
+            if (state[cells[j]] == CarveState::kept) {
+              state[cells[j]] = CarveState::released;
+              ++now;
+            }
+        }
+      }
+    if (now == 0) break;  // the bad triangles lie between viscous fronts and geometry only
+    released += now;
+    current = carve_with_state(background, state);
+    current.num_blocks = best.carved.num_blocks;
+    current_stitch = stitch_of(current);
+    if (better(current_stitch, best.stitch)) {
+      best.carved = current;
+      best.stitch = current_stitch;
+      best.rounds = round;
+      best.released = released;
+    }
+  }
+  return best;
 }
 
 }  // namespace hymesh

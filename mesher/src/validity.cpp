@@ -307,17 +307,17 @@ void check_edges(const Mesh& mesh, ValidityReport& r, ProblemList& problems,
   }
 
   // Closed loops: every boundary node is entered as often as it is left.
-  std::vector<std::int32_t> balance(static_cast<std::size_t>(mesh.num_points()), 0);
+  std::vector<std::array<std::int32_t, 2>> degree(static_cast<std::size_t>(mesh.num_points()), {0, 0});
   for (const Half& h : marked) {
-    ++balance[static_cast<std::size_t>(h.a)];
-    --balance[static_cast<std::size_t>(other(h))];
+    ++degree[static_cast<std::size_t>(h.a)][1];
+    ++degree[static_cast<std::size_t>(other(h))][0];
   }
   for (Index v = 0; v < mesh.num_points(); ++v)
-    if (balance[v] != 0) {
+    if (degree[v][0] != degree[v][1]) {
       ++r.open_boundary_edges;
-      problems.add("boundary node {} is left {} more time(s) than it is entered: the boundary loops "
-                   "are not closed",
-                   v, balance[v]);
+      problems.add("boundary node {} is entered by {} and left by {} boundary edges: the boundary "
+                   "loops are not closed",
+                   v, degree[v][0], degree[v][1]);
     }
 
   // Area enclosed by the loops, relative to the bounding-box centre to limit round-off.
@@ -447,29 +447,109 @@ ValidityReport check_mesh(const Mesh& mesh) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Crossing edges: a hierarchical grid. Each edge lives at the level whose cell size is at least
-// its bounding-box size, so it touches at most 2 x 2 cells there. An edge is tested against edges
-// at its own level and coarser levels, found in the cells its box touches; every pair is then seen
-// from its finer edge only (or, at equal levels, from its smaller id), and in one grid cell only.
+// Crossing edges: a bounding-volume hierarchy over the edges' boxes (median splits of the edge
+// centres along the longer side of each node's box). Unlike a grid it adapts to both grading and
+// anisotropy: the thin, long edges of a viscous stack fall into thin nodes, so an edge is compared
+// only with the few edges whose boxes actually overlap its own.
 
 namespace {
 
-constexpr int kFinestBits = 28;  // finest cell = bounding box size / 2^28
-
-struct GridEdge {
-  Index a, b;
+struct Box {
   double xmin, xmax, ymin, ymax;
-  int level;
+  bool overlaps(const Box& o) const {
+    return xmin <= o.xmax && o.xmin <= xmax && ymin <= o.ymax && o.ymin <= ymax;
+  }
+  void grow(const Box& o) {
+    xmin = std::min(xmin, o.xmin);
+    xmax = std::max(xmax, o.xmax);
+    ymin = std::min(ymin, o.ymin);
+    ymax = std::max(ymax, o.ymax);
+  }
 };
 
-inline std::uint64_t grid_key(int level, std::int64_t cx, std::int64_t cy) {
-  return (static_cast<std::uint64_t>(level) << 58) | (static_cast<std::uint64_t>(cx) << 29) |
-         static_cast<std::uint64_t>(cy);
-}
+struct EdgeRef {
+  Index a, b;
+  Box box;
+};
 
-bool edges_meet(const Mesh& mesh, const GridEdge& e, const GridEdge& f) {
-  const Vec2 pa = mesh.points[e.a], pb = mesh.points[e.b];
-  const Vec2 pc = mesh.points[f.a], pd = mesh.points[f.b];
+struct BvhNode {
+  Box box;
+  Index first, count;  // leaf: edges order[first .. first + count); inner: count == 0
+  Index left, right;   // children (inner nodes)
+};
+
+constexpr Index kLeafSize = 8;
+
+class EdgeBvh {
+public:
+  explicit EdgeBvh(const std::vector<EdgeRef>& edges) : edges_(edges) {
+    order_.resize(edges.size());
+    for (std::size_t k = 0; k < edges.size(); ++k) order_[k] = static_cast<Index>(k);
+    nodes_.reserve(2 * edges.size() / kLeafSize + 2);
+    build(0, static_cast<Index>(edges.size()));
+  }
+
+  // Calls visit(f) for every edge f whose box overlaps `box`.
+  template <typename Visit>
+  void query(const Box& box, Visit&& visit) const {
+    Index stack[128];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const BvhNode& n = nodes_[static_cast<std::size_t>(stack[--top])];
+      if (!n.box.overlaps(box)) continue;
+      if (n.count > 0) {
+        for (Index i = n.first; i < n.first + n.count; ++i) {
+          const Index f = order_[static_cast<std::size_t>(i)];
+          if (edges_[static_cast<std::size_t>(f)].box.overlaps(box)) visit(f);
+        }
+      } else {
+        stack[top++] = n.left;
+        stack[top++] = n.right;
+      }
+    }
+  }
+
+private:
+  Index build(Index first, Index last) {
+    const auto id = static_cast<Index>(nodes_.size());
+    nodes_.push_back({});
+    Box box = edges_[static_cast<std::size_t>(order_[static_cast<std::size_t>(first)])].box;
+    Box centres{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+                std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+    for (Index i = first; i < last; ++i) {
+      const Box& b = edges_[static_cast<std::size_t>(order_[static_cast<std::size_t>(i)])].box;
+      box.grow(b);
+      const double cx = 0.5 * (b.xmin + b.xmax), cy = 0.5 * (b.ymin + b.ymax);
+      centres.grow({cx, cx, cy, cy});
+    }
+    if (last - first <= kLeafSize ||
+        (centres.xmax == centres.xmin && centres.ymax == centres.ymin)) {
+      nodes_[static_cast<std::size_t>(id)] = {box, first, last - first, -1, -1};
+      return id;
+    }
+    // Depth stays logarithmic (median splits), well inside the query stack.
+    const bool split_x = centres.xmax - centres.xmin >= centres.ymax - centres.ymin;
+    const Index mid = first + (last - first) / 2;
+    std::nth_element(order_.begin() + first, order_.begin() + mid, order_.begin() + last,
+                     [&](Index u, Index v) {
+                       const Box& bu = edges_[static_cast<std::size_t>(u)].box;
+                       const Box& bv = edges_[static_cast<std::size_t>(v)].box;
+                       return split_x ? bu.xmin + bu.xmax < bv.xmin + bv.xmax
+                                      : bu.ymin + bu.ymax < bv.ymin + bv.ymax;
+                     });
+    const Index left = build(first, mid);
+    const Index right = build(mid, last);
+    nodes_[static_cast<std::size_t>(id)] = {box, first, 0, left, right};
+    return id;
+  }
+
+  const std::vector<EdgeRef>& edges_;
+  std::vector<Index> order_;
+  std::vector<BvhNode> nodes_;
+};
+
+bool edges_meet(const Mesh& mesh, const EdgeRef& e, const EdgeRef& f) {
   // Sharing a node: they meet elsewhere only when collinear and on the same side of that node.
   Index shared = -1, e_other = -1, f_other = -1;
   if (e.a == f.a) { shared = e.a; e_other = e.b; f_other = f.b; }
@@ -480,7 +560,7 @@ bool edges_meet(const Mesh& mesh, const GridEdge& e, const GridEdge& f) {
     const Vec2 s = mesh.points[shared], u = mesh.points[e_other], v = mesh.points[f_other];
     return orient2d(s, u, v) == 0 && dot(u - s, v - s) > 0.0;
   }
-  return segments_intersect(pa, pb, pc, pd);
+  return segments_intersect(mesh.points[e.a], mesh.points[e.b], mesh.points[f.a], mesh.points[f.b]);
 }
 
 }  // namespace
@@ -491,7 +571,9 @@ CrossingReport find_crossing_edges(const Mesh& mesh, std::size_t max_listed) {
   std::vector<std::uint64_t> keys;
   keys.reserve(mesh.cell_nodes.size() + mesh.boundary.size());
   const Index np = mesh.num_points();
-  const auto valid = [np](Index v) { return v >= 0 && v < np; };
+  const auto valid = [&](Index v) {
+    return v >= 0 && v < np && std::isfinite(mesh.points[v].x) && std::isfinite(mesh.points[v].y);
+  };
   for (Index c = 0; c < mesh.num_cells(); ++c) {
     const auto nodes = mesh.cell(c);
     for (std::size_t i = 0; i < nodes.size(); ++i) {
@@ -505,100 +587,34 @@ CrossingReport find_crossing_edges(const Mesh& mesh, std::size_t max_listed) {
   keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
   if (keys.size() < 2) return report;
 
-  std::vector<GridEdge> edges(keys.size());
-  double gx0 = std::numeric_limits<double>::infinity(), gy0 = gx0, gx1 = -gx0, gy1 = -gx0;
+  std::vector<EdgeRef> edges(keys.size());
   for (std::size_t k = 0; k < keys.size(); ++k) {
-    GridEdge& e = edges[k];
+    EdgeRef& e = edges[k];
     e.a = static_cast<Index>(keys[k] >> 32);
     e.b = static_cast<Index>(keys[k] & 0xffffffffu);
     const Vec2 p = mesh.points[e.a], q = mesh.points[e.b];
-    e.xmin = std::min(p.x, q.x);
-    e.xmax = std::max(p.x, q.x);
-    e.ymin = std::min(p.y, q.y);
-    e.ymax = std::max(p.y, q.y);
-    gx0 = std::min(gx0, e.xmin);
-    gy0 = std::min(gy0, e.ymin);
-    gx1 = std::max(gx1, e.xmax);
-    gy1 = std::max(gy1, e.ymax);
+    e.box = {std::min(p.x, q.x), std::max(p.x, q.x), std::min(p.y, q.y), std::max(p.y, q.y)};
   }
-  const double extent = std::max(gx1 - gx0, gy1 - gy0);
-  if (!(extent > 0.0) || !std::isfinite(extent)) return report;
-  const double h0 = std::ldexp(extent, -kFinestBits);
-  int max_level = 0;
-  for (GridEdge& e : edges) {
-    const double s = std::max(e.xmax - e.xmin, e.ymax - e.ymin);
-    int level = 0;
-    while (level < kFinestBits && std::ldexp(h0, level) < s) ++level;
-    e.level = level;
-    max_level = std::max(max_level, level);
-  }
-  const auto cell_range = [&](const GridEdge& e, int level, std::int64_t& x0, std::int64_t& x1,
-                              std::int64_t& y0, std::int64_t& y1) {
-    const double h = std::ldexp(h0, level);
-    x0 = static_cast<std::int64_t>(std::floor((e.xmin - gx0) / h));
-    x1 = static_cast<std::int64_t>(std::floor((e.xmax - gx0) / h));
-    y0 = static_cast<std::int64_t>(std::floor((e.ymin - gy0) / h));
-    y1 = static_cast<std::int64_t>(std::floor((e.ymax - gy0) / h));
-  };
-
-  struct Entry {
-    std::uint64_t key;
-    Index edge;
-    bool operator<(const Entry& o) const { return key < o.key || (key == o.key && edge < o.edge); }
-  };
-  std::vector<Entry> entries;
-  entries.reserve(edges.size() * 2);
-  std::array<bool, kFinestBits + 1> level_used{};
-  for (std::size_t k = 0; k < edges.size(); ++k) {
-    std::int64_t x0, x1, y0, y1;
-    cell_range(edges[k], edges[k].level, x0, x1, y0, y1);
-    level_used[static_cast<std::size_t>(edges[k].level)] = true;
-    for (std::int64_t cx = x0; cx <= x1; ++cx)
-      for (std::int64_t cy = y0; cy <= y1; ++cy)
-        entries.push_back({grid_key(edges[k].level, cx, cy), static_cast<Index>(k)});
-  }
-  std::sort(entries.begin(), entries.end());
-  std::unordered_map<std::uint64_t, std::pair<std::size_t, std::size_t>> cells;
-  cells.reserve(entries.size());
-  for (std::size_t i = 0; i < entries.size();) {
-    std::size_t j = i;
-    while (j < entries.size() && entries[j].key == entries[i].key) ++j;
-    cells.emplace(entries[i].key, std::make_pair(i, j));
-    i = j;
-  }
+  const EdgeBvh bvh(edges);
 
   const auto ne = static_cast<std::int64_t>(edges.size());
   Index count = 0;
   std::vector<std::array<Index, 4>> listed;
 #pragma omp parallel for schedule(dynamic, 4096) reduction(+ : count)
   for (std::int64_t k = 0; k < ne; ++k) {
-    const GridEdge& e = edges[static_cast<std::size_t>(k)];
-    for (int level = e.level; level <= max_level; ++level) {
-      if (!level_used[static_cast<std::size_t>(level)]) continue;
-      const double h = std::ldexp(h0, level);
-      std::int64_t x0, x1, y0, y1;
-      cell_range(e, level, x0, x1, y0, y1);
-      for (std::int64_t cx = x0; cx <= x1; ++cx)
-        for (std::int64_t cy = y0; cy <= y1; ++cy) {
-          const auto it = cells.find(grid_key(level, cx, cy));
-          if (it == cells.end()) continue;
-          for (std::size_t i = it->second.first; i < it->second.second; ++i) {
-            const Index fi = entries[i].edge;
-            if (level == e.level && fi <= k) continue;
-            const GridEdge& f = edges[static_cast<std::size_t>(fi)];
-            const double ox = std::max(e.xmin, f.xmin), oy = std::max(e.ymin, f.ymin);
-            if (ox > std::min(e.xmax, f.xmax) || oy > std::min(e.ymax, f.ymax)) continue;
-            // Count the pair only in the grid cell holding the corner of the boxes' overlap.
-            if (static_cast<std::int64_t>(std::floor((ox - gx0) / h)) != cx ||
-                static_cast<std::int64_t>(std::floor((oy - gy0) / h)) != cy)
-              continue;
-            if (!edges_meet(mesh, e, f)) continue;
-            ++count;
+    const EdgeRef& e = edges[static_cast<std::size_t>(k)];
+    Index found = 0;
+    bvh.query(e.box, [&](Index f) {
+      if (f <= k) return;  // each pair once
+      const EdgeRef& g = edges[static_cast<std::size_t>(f)];
+      if (!edges_meet(mesh, e, g)) return;
+      ++found;
+      if (max_listed > 0) {
 #pragma omp critical(hymesh_crossing_list)
-            if (listed.size() < max_listed) listed.push_back({e.a, e.b, f.a, f.b});
-          }
-        }
-    }
+        if (listed.size() < max_listed) listed.push_back({e.a, e.b, g.a, g.b});
+      }
+    });
+    count += found;
   }
   report.count = count;
   std::sort(listed.begin(), listed.end());

@@ -23,9 +23,12 @@ bool cell_is_good(std::span<const Vec2> p, double max_cos, double min_cos) {
     if (orient2d(u, v, w) <= 0) return false;
     const Vec2 e1 = u - v;
     const Vec2 e2 = w - v;
+    // cos(angle) = c / (|e1| |e2|), compared through squares (no square roots): the test runs
+    // on every candidate cell.
     const double c = dot(e1, e2);
-    const double l = norm(e1) * norm(e2);
-    if (c > max_cos * l || c < min_cos * l) return false;
+    const double l2 = dot(e1, e1) * dot(e2, e2);
+    if (c > 0.0 && max_cos > 0.0 && c * c > max_cos * max_cos * l2) return false;
+    if (c < 0.0 && min_cos < 0.0 && c * c > min_cos * min_cos * l2) return false;
   }
   return true;
 }
@@ -42,6 +45,8 @@ void cap_strips_by_cells(Plan& plan, const ViscousOptions& options) {
   const double max_cos = std::cos(options.min_cell_angle_deg * std::numbers::pi / 180.0);
   const double min_cos = std::cos(options.max_cell_angle_deg * std::numbers::pi / 180.0);
   plan.strip_cap.assign(ns, 0);
+  Index truncated = 0;
+#pragma omp parallel for schedule(static) reduction(+ : truncated)
   for (Index s = 0; s < ns; ++s) {
     const Index t = plan.next_stack(s);
     const int most = std::min(plan.wanted[s], plan.wanted[t]);
@@ -56,12 +61,13 @@ void cap_strips_by_cells(Plan& plan, const ViscousOptions& options) {
               : cell_is_good(quad, max_cos, min_cos);
       if (!good) {
         cap = k;
-        ++plan.stats.strips_truncated;
+        ++truncated;
         break;
       }
     }
     plan.strip_cap[s] = cap;
   }
+  plan.stats.strips_truncated += truncated;
 }
 
 void settle(Plan& plan) {
@@ -169,18 +175,29 @@ ViscousResult build_result(const Plan& plan, const Geometry& geometry) {
   for (Index s = 0; s < ns; ++s)
     for (int k = 1; k <= plan.stack_layers[s]; ++k) mesh.points.push_back(plan.node_at(s, k));
 
+  Index cells = 0;
+  for (Index s = 0; s < ns; ++s) cells += plan.strip_layers[s];
+  mesh.cell_offsets.reserve(static_cast<std::size_t>(cells) + 1);
+  mesh.cell_nodes.reserve(4 * static_cast<std::size_t>(cells));
+  mesh.cell_region.reserve(cells);
+  mesh.boundary.reserve(ns);
+  r.stack_nodes.reserve(static_cast<std::size_t>(total - plan.num_wall_nodes + ns));
   int wall_marker = kNoMarker;
   for (Index s = 0; s < ns; ++s) {
     const Index t = plan.next_stack(s);
     const int m = plan.strip_layers[s];
     for (int k = 0; k < m; ++k) {
       if (plan.fan_strip[s] && k == 0) {
-        mesh.add_cell({id(s, 0), id(t, 1), id(s, 1)}, Region::viscous);
+        for (const Index v : {id(s, 0), id(t, 1), id(s, 1)}) mesh.cell_nodes.push_back(v);
         ++r.stats.triangles;
       } else {
-        mesh.add_cell({id(s, k), id(t, k), id(t, k + 1), id(s, k + 1)}, Region::viscous);
+        for (const Index v : {id(s, k), id(t, k), id(t, k + 1), id(s, k + 1)})
+          mesh.cell_nodes.push_back(v);
         ++r.stats.quads;
       }
+      // Filled here rather than through Mesh::add_cell: millions of cells, one range insert each.
+      mesh.cell_offsets.push_back(static_cast<Index>(mesh.cell_nodes.size()));
+      mesh.cell_region.push_back(Region::viscous);
     }
     if (m > 0 && !plan.fan_strip[s]) {
       const Loop& loop = geometry.loops[plan.bodies[plan.body[s]].loop];

@@ -51,6 +51,8 @@ void reduce_by_test_vectors(Plan& plan, const Geometry& geometry, const ViscousO
   const GeometrySegments g = all_geometry_segments(geometry);
   const SegmentTree tree(g.segments);
   const Index ns = plan.num_stacks();
+  Index reduced_stacks = 0;
+#pragma omp parallel for schedule(static) reduction(+ : reduced_stacks)
   for (Index s = 0; s < ns; ++s) {
     if (plan.wanted[s] == 0) continue;
     const Index loop = plan.bodies[plan.body[s]].loop;
@@ -71,30 +73,32 @@ void reduce_by_test_vectors(Plan& plan, const Geometry& geometry, const ViscousO
       plan.wanted[s] = plan.layers_within(s, h / options.reduction);
       reduced = true;
     }
-    plan.stats.reduced_by_geometry += reduced ? 1 : 0;
+    reduced_stacks += reduced ? 1 : 0;
   }
+  plan.stats.reduced_by_geometry += reduced_stacks;
 }
 
 void resolve_front_conflicts(Plan& plan, const Geometry& geometry, const ViscousOptions& options) {
-  // Geometry of loops without layers takes part in the checks; layered loops are represented by
-  // their fronts (which include their exposed segments).
+  // All geometry segments take part in the checks, those of layered loops with their wall node
+  // ids: a front may meet its own wall only at shared nodes, and an exposed segment (a front
+  // edge with the same two ids) is the same edge, not a conflict.
   std::vector<Segment> bare;
   std::vector<std::array<Index, 2>> bare_ids;
   {
     // Ids past every stack node the plan can still create (counts only shrink from here).
     Index next_id = plan.num_wall_nodes;
     for (const int w : plan.wanted) next_id += w;
-    std::vector<std::uint8_t> layered(geometry.loops.size(), 0);
-    for (const Body& b : plan.bodies) layered[b.loop] = 1;
+    std::vector<Index> first_node(geometry.loops.size(), -1);
+    for (const Body& b : plan.bodies) first_node[b.loop] = b.first_node;
     for (std::size_t li = 0; li < geometry.loops.size(); ++li) {
-      if (layered[li]) continue;
       const auto& pts = geometry.loops[li].points;
       const Index n = static_cast<Index>(pts.size());
+      const Index base = first_node[li] >= 0 ? first_node[li] : next_id;
       for (Index i = 0; i < n; ++i) {
         bare.push_back({pts[i], pts[(i + 1) % n]});
-        bare_ids.push_back({next_id + i, next_id + (i + 1) % n});
+        bare_ids.push_back({base + i, base + (i + 1) % n});
       }
-      next_id += n;
+      if (first_node[li] < 0) next_id += n;
     }
   }
 
@@ -145,33 +149,54 @@ void resolve_front_conflicts(Plan& plan, const Geometry& geometry, const Viscous
       if (hi >= hj) cut(i);
       if (hj >= hi) cut(j);
     };
+    // Queries in parallel, each thread listing its conflicts; cuts are applied serially.
+    // Geometry is validated input: its segments are only checked against front edges, and the
+    // queries start from front edges (items from num_bare on).
+    const Index num_bare = static_cast<Index>(bare.size());
     const Index count = static_cast<Index>(segs.size());
-    for (Index i = 0; i < count; ++i) {
-      tree.visit_near(segs[i], [&](Index j) {
-        if (j <= i) return true;
-        if (segments_conflict(segs[i].a, segs[i].b, ids[i][0], ids[i][1], segs[j].a, segs[j].b,
-                              ids[j][0], ids[j][1])) {
-          blame(i, j);
-        }
-        return true;
-      });
+    std::vector<std::array<Index, 2>> conflicts;
+#pragma omp parallel
+    {
+      std::vector<std::array<Index, 2>> mine;
+#pragma omp for schedule(static) nowait
+      for (Index i = num_bare; i < count; ++i) {
+        tree.visit_near(segs[i], [&](Index j) {
+          if ((j > i || j < num_bare) && segments_conflict(segs[i].a, segs[i].b, ids[i][0], ids[i][1], segs[j].a,
+                                         segs[j].b, ids[j][0], ids[j][1]))
+            mine.push_back({i, j});
+          return true;
+        });
+      }
+#pragma omp critical
+      conflicts.insert(conflicts.end(), mine.begin(), mine.end());
     }
+    for (const auto& [i, j] : conflicts) blame(i, j);
+
     // Room for stitching: the extension of each stack beyond its top must not reach any front.
+    // Pairs (stack, front edge) where it does; -1 - s marks nothing.
     if (options.front_clearance > 0.0) {
-      for (Index s = 0; s < plan.num_stacks(); ++s) {
+      const Index ns = plan.num_stacks();
+      std::vector<Index> hit(ns, -1);
+#pragma omp parallel for schedule(static)
+      for (Index s = 0; s < ns; ++s) {
         const int n = plan.stack_layers[s];
-        if (n == 0 || cut_stack[s]) continue;
+        if (n == 0) continue;
         const Vec2 top = plan.node_at(s, n);
         const Index top_id = lb[s] + n - 1;
         const Segment ext{top, top + options.front_clearance * plan.height(s, n) * plan.dir[s]};
-        const double h = plan.height(s, n);
         tree.visit_near(ext, [&](Index j) {
           if (ids[j][0] == top_id || ids[j][1] == top_id) return true;
           if (!segments_intersect(ext.a, ext.b, segs[j].a, segs[j].b)) return true;
-          if (h >= owner_height(j)) cut_stack[s] = 1, any = true;
-          if (owner_height(j) >= h) cut(j);
-          return !cut_stack[s];
+          hit[s] = j;
+          return false;
         });
+      }
+      for (Index s = 0; s < ns; ++s) {
+        if (hit[s] < 0) continue;
+        const double h = plan.height(s, plan.stack_layers[s]);
+        const double other = owner_height(hit[s]);
+        if (h >= other) cut_stack[s] = 1, any = true;
+        if (other >= h) cut(hit[s]);
       }
     }
     if (!any) break;

@@ -110,6 +110,12 @@ void apply_ilu0(const BlockIlu0& ilu, std::span<const double> b, std::span<doubl
 
 GmresResult gmres(const BlockCsr& A, const BlockIlu0& ilu, std::span<const double> b, std::span<double> x,
                   const GmresOptions& opt, GmresWorkspace& ws) {
+  const LinearOperator op = [&A](std::span<const double> in, std::span<double> out) { multiply(A, in, out); };
+  return gmres(op, ilu, b, x, opt, ws);
+}
+
+GmresResult gmres(const LinearOperator& A, const BlockIlu0& ilu, std::span<const double> b, std::span<double> x,
+                  const GmresOptions& opt, GmresWorkspace& ws) {
   using Vector = Eigen::VectorXd;
   using Map = Eigen::Map<Vector>;
   const Eigen::Index N = static_cast<Eigen::Index>(b.size());
@@ -145,7 +151,7 @@ GmresResult gmres(const BlockCsr& A, const BlockIlu0& ilu, std::span<const doubl
     for (; j < m && res.iterations < opt.max_iterations; ++j) {
       ++res.iterations;
       apply_ilu0(ilu, ws.basis[j], ws.z);
-      multiply(A, ws.z, ws.w);
+      A(ws.z, ws.w);
       // Modified Gram-Schmidt.
       for (int i = 0; i <= j; ++i) {
         H(i, j) = w.dot(basis(i));
@@ -178,7 +184,7 @@ GmresResult gmres(const BlockCsr& A, const BlockIlu0& ilu, std::span<const doubl
     apply_ilu0(ilu, ws.w, ws.z);
     xv += z;
     if (res.relative_residual <= opt.relative_tolerance || res.iterations >= opt.max_iterations) break;
-    multiply(A, x, ws.w);
+    A(x, ws.w);
     r = bv - w;
     beta = r.norm();
     res.relative_residual = beta / bnorm;

@@ -1,4 +1,3 @@
-#include "parallel.hpp"
 #include "hymesh/steady_solver.hpp"
 
 #include <chrono>
@@ -7,6 +6,7 @@
 
 #include "hymesh/error.hpp"
 #include "hymesh/jacobian.hpp"
+#include "parallel.hpp"
 
 namespace hymesh {
 
@@ -83,7 +83,11 @@ SolveResult solve_steady(const EulerProblem& problem_in, const SolverOptions& op
   GmresWorkspace gmres_ws;
   if (opt.scheme == TimeScheme::implicit_euler) J = cell_graph_pattern(g);
   double cfl = opt.cfl;
-  double res0 = 0.0, res_prev = 0.0;
+  bool newton = false;
+  ResidualWorkspace ws_nk;  // matrix-free products: frozen limiter copied at the switch
+  std::vector<Conserved> U_nk(nc), R_nk(nc);
+  double res0 = 0.0, res_prev = 0.0, res_best = 0.0;
+  int since_best = 0;
 
   for (int it = 0;; ++it) {
     compute_residual(problem, U, R, ws);
@@ -130,7 +134,15 @@ SolveResult solve_steady(const EulerProblem& problem_in, const SolverOptions& op
       if (opt.on_iteration) opt.on_iteration(it, res, drop, cfl, forces);
       break;
     }
+    if (it == 0 || res < res_best) {
+      res_best = res;
+      since_best = 0;
+    } else {
+      ++since_best;
+    }
     if (opt.freeze_limiter_orders > 0.0 && drop >= opt.freeze_limiter_orders) ws.freeze_limiter = true;
+    if (opt.freeze_limiter_stall > 0 && since_best >= opt.freeze_limiter_stall && std::log10(res0 / res_best) >= 1.0)
+      ws.freeze_limiter = true;
 
     if (opt.scheme == TimeScheme::explicit_rk) {
       U0 = U;
@@ -164,6 +176,39 @@ SolveResult solve_steady(const EulerProblem& problem_in, const SolverOptions& op
     } else {
       for (Index c = 0; c < nc; ++c)
         for (int k = 0; k < 4; ++k) rhs[4 * static_cast<std::size_t>(c) + k] = -R[c][k];
+      const bool smooth = problem.disc.order < 2 || !problem.disc.limiter || ws.freeze_limiter;
+      if (!newton && opt.newton_krylov_orders > 0.0 && smooth && drop >= opt.newton_krylov_orders) {
+        newton = true;
+        ws_nk = ws;
+        ws_nk.freeze_limiter = true;
+      }
+      rec.newton_krylov = newton;
+      const double cfl_cap = newton ? std::max(opt.cfl_max, opt.cfl_max_newton) : opt.cfl_max;
+      double u_rms = 0.0;
+      for (Index c = 0; c < nc; ++c)
+        for (int k = 0; k < 4; ++k) u_rms += U[c][k] * U[c][k];
+      u_rms = std::sqrt(u_rms / (4.0 * nc));
+      const LinearOperator exact_jacobian = [&](std::span<const double> v, std::span<double> out) {
+        double v_rms = 0.0;
+        for (double x : v) v_rms += x * x;
+        v_rms = std::sqrt(v_rms / static_cast<double>(v.size()));
+        if (v_rms == 0.0) {
+          std::fill(out.begin(), out.end(), 0.0);
+          return;
+        }
+        // Step of about sqrt(machine epsilon) relative to the state (Knoll and Keyes 2004, eq. 11).
+        const double e = 1e-7 * (1.0 + u_rms) / v_rms;
+#pragma omp parallel for schedule(static) if (nc > kMinParallelLoop)
+        for (Index c = 0; c < nc; ++c)
+          for (int k = 0; k < 4; ++k) U_nk[c][k] = U[c][k] + e * v[4 * static_cast<std::size_t>(c) + k];
+        compute_residual(problem, U_nk, R_nk, ws_nk);
+#pragma omp parallel for schedule(static) if (nc > kMinParallelLoop)
+        for (Index c = 0; c < nc; ++c)
+          for (int k = 0; k < 4; ++k) {
+            const std::size_t i = 4 * static_cast<std::size_t>(c) + k;
+            out[i] = diag[c] * v[i] + (R_nk[c][k] - R[c][k]) / e;
+          }
+      };
       bool accepted = false;
       Index bad = kNoCell;
       for (int attempt = 0; attempt < 10 && !accepted; ++attempt) {
@@ -171,7 +216,8 @@ SolveResult solve_steady(const EulerProblem& problem_in, const SolverOptions& op
         for (Index c = 0; c < nc; ++c) diag[c] = ws.spectral[c] / cfl;
         assemble_jacobian(problem, U, diag, J);
         factorize_ilu0(J, ilu);
-        const GmresResult lin = gmres(J, ilu, rhs, dU, opt.gmres, gmres_ws);
+        const GmresResult lin = newton ? gmres(exact_jacobian, ilu, rhs, dU, opt.gmres, gmres_ws)
+                                       : gmres(J, ilu, rhs, dU, opt.gmres, gmres_ws);
         rec.linear_iterations += lin.iterations;
 #pragma omp parallel for schedule(static) if (nc > kMinParallelLoop)
         for (Index c = 0; c < nc; ++c)
@@ -191,7 +237,7 @@ SolveResult solve_steady(const EulerProblem& problem_in, const SolverOptions& op
         break;
       }
       U.swap(U1);
-      cfl = std::min(cfl * opt.cfl_growth, opt.cfl_max);
+      cfl = std::min(cfl * opt.cfl_growth, cfl_cap);
     }
     rec.time_s = seconds_since(t0);
     result.history.push_back(rec);

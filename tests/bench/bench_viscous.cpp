@@ -20,7 +20,7 @@
 
 namespace {
 
-const std::filesystem::path kData = std::filesystem::path(__FILE__).parent_path() / ".." / "data";
+const std::filesystem::path kData = std::filesystem::path(__FILE__).parent_path() / ".." / ".." / "cases";
 
 // Every segment split into `parts` equal pieces (corners and shape kept exactly).
 hymesh::Geometry refined(hymesh::Geometry g, int parts) {

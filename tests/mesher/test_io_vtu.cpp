@@ -123,6 +123,9 @@ TEST_F(VtuIo, CountsConnectivityTypesAndCellDataReadBack) {
     const Array a = data_array(t, name);
     EXPECT_NE(a.tag.find("format=\"binary\""), std::string::npos) << name;
     EXPECT_EQ(a.declared_bytes, a.payload_bytes) << name;
+    // VTK's base64 reader seeks by character count: no line break inside the data.
+    const auto body = t.find('>', t.find(fmt::format("Name=\"{}\"", name))) + 2;
+    EXPECT_EQ(t.find('\n', body), t.find("</DataArray>", body) - 9) << name;
   }
   const Array points = data_array(t, "Points");
   EXPECT_NE(points.tag.find("NumberOfComponents=\"3\""), std::string::npos);
@@ -144,8 +147,9 @@ TEST_F(VtuIo, CountsConnectivityTypesAndCellDataReadBack) {
   EXPECT_EQ(data_array(t, "region").values, (std::vector<double>{2, 2, 0, 1, 1}));
   for (const CellField& f : d.fields) {
     const Array a = data_array(t, f.name);
-    if (f.components > 1)
+    if (f.components > 1) {
       EXPECT_NE(a.tag.find(fmt::format("NumberOfComponents=\"{}\"", f.components)), std::string::npos) << a.tag;
+    }
     EXPECT_NE(a.tag.find("type=\"Float64\""), std::string::npos) << a.tag;
     ASSERT_EQ(a.values.size(), f.values.size()) << f.name;
     // Binary: every value, -0 and the denormal included, comes back bit for bit.
@@ -163,7 +167,7 @@ TEST_F(VtuIo, FieldNamesAreEscaped) {
   EXPECT_NE(t.find("Name=\"M&lt;1 &amp; &quot;x&quot;\" NumberOfComponents=\"4\""), std::string::npos);
 }
 
-TEST_F(VtuIo, LongArraysAreWrappedAndComplete) {
+TEST_F(VtuIo, LongArraysAreComplete) {
   MeshData d;
   const int n = 120;
   for (int i = 0; i <= n; ++i) {

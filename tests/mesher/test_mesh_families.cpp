@@ -12,6 +12,7 @@
 namespace hymesh {
 namespace {
 
+// The structured-point families (the polygon families have their own test).
 constexpr MeshFamily kAll[] = {MeshFamily::quads, MeshFamily::perturbed_quads, MeshFamily::triangles,
                                MeshFamily::jittered_triangles};
 
@@ -22,7 +23,8 @@ double total_area(const Mesh& m) {
 }
 
 TEST(MeshFamilies, NamesRoundTrip) {
-  for (MeshFamily f : kAll) EXPECT_EQ(mesh_family_from_name(mesh_family_name(f)), f);
+  for (MeshFamily f : all_mesh_families()) EXPECT_EQ(mesh_family_from_name(mesh_family_name(f)), f);
+  EXPECT_EQ(all_mesh_families().size(), 6u);
   EXPECT_FALSE(mesh_family_from_name("hexes").has_value());
 }
 
@@ -127,6 +129,41 @@ TEST(MeshFamilies, LevelsHalveTheSpacing) {
     const double h1 = std::sqrt(total_area(family_mesh(f, 1, o)) / family_mesh(f, 1, o).num_cells());
     EXPECT_NEAR(h0 / h1, 2.0, 1e-12);
   }
+}
+
+TEST(MeshFamilies, SplitTreePolygonsMixLevelsWithHangingNodes) {
+  FamilyOptions o;
+  o.base = 8;
+  for (int level = 0; level <= 2; ++level) {
+    const Mesh poly = family_mesh(MeshFamily::polygons, level, o);
+    const Mesh tri = family_mesh(MeshFamily::triangulated_polygons, level, o);
+    for (const Mesh* m : {&poly, &tri}) {
+      const ValidityReport r = check_mesh(*m);
+      EXPECT_TRUE(r.ok()) << "level " << level << ": " << r.summary();
+      EXPECT_NEAR(total_area(*m), 1.0, 1e-12);
+    }
+    std::set<Index> sizes;
+    std::set<double> areas;
+    for (Index c = 0; c < poly.num_cells(); ++c) {
+      sizes.insert(poly.cell_size(c));
+      areas.insert(cell_area(poly, c));
+    }
+    EXPECT_TRUE(sizes.contains(4) && sizes.contains(5) && sizes.contains(6)) << "level " << level;
+    // Two leaf sizes, h0 and h0 / 2, and nothing else (a quad-tree refined once near the circle).
+    const double h0 = 1.0 / (8 << level);
+    EXPECT_EQ(areas.size(), 2u);
+    EXPECT_NEAR(*areas.rbegin(), h0 * h0, 1e-15);
+    EXPECT_NEAR(*areas.begin(), 0.25 * h0 * h0, 1e-15);
+    // The triangulated form keeps the nodes and splits only the polygons.
+    EXPECT_EQ(tri.points, poly.points);
+    for (Index c = 0; c < tri.num_cells(); ++c) EXPECT_EQ(tri.cell_size(c), 3);
+  }
+  FamilyOptions bad;
+  bad.base = 6;
+  EXPECT_THROW(family_mesh(MeshFamily::polygons, 0, bad), InputError);
+  bad = {};
+  bad.domain = {{0, 0}, {2, 1}};
+  EXPECT_THROW(family_mesh(MeshFamily::polygons, 0, bad), InputError);
 }
 
 TEST(MeshFamilies, RejectsBadOptions) {

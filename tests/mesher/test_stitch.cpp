@@ -221,9 +221,10 @@ TEST(Stitch, AirfoilFrontFinerThanTheVoxels) {
 
 TEST(Stitch, RandomWavyBodiesInCarvedVoxels) {
   // Seeded wavy bodies (concave parts, fronts of uneven spacing) carved with tolerances from tight
-  // to loose: every stitch conforms, and every angle left below the target is accounted for.
-  double worst_plain = 180.0, worst = 180.0;
-  Index limited = 0, steiner = 0;
+  // to loose: every stitch conforms, every angle left below the target is accounted for, and
+  // widening the gap removes the triangles the fronts forced.
+  double worst_plain = 180.0, worst_steiner = 180.0, worst_widened = 180.0;
+  Index limited_steiner = 0, limited_widened = 0, released = 0;
   for (unsigned seed = 1; seed <= 12; ++seed) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     std::mt19937 rng(seed);
@@ -231,7 +232,9 @@ TEST(Stitch, RandomWavyBodiesInCarvedVoxels) {
     const int n = 50 + static_cast<int>(100 * u(rng));
     const int waves = 2 + static_cast<int>(5 * u(rng));
     const double amp = 0.1 + 0.25 * u(rng), phase = 6.0 * u(rng);
-    std::vector<Vec2> body;
+    GapFronts fronts;
+    fronts.exposed_loops.emplace_back();
+    auto& body = fronts.exposed_loops.back();
     for (int i = 0; i < n; ++i) {
       const double t = -2.0 * std::numbers::pi * (i + 0.3 * u(rng)) / n;
       const double r = 0.7 * (1.0 + amp * std::sin(waves * t + phase));
@@ -242,27 +245,60 @@ TEST(Stitch, RandomWavyBodiesInCarvedVoxels) {
       return level < 2 && std::hypot(cx, cy) < 1.3;
     };
     const Mesh bg = test::voxel_mesh(test::quadtree_leaves(-2.0, 2.0, 16, refine));
-    const std::vector<std::vector<Vec2>> barriers{body};
-    const CarveResult carved = carve_background(bg, barriers, {0.05 + 0.9 * u(rng)});
-    GapBuilder gap;
-    gap.add(carved.kept, carved.fronts);
-    gap.add(barriers);
-    double area = 0.0;
-    for (const auto& l : gap.loops()) area += loop_area(gap.points(), l);
-    const StitchResult plain = gap.stitch({.steiner = false});
-    const StitchResult r = gap.stitch();
-    expect_conforming(plain, gap.loops(), area);
-    expect_conforming(r, gap.loops(), area);
-    EXPECT_FALSE(r.hit_cap);
-    EXPECT_EQ(r.below_target, r.front_angle_limited + r.encroach_limited);
-    worst_plain = std::min(worst_plain, plain.min_angle_deg);
-    worst = std::min(worst, r.min_angle_deg);
-    limited += r.below_target;
-    steiner += r.num_steiner;
+    const CarveOptions carve{0.05 + 0.9 * u(rng)};
+    const auto plain = carve_and_stitch(bg, fronts.exposed_loops, fronts, carve, {.steiner = false}, 0);
+    const auto steiner = carve_and_stitch(bg, fronts.exposed_loops, fronts, carve, {}, 0);
+    const auto widened = carve_and_stitch(bg, fronts.exposed_loops, fronts, carve);
+    for (const auto* r : {&plain, &steiner, &widened}) {
+      GapBuilder gap;
+      gap.add(r->carved.kept, r->carved.fronts);
+      gap.add(fronts.exposed_loops);
+      double area = 0.0;
+      for (const auto& l : gap.loops()) area += loop_area(gap.points(), l);
+      expect_conforming(r->stitch, gap.loops(), area);
+      EXPECT_FALSE(r->stitch.hit_cap);
+      EXPECT_EQ(r->stitch.below_target, r->stitch.front_angle_limited +
+                                            (r == &plain ? 0 : r->stitch.encroach_limited) +
+                                            (r == &plain ? static_cast<Index>(r->stitch.limited_cells.size()) : 0));
+    }
+    EXPECT_EQ(steiner.released, 0);
+    EXPECT_LE(widened.stitch.limited_cells.size(), steiner.stitch.limited_cells.size());
+    worst_plain = std::min(worst_plain, plain.stitch.min_angle_deg);
+    worst_steiner = std::min(worst_steiner, steiner.stitch.min_angle_deg);
+    worst_widened = std::min(worst_widened, widened.stitch.min_angle_deg);
+    limited_steiner += steiner.stitch.below_target;
+    limited_widened += widened.stitch.below_target;
+    released += widened.released;
+    if (const char* dir = std::getenv("HYMESH_PICTURE_DIR"); dir && seed == 9) {
+      for (const auto* r : {&steiner, &widened}) {
+        Mesh both = r->carved.kept;
+        const Index offset = both.num_points();
+        for (const Vec2 p : r->stitch.mesh.points) both.add_point(p);
+        for (Index c = 0; c < r->stitch.mesh.num_cells(); ++c) {
+          const auto t = r->stitch.mesh.cell(c);
+          both.add_cell({t[0] + offset, t[1] + offset, t[2] + offset}, Region::stitch);
+        }
+        PlotOptions o;
+        o.window = PlotWindow{-1.0, 0.0, -0.1, 0.9};
+        o.width = 1200;
+        const std::string tag = r == &widened ? "widened" : "steiner";
+        o.title = "wavy body seed 9, " + tag;
+        write_mesh_png(std::filesystem::path(dir) / ("stitch_wavy9_" + tag + ".png"), both, o);
+      }
+    }
+    if (std::getenv("HYMESH_STITCH_VERBOSE"))
+      std::printf("seed %u tol %.2f: plain %.2f, steiner %.2f (%d below), widened %.2f (%d below, %d "
+                  "rounds, %d cells released)\n",
+                  seed, carve.tolerance, plain.stitch.min_angle_deg, steiner.stitch.min_angle_deg,
+                  steiner.stitch.below_target, widened.stitch.min_angle_deg,
+                  widened.stitch.below_target, widened.rounds, widened.released);
   }
-  std::printf("12 wavy bodies: worst min angle %.2f deg without Steiner, %.2f deg with (%d "
-              "triangles below 20, all front-limited; %d Steiner points)\n",
-              worst_plain, worst, limited, steiner);
+  EXPECT_EQ(limited_widened, 0);
+  EXPECT_GE(worst_widened, 20.0);
+  std::printf("12 wavy bodies, worst min angle: %.2f deg without Steiner, %.2f deg with Steiner (%d "
+              "triangles below 20, all front-limited), %.2f deg with Steiner and widening (%d below, "
+              "%d voxels released)\n",
+              worst_plain, worst_steiner, limited_steiner, worst_widened, limited_widened, released);
 }
 
 TEST(Stitch, SharpFrontAnglesAreReportedNotHidden) {

@@ -26,7 +26,7 @@ using hymesh::ViscousResult;
 
 namespace {
 
-const std::filesystem::path kData = HYMESH_TEST_DATA;
+const std::filesystem::path kData = std::filesystem::path(HYMESH_SOURCE_DIR) / "cases";
 
 // Properties every viscous result must have, whatever the geometry.
 void expect_valid_layers(const Geometry& g, const ViscousResult& r, const std::string& label) {
@@ -358,4 +358,36 @@ TEST(Viscous, BadParametersAreRefused) {
   const ViscousResult none = hymesh::extrude_layers(bad, {});
   EXPECT_EQ(none.layers.num_cells(), 0);
   EXPECT_TRUE(none.fronts.empty());
+}
+
+// Two thin plates end to end across a small gap: the fans at the facing tips point over the other
+// plate, where no test vector meets geometry, so only the front checks keep the layers apart.
+TEST(Viscous, FrontChecksSeparateLayersThatTestVectorsMiss) {
+  Geometry g;
+  const int wall = g.marker_id("wall");
+  auto plate = [&](double x0, double x1, const std::string& name) {
+    std::vector<Vec2> pts;
+    const int n = 60;
+    for (int i = 0; i <= n; ++i) pts.push_back({x0 + (x1 - x0) * i / n, 0.01});
+    for (int i = n; i >= 0; --i) pts.push_back({x0 + (x1 - x0) * i / n, -0.01});
+    return viscous_cases::body_loop(name, std::move(pts), 1e-4, wall);
+  };
+  g.loops.push_back(plate(-1.0, 0.0, "left"));
+  g.loops.push_back(plate(0.004, 1.0, "right"));
+  g = viscous_cases::finish(std::move(g));
+  const ViscousResult r = hymesh::extrude_layers(g, {});
+  expect_valid_layers(g, r, "plates");
+  EXPECT_GT(r.stats.reduced_by_fronts, 0);
+  EXPECT_EQ(r.stats.fan_corners, 8);
+  maybe_write_pictures(r.layers, "plates", {{"gap", around({0.002, 0.0}, 0.03)}});
+
+}
+
+TEST(Viscous, ThirtyP30NWithoutFansStaysValid) {
+  const Geometry g = viscous_cases::p30p30n(kData, 2e-5);
+  ViscousOptions o;
+  o.fans = false;
+  const ViscousResult r = hymesh::extrude_layers(g, o);
+  expect_valid_layers(g, r, "30p30n without fans");
+  EXPECT_EQ(r.stats.triangles, 0);
 }

@@ -1,6 +1,7 @@
 #pragma once
 // Geometries for the viscous-layer tests, benchmark and pictures: the thesis's bodies read from
-// tests/data, and bodies made in code (a biplane, a cluster of close rods, a sharp star).
+// the cases' copies of the geometry (`cases` is the project's cases/ folder: naca0012/,
+// rae2822/, 30p30n/), and bodies made in code (a biplane, a cluster of close rods, a sharp star).
 // Every geometry has a far-field box (no layers) and goes through validate_geometry, which
 // orients body loops clockwise (domain on the left).
 #include <cmath>
@@ -53,33 +54,33 @@ inline Geometry finish(Geometry g, double far = 30.0) {
   return g;
 }
 
-inline Geometry naca0012(const std::filesystem::path& data, double h0 = 1e-4) {
+inline Geometry naca0012(const std::filesystem::path& cases, double h0 = 1e-4) {
   Geometry g;
   const int wall = g.marker_id("wall");
-  g.loops.push_back(read_body(data / "naca0012_blunt.dat", "naca0012", h0, wall));
+  g.loops.push_back(read_body(cases / "naca0012" / "naca0012_blunt.dat", "naca0012", h0, wall));
   return finish(std::move(g));
 }
 
-inline Geometry rae2822(const std::filesystem::path& data, double h0 = 1e-4) {
+inline Geometry rae2822(const std::filesystem::path& cases, double h0 = 1e-4) {
   Geometry g;
   const int wall = g.marker_id("wall");
-  g.loops.push_back(read_body(data / "rae2822.dat", "rae2822", h0, wall));
+  g.loops.push_back(read_body(cases / "rae2822" / "rae2822.dat", "rae2822", h0, wall));
   return finish(std::move(g));
 }
 
-inline Geometry biplane(const std::filesystem::path& data, double h0 = 1e-4) {
+inline Geometry biplane(const std::filesystem::path& cases, double h0 = 1e-4) {
   Geometry g;
   const int wall = g.marker_id("wall");
-  g.loops.push_back(read_body(data / "naca0012_blunt.dat", "lower", h0, wall));
-  g.loops.push_back(read_body(data / "naca0012_blunt.dat", "upper", h0, wall, {0.0, 1.0}));
+  g.loops.push_back(read_body(cases / "naca0012" / "naca0012_blunt.dat", "lower", h0, wall));
+  g.loops.push_back(read_body(cases / "naca0012" / "naca0012_blunt.dat", "upper", h0, wall, {0.0, 1.0}));
   return finish(std::move(g));
 }
 
-inline Geometry p30p30n(const std::filesystem::path& data, double h0 = 2e-5) {
+inline Geometry p30p30n(const std::filesystem::path& cases, double h0 = 2e-5) {
   Geometry g;
   const int wall = g.marker_id("wall");
   for (const char* part : {"slat", "main", "flap"})
-    g.loops.push_back(read_body(data / (std::string("30p30n_") + part + ".dat"), part, h0, wall));
+    g.loops.push_back(read_body(cases / "30p30n" / (std::string("30p30n_") + part + ".dat"), part, h0, wall));
   return finish(std::move(g));
 }
 

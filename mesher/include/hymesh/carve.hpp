@@ -33,6 +33,7 @@ enum class CarveState : std::uint8_t {
   kept = 0,      // in the domain and clear of every barrier
   cut = 1,       // touched by, or within the tolerance of, a barrier segment
   enclosed = 2,  // in a block enclosed by a barrier (inside a body or a viscous front)
+  released = 3,  // kept by the carve, then given to the gap to widen it (carve_and_stitch)
 };
 
 struct CarveResult {
@@ -60,10 +61,14 @@ struct CarveResult {
 // clockwise barrier, 1 for a counter-clockwise one). Boundary edges of `background` whose cells
 // are kept carry over to `kept`.
 // Throws InputError for a barrier with fewer than 3 points or a non-finite coordinate, a negative
-// tolerance, or a background edge used by more than two cells.
+// tolerance, a background cell node out of range, or a background edge used by more than two cells.
 CarveResult carve_background(const Mesh& background,
                              std::span<const std::vector<Vec2>> barriers,
                              const CarveOptions& options = {});
+
+// The compaction and fronts of carve_background for decisions made elsewhere (e.g. cells released
+// into the gap afterwards); num_blocks is 0. Throws InputError when `state` has the wrong size.
+CarveResult carve_with_state(const Mesh& background, std::vector<CarveState> state);
 
 // Exact winding number of the closed polyline `loop` around `p`, for p not on the loop (a point on
 // the loop gets the number of one side or the other).

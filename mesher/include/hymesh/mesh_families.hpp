@@ -11,6 +11,14 @@
 //                      points jittered in a disc of radius `perturbation` h (boundary points
 //                      slide along their side), so the triangles are irregular in size, shape,
 //                      orientation and node valence
+//   polygons           the polygon form of a split-tree background (split_tree.hpp,
+//                      background_mesh.hpp): a quad-tree with leaves of side h0 = side /
+//                      (base 2^level), refined to h0 / 2 in a band of fixed width around an
+//                      interior circle (centre of the square, radius 0.3 side), so the mesh mixes
+//                      two leaf sizes and has pentagons and hexagons where small leaves' nodes hang
+//                      on the sides of large ones. Needs a square domain and a power-of-two base.
+//   triangulated_polygons  the same polygon mesh with every cell of more than three nodes split
+//                      into triangles by triangulate_cells (io.hpp): same nodes, more cells
 //
 // A node moved by less than h / (2 sqrt 2) keeps every perturbed quad strictly convex (a corner is at
 // h / sqrt 2 from the diagonal of its neighbours, and it and that diagonal each move less than
@@ -31,7 +39,14 @@
 
 namespace hymesh {
 
-enum class MeshFamily { quads, perturbed_quads, triangles, jittered_triangles };
+enum class MeshFamily {
+  quads,
+  perturbed_quads,
+  triangles,
+  jittered_triangles,
+  polygons,
+  triangulated_polygons
+};
 std::string_view mesh_family_name(MeshFamily f);
 std::optional<MeshFamily> mesh_family_from_name(std::string_view name);
 // Every family, in declaration order.
@@ -51,7 +66,8 @@ struct FamilyOptions {
 };
 
 // The mesh of `family` at refinement `level` (>= 0). InputError for a negative level, a base
-// below 1, a perturbation outside [0, 0.35), a degenerate rectangle, or more than 2^28 cells.
+// below 1, a perturbation outside [0, 0.35), a degenerate rectangle, more than 2^28 cells, or (for
+// the polygon families) a rectangle that is not a square or a base that is not a power of two.
 Mesh family_mesh(MeshFamily family, int level, const FamilyOptions& options = {});
 
 // A structured grid of nx x ny quads on the rectangle with interior nodes moved at random in a

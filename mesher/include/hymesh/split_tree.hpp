@@ -58,6 +58,8 @@ struct SplitNode {
   std::uint8_t axis = 0;      // for left_only / right_only / childless: 1 x-split, 2 y-split
 };
 
+static_assert(sizeof(SplitNode) == 20, "the node pool stores 20 bytes per voxel");
+
 struct SplitTreeOptions {
   // Largest allowed width/height (or height/width) of a leaf. The tree makes powers of two, so the
   // effective limit is 2^floor(log2(limit)); 1 gives a quad-tree.

@@ -27,6 +27,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "hymesh/carve.hpp"
 #include "hymesh/mesh.hpp"
 
 namespace hymesh {
@@ -54,6 +55,7 @@ struct StitchResult {
   Index encroach_limited = 0;       // of those: every refinement point would encroach a front
                                     // edge or leave the gap
   bool hit_cap = false;             // refinement stopped at max_steiner
+  std::vector<Index> limited_cells; // the triangles below target not at a front-edge angle
 };
 
 // Triangulates the region between the closed `loops` (node ids into `points`; the closing edge is
@@ -103,5 +105,26 @@ private:
   std::vector<std::string> markers_;
   std::unordered_map<std::uint64_t, std::vector<Index>> by_position_;
 };
+
+// Carving and stitching together, widening the gap where the fronts forbid the target angle (the
+// thesis's future-work remedy, "increasing the size of the gap region"): after each stitch, the
+// kept voxels touching a voxel-front node of a triangle left below the target (other than at an
+// angle between two front edges) are released into the gap (CarveState::released), and the gap
+// is stitched again, up to `max_rounds` times. The stitch with the fewest such triangles wins
+// (ties: the larger minimum angle).
+struct GapFronts {
+  const Mesh* viscous = nullptr;                       // viscous layers, or null
+  std::vector<std::vector<Index>> viscous_fronts;      // their outer fronts (ids into viscous)
+  std::vector<std::vector<Vec2>> exposed_loops;        // geometry bounding the gap directly
+};
+struct CarvedStitch {
+  CarveResult carved;
+  StitchResult stitch;  // over GapBuilder's points: ids match nothing else; assemble merges them
+  int rounds = 0;       // widening rounds that released cells
+  Index released = 0;   // cells released into the gap in all
+};
+CarvedStitch carve_and_stitch(const Mesh& background, std::span<const std::vector<Vec2>> barriers,
+                              const GapFronts& fronts, const CarveOptions& carve = {},
+                              const StitchOptions& stitch = {}, int max_rounds = 3);
 
 }  // namespace hymesh

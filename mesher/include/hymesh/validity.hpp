@@ -61,8 +61,8 @@ struct CrossingReport {
 // Pairs of mesh edges (cell edges and boundary edges, each undirected edge once) that meet
 // anywhere except at a node they share: proper crossings, T-junctions (a node on another edge),
 // collinear overlaps, and distinct nodes at the same place. Edges sharing a node meet only if they
-// overlap along a line. Exact predicates throughout. A hierarchical grid (each edge at the level
-// whose cells are as large as its bounding box) keeps graded meshes near linear.
+// overlap along a line. Exact predicates throughout. A bounding-volume hierarchy over the edges'
+// boxes keeps graded and strongly anisotropic meshes (viscous stacks) near n log n.
 CrossingReport find_crossing_edges(const Mesh& mesh, std::size_t max_listed = 20);
 
 // Number of pairs of mesh edges that meet, as find_crossing_edges counts them; 0 for a valid mesh.

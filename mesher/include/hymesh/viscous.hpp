@@ -20,8 +20,8 @@
 //  3. collisions (viscous_collision.cpp): a test vector `test_vector_factor` (3) times the stack
 //     height is tested against every geometry segment through a SegmentTree; on a hit the height
 //     is divided by `reduction` until it passes (Figures 5.6-5.7). Then the outer fronts of all
-//     stacks are checked against each other and against layer-less geometry with exact
-//     predicates: any touching or crossing, or a stack whose extension by `front_clearance`
+//     stacks are checked against each other and against all geometry with exact predicates
+//     (through a SegmentTree): any touching or crossing, or a stack whose extension by `front_clearance`
 //     times its height reaches another front, divides the offending stacks' heights by
 //     `reduction` again, until none is left. The layers of all bodies therefore never overlap.
 //  4. cells (viscous_cells.cpp): quads between neighbouring stacks up to the lower of the two

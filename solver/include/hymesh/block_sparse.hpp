@@ -4,6 +4,7 @@
 // 1986; Saad, "Iterative Methods for Sparse Linear Systems", 2nd ed., alg. 9.5 and 10.4).
 //
 // Vectors are flat: 4 values per block row.
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -55,6 +56,10 @@ struct GmresWorkspace {
 };
 // Solves A x = b with right preconditioning by ilu, starting from x = 0.
 GmresResult gmres(const BlockCsr& A, const BlockIlu0& ilu, std::span<const double> b, std::span<double> x,
+                  const GmresOptions& opt, GmresWorkspace& ws);
+// The same with A given as an operator y = A x (matrix-free Newton-Krylov).
+using LinearOperator = std::function<void(std::span<const double> x, std::span<double> y)>;
+GmresResult gmres(const LinearOperator& A, const BlockIlu0& ilu, std::span<const double> b, std::span<double> x,
                   const GmresOptions& opt, GmresWorkspace& ws);
 
 }  // namespace hymesh

@@ -38,7 +38,16 @@ struct SolverOptions {
   // The limiter is frozen (phi kept) once the residual has dropped this many orders
   // (<= 0: never frozen).
   double freeze_limiter_orders = 4.0;
+  // ... or once the residual, having dropped at least one order, has not reached a new minimum
+  // for this many iterations (limiter "ringing" stalls convergence; <= 0: never).
+  int freeze_limiter_stall = 25;
   GmresOptions gmres;
+  // Implicit only: once the limiter is frozen (or off, or first order) and the residual has
+  // dropped this many orders, the linear systems use the exact (second-order) Jacobian by
+  // matrix-free products, (R(U + e v) - R(U)) / e, still preconditioned by the first-order ILU(0):
+  // Newton-Krylov, with the CFL number then allowed up to cfl_max_newton (<= 0: never).
+  double newton_krylov_orders = 3.0;
+  double cfl_max_newton = 1e6;
   ForceReference forces;   // for the far-field vortex correction and the history
   // Called after every iteration (progress lines, logging); may be empty.
   std::function<void(int iteration, double residual, double drop_orders, double cfl, const Forces&)> on_iteration;
@@ -50,6 +59,7 @@ struct IterationRecord {
   double cl = 0.0, cd = 0.0, cm = 0.0;
   double cfl = 0.0;
   int linear_iterations = 0;
+  bool newton_krylov = false;
   double time_s = 0.0;
 };
 

@@ -1,0 +1,63 @@
+#pragma once
+// From a recovered Hessian to a metric field the split-tree can follow (after Collao's spacing
+// fields, with the continuous-mesh normalization of Loseille and Alauzet):
+//
+//  1. |H|: the Hessian with its eigenvalues replaced by their absolute values (positive definite
+//     after a floor relative to the largest curvature in the field).
+//  2. The optimal Lp metric for a target complexity N (facts.md):
+//       M(x) = (N / integral det|H|^(p/(2p+2))) det|H(x)|^(-1/(2p+2)) |H(x)|,
+//     so that the complexity integral sqrt(det M) dx equals N (about N quads of unit metric size).
+//  3. Bounds: eigenvalues kept in [1/h_max^2, 1/h_min^2] and the ratio of spacings capped at
+//     `max_aspect`. These are design limits of the loop, counted in the report, not input errors.
+//  4. Gradation: spacing grows by at most `gradation` per unit metric length between neighbouring
+//     cells (metric-space gradation: M_j seen from i is (1 + l_ij ln beta)^-2 M_j, intersected
+//     into M_i until nothing changes).
+#include <span>
+#include <vector>
+
+#include "hymesh/hessian_recovery.hpp"
+#include "hymesh/mesh.hpp"
+#include "hymesh/metric.hpp"
+
+namespace hymesh {
+
+struct MetricFieldOptions {
+  double complexity = 1e4;  // target N
+  double p = 2.0;           // Lp norm of the interpolation error (p >= 1; large p -> L-infinity)
+  double h_min = 1e-6;
+  double h_max = 1e3;
+  double max_aspect = 1e3;    // largest ratio of spacings h2 / h1 in one metric
+  double gradation = 1.5;     // beta > 1; 0 turns gradation off
+  double curvature_floor = 1e-10;  // eigenvalue floor of |H| relative to the field's largest
+};
+
+struct MetricFieldStats {
+  double complexity_before_bounds = 0.0;  // equals the target up to round-off
+  double complexity = 0.0;                // integral sqrt(det M) dA after bounds and gradation
+  Index clipped_min_size = 0;             // cells whose spacing hit h_min
+  Index clipped_max_size = 0;             // cells whose spacing hit h_max
+  Index clipped_aspect = 0;               // cells whose anisotropy hit max_aspect
+  int gradation_sweeps = 0;
+};
+
+// Complexity of a cell-wise metric field: sum over cells of sqrt(det M_c) area_c.
+double metric_complexity(const Mesh& mesh, std::span<const Metric> metrics);
+
+// The metric field of the recovered Hessian. InputError for options out of range (p < 1,
+// complexity <= 0, h_min <= 0, h_max < h_min, max_aspect < 1, gradation in (0, 1]).
+std::vector<Metric> metric_field_from_hessian(const Mesh& mesh, std::span<const Hessian> hessian,
+                                              const MetricFieldOptions& options,
+                                              MetricFieldStats* stats = nullptr);
+
+// Eigenvalue bounds (step 3) on one metric; returns which bounds were active as a bit set
+// (1: h_min, 2: h_max, 4: aspect).
+int bound_metric(Metric& m, double h_min, double h_max, double max_aspect);
+
+// Step 4 over the face neighbours of the mesh; returns the number of sweeps.
+int limit_gradation(const Mesh& mesh, std::vector<Metric>& metrics, double beta);
+
+// (tensor, extent) pairs for the split-tree: each cell's metric over the cell's bounding box,
+// exactly like the geometry sources, so a solution plugs into the tree unchanged.
+std::vector<MetricSource> sources_from_metric_field(const Mesh& mesh, std::span<const Metric> metrics);
+
+}  // namespace hymesh

@@ -1,0 +1,177 @@
+#include "hymesh/metric_field.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <unordered_map>
+
+#include "hymesh/error.hpp"
+
+namespace hymesh {
+
+double metric_complexity(const Mesh& mesh, std::span<const Metric> metrics) {
+  double sum = 0.0;
+  for (Index c = 0; c < mesh.num_cells(); ++c)
+    sum += std::sqrt(std::max(determinant(metrics[c]), 0.0)) * cell_area(mesh, c);
+  return sum;
+}
+
+int bound_metric(Metric& m, double h_min, double h_max, double max_aspect) {
+  MetricEigen e = eigen(m);  // l1 >= l2
+  int active = 0;
+  const double l_max = 1.0 / (h_min * h_min), l_min = 1.0 / (h_max * h_max);
+  if (e.l1 > l_max) { e.l1 = l_max; active |= 1; }
+  if (e.l2 > l_max) { e.l2 = l_max; active |= 1; }
+  if (e.l2 < l_min) { e.l2 = l_min; active |= 2; }
+  if (e.l1 < l_min) { e.l1 = l_min; active |= 2; }
+  // h2 / h1 = sqrt(l1 / l2) <= max_aspect: refine the coarse direction rather than coarsen the
+  // fine one, so the bound never loses resolution the Hessian asked for.
+  const double l2_floor = e.l1 / (max_aspect * max_aspect);
+  if (e.l2 < l2_floor) { e.l2 = l2_floor; active |= 4; }
+  m = from_eigen(e);
+  return active;
+}
+
+namespace {
+// Face neighbours (pairs of cells sharing an edge), without requiring boundary markers.
+std::vector<std::array<Index, 2>> cell_pairs(const Mesh& mesh) {
+  std::unordered_map<std::uint64_t, Index> first;
+  first.reserve(mesh.cell_nodes.size());
+  std::vector<std::array<Index, 2>> pairs;
+  for (Index c = 0; c < mesh.num_cells(); ++c) {
+    const auto nodes = mesh.cell(c);
+    for (std::size_t k = 0; k < nodes.size(); ++k) {
+      const auto a = static_cast<std::uint32_t>(nodes[k]);
+      const auto b = static_cast<std::uint32_t>(nodes[(k + 1) % nodes.size()]);
+      const std::uint64_t key = (std::uint64_t{std::max(a, b)} << 32) | std::min(a, b);
+      auto [it, inserted] = first.try_emplace(key, c);
+      if (!inserted) pairs.push_back({it->second, c});
+    }
+  }
+  return pairs;
+}
+
+// M seen from a point at metric distance `length`: sizes grown by (1 + length ln beta).
+Metric spread(const Metric& m, double length, double log_beta) {
+  const double f = 1.0 + length * log_beta;
+  const double s = 1.0 / (f * f);
+  return {m.a * s, m.b * s, m.c * s};
+}
+
+bool finer_somewhere(const Metric& candidate, const Metric& current) {
+  // The intersection differs from `current` when `candidate` asks for a smaller spacing in some
+  // direction; compare with a relative tolerance so the sweeps stop at round-off.
+  const double scale = std::fabs(current.a) + std::fabs(current.c);
+  return std::fabs(candidate.a - current.a) + 2.0 * std::fabs(candidate.b - current.b) +
+             std::fabs(candidate.c - current.c) >
+         1e-9 * scale;
+}
+}  // namespace
+
+int limit_gradation(const Mesh& mesh, std::vector<Metric>& metrics, double beta) {
+  const auto pairs = cell_pairs(mesh);
+  std::vector<Vec2> centroid(mesh.num_cells());
+  for (Index c = 0; c < mesh.num_cells(); ++c) centroid[c] = cell_centroid(mesh, c);
+  const double log_beta = std::log(beta);
+  int sweeps = 0;
+  // Each sweep can only make metrics finer, and the finest metric in the field is a fixed bound,
+  // so the iteration terminates; the cap guards against a pathological cycle.
+  for (; sweeps < 200; ++sweeps) {
+    bool changed = false;
+    for (const auto& [i, j] : pairs) {
+      const Vec2 d = centroid[j] - centroid[i];
+      for (int dir = 0; dir < 2; ++dir) {
+        const Index from = dir == 0 ? j : i;
+        const Index to = dir == 0 ? i : j;
+        const Metric seen = spread(metrics[from], metric_length(metrics[from], d), log_beta);
+        const Metric merged = intersect(metrics[to], seen);
+        if (finer_somewhere(merged, metrics[to])) {
+          metrics[to] = merged;
+          changed = true;
+        }
+      }
+    }
+    if (!changed) break;
+  }
+  return sweeps + 1;
+}
+
+std::vector<Metric> metric_field_from_hessian(const Mesh& mesh, std::span<const Hessian> hessian,
+                                              const MetricFieldOptions& o,
+                                              MetricFieldStats* stats) {
+  const Index nc = mesh.num_cells();
+  if (static_cast<Index>(hessian.size()) != nc)
+    throw InputError("metric field", fmt::format("{} Hessians for {} cells", hessian.size(), nc));
+  if (!(o.p >= 1.0)) throw InputError("metric field", fmt::format("p = {} must be at least 1", o.p));
+  if (!(o.complexity > 0.0))
+    throw InputError("metric field", fmt::format("complexity {} must be positive", o.complexity));
+  if (!(o.h_min > 0.0) || !(o.h_max >= o.h_min))
+    throw InputError("metric field",
+                     fmt::format("need 0 < h_min <= h_max (got {}, {})", o.h_min, o.h_max));
+  if (!(o.max_aspect >= 1.0))
+    throw InputError("metric field", fmt::format("max_aspect {} must be at least 1", o.max_aspect));
+  if (o.gradation != 0.0 && !(o.gradation > 1.0))
+    throw InputError("metric field",
+                     fmt::format("gradation {} must be above 1 (or 0 for none)", o.gradation));
+
+  // |H| with a floor: a free-stream region has H = 0 and would ask for infinite cells.
+  double largest = 0.0;
+  std::vector<MetricEigen> abs_h(nc);
+  for (Index c = 0; c < nc; ++c) {
+    const Metric h{hessian[c].xx, hessian[c].xy, hessian[c].yy};
+    MetricEigen e = eigen(h);  // works for indefinite symmetric matrices too
+    e.l1 = std::fabs(e.l1);
+    e.l2 = std::fabs(e.l2);
+    if (e.l1 < e.l2) {
+      std::swap(e.l1, e.l2);
+      std::swap(e.e1, e.e2);
+    }
+    largest = std::max(largest, e.l1);
+    abs_h[c] = e;
+  }
+  const double floor = largest > 0.0 ? o.curvature_floor * largest : 1.0;
+  for (auto& e : abs_h) {
+    e.l1 = std::max(e.l1, floor);
+    e.l2 = std::max(e.l2, floor);
+  }
+
+  const double exponent_det = o.p / (2.0 * o.p + 2.0);
+  double integral = 0.0;
+  for (Index c = 0; c < nc; ++c)
+    integral += std::pow(abs_h[c].l1 * abs_h[c].l2, exponent_det) * cell_area(mesh, c);
+  const double scale = o.complexity / integral;
+
+  std::vector<Metric> metrics(nc);
+  MetricFieldStats s;
+  for (Index c = 0; c < nc; ++c) {
+    MetricEigen e = abs_h[c];
+    const double f = scale * std::pow(e.l1 * e.l2, -1.0 / (2.0 * o.p + 2.0));
+    e.l1 *= f;
+    e.l2 *= f;
+    metrics[c] = from_eigen(e);
+  }
+  s.complexity_before_bounds = metric_complexity(mesh, metrics);
+  for (Index c = 0; c < nc; ++c) {
+    const int active = bound_metric(metrics[c], o.h_min, o.h_max, o.max_aspect);
+    if (active & 1) ++s.clipped_min_size;
+    if (active & 2) ++s.clipped_max_size;
+    if (active & 4) ++s.clipped_aspect;
+  }
+  if (o.gradation > 1.0) s.gradation_sweeps = limit_gradation(mesh, metrics, o.gradation);
+  s.complexity = metric_complexity(mesh, metrics);
+  if (stats) *stats = s;
+  return metrics;
+}
+
+std::vector<MetricSource> sources_from_metric_field(const Mesh& mesh,
+                                                    std::span<const Metric> metrics) {
+  std::vector<MetricSource> sources(mesh.num_cells());
+  for (Index c = 0; c < mesh.num_cells(); ++c) {
+    Box b;
+    for (Index v : mesh.cell(c)) b.include(mesh.points[v]);
+    sources[c] = {metrics[c], b};
+  }
+  return sources;
+}
+
+}  // namespace hymesh

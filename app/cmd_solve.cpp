@@ -1,0 +1,206 @@
+// hymesh solve: steady Euler solution of a case.
+//
+//   hymesh solve cases/ramp30 -o out/ramp                 mesh from the case's [flow.mesh]
+//   hymesh solve cases/naca0012/flow_m08.toml --mesh tests/data/mesh_NACA0012_inv.su2 -o out/su2
+//   hymesh solve CASE -o out2 --restart out/solution.h5    continue from a solution
+//
+// Writes into the output folder:
+//   solution.h5 + solution.xdmf, solution.vtu   fields rho, u, v, p, mach, conserved (4 comps)
+//   wall_cp.csv, wall_cp.png                    Cp at every slip-wall face midpoint, per marker
+//   residual.csv, residual.png                  residual, CL, CD, CM, CFL per iteration
+//   report.json                                 cl, cd, cm, iterations, residual_drop_orders,
+//                                               converged, cells, time_s, ...
+// A divergence writes the last good state and report.json, then exits non-zero.
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fmt/core.h>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <omp.h>
+#include <stdexcept>
+#include <unistd.h>
+
+#include "commands.hpp"
+#include "hymesh/atomic_file.hpp"
+#include "hymesh/error.hpp"
+#include "hymesh/flow_config.hpp"
+#include "hymesh/io.hpp"
+#include "hymesh/steady_solver.hpp"
+
+namespace hymesh::app {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct SolveArgs {
+  std::string case_path;
+  std::string mesh;
+  std::string out;
+  std::string restart;
+  int threads = 0;
+  std::optional<double> mach, alpha;
+  std::optional<int> iterations;
+  bool plots = true;
+};
+
+fs::path find_script(const std::string& name) {
+  if (const char* env = std::getenv("HYMESH_SCRIPTS")) return fs::path(env) / name;
+  std::error_code ec;
+  const fs::path exe = fs::canonical("/proc/self/exe", ec);
+  if (!ec)
+    for (fs::path dir = exe.parent_path(); !dir.empty() && dir != dir.root_path(); dir = dir.parent_path())
+      if (fs::exists(dir / "scripts" / name)) return dir / "scripts" / name;
+  return fs::path("scripts") / name;
+}
+
+MeshData solution_data(const Mesh& mesh, const FvGeometry& g, const std::vector<Conserved>& U,
+                       const FlowConfig& cfg, const SolveResult& r) {
+  MeshData d;
+  d.mesh = mesh;
+  const std::size_t nc = U.size();
+  CellField rho{"rho", 1, std::vector<double>(nc)}, u{"u", 1, std::vector<double>(nc)},
+      v{"v", 1, std::vector<double>(nc)}, p{"p", 1, std::vector<double>(nc)}, mach{"mach", 1, std::vector<double>(nc)},
+      cons{"conserved", 4, std::vector<double>(4 * nc)};
+  for (std::size_t c = 0; c < nc; ++c) {
+    const Primitive w = to_primitive(U[c]);
+    rho.values[c] = w.rho;
+    u.values[c] = w.u;
+    v.values[c] = w.v;
+    p.values[c] = w.p;
+    mach.values[c] = mach_number(w);
+    for (int k = 0; k < 4; ++k) cons.values[4 * c + k] = U[c][k];
+  }
+  (void)g;
+  d.fields = {rho, u, v, p, mach, cons};
+  d.metadata = {{"solver", "hymesh solve"},
+                {"mach", fmt::format("{}", cfg.mach)},
+                {"alpha_deg", fmt::format("{}", cfg.alpha_deg)},
+                {"iterations", fmt::format("{}", r.iterations)},
+                {"cl", fmt::format("{:.10g}", r.forces.cl)},
+                {"cd", fmt::format("{:.10g}", r.forces.cd)}};
+  return d;
+}
+
+void run_solve(const SolveArgs& a) {
+  FlowConfig cfg = read_flow_config(a.case_path);
+  if (a.mach) cfg.mach = *a.mach;
+  if (a.alpha) cfg.alpha_deg = *a.alpha;
+  if (a.mach || a.alpha)
+    for (auto& b : cfg.boundaries) b.bc.state = freestream_state(cfg.mach, cfg.alpha_deg);
+  if (a.iterations) cfg.solver.max_iterations = *a.iterations;
+  if (a.threads > 0) omp_set_num_threads(a.threads);
+
+  Mesh mesh;
+  if (!a.mesh.empty()) {
+    mesh = read_mesh_file(a.mesh).mesh;
+  } else if (cfg.mesh) {
+    mesh = generate_flow_mesh(*cfg.mesh);
+  } else {
+    throw InputError(cfg.file.string(), "no mesh: give --mesh FILE or a [flow.mesh] table");
+  }
+  const FvGeometry g = build_fv_geometry(mesh);
+  const EulerProblem problem = make_problem(cfg, g);
+
+  std::vector<Conserved> U(g.num_cells(), to_conserved(problem.reference));
+  if (!a.restart.empty()) {
+    const MeshData rd = read_mesh_file(a.restart);
+    const CellField* f = rd.find_field("conserved");
+    if (!f || f->components != 4)
+      throw InputError(a.restart, "no 'conserved' field with 4 components to restart from");
+    if (rd.mesh.num_cells() != g.num_cells() || f->values.size() != 4 * static_cast<std::size_t>(g.num_cells()))
+      throw InputError(a.restart, fmt::format("the solution has {} cells, the mesh {}", rd.mesh.num_cells(),
+                                              g.num_cells()));
+    for (Index c = 0; c < g.num_cells(); ++c)
+      for (int k = 0; k < 4; ++k) U[c][k] = f->values[4 * static_cast<std::size_t>(c) + k];
+  }
+
+  fs::create_directories(a.out);
+  const fs::path out(a.out);
+  const bool tty = isatty(fileno(stdout)) != 0;
+  SolverOptions so = cfg.solver;
+  if (tty)
+    so.on_iteration = [](int it, double res, double drop, double cfl, const Forces& f) {
+      if (it % 10 == 0)
+        fmt::print("iter {:6d}  residual {:.3e}  drop {:5.2f}  CFL {:9.3g}  CL {:.6f}  CD {:.6f}\n", it, res, drop,
+                   cfl, f.cl, f.cd);
+      std::fflush(stdout);
+    };
+  if (tty)
+    fmt::print("hymesh solve: {} cells, {} faces, M {} alpha {} deg, {} threads\n", g.num_cells(), g.num_faces(),
+               cfg.mach, cfg.alpha_deg, omp_get_max_threads());
+  const SolveResult r = solve_steady(problem, so, U);
+
+  write_mesh_file(out / "solution.h5", solution_data(mesh, g, U, cfg, r));
+  write_mesh_file(out / "solution.vtu", solution_data(mesh, g, U, cfg, r));
+  write_file_atomically(out / "wall_cp.csv", [&](std::ostream& os) {
+    os << "marker,face,x,y,cp\n";
+    for (const WallPoint& w : r.wall_cp)
+      os << fmt::format("{},{},{:.10g},{:.10g},{:.10g}\n", g.markers[w.marker], w.face, w.x.x, w.x.y, w.cp);
+  });
+  write_file_atomically(out / "residual.csv", [&](std::ostream& os) {
+    os << "iteration,residual,cl,cd,cm,cfl,linear_iterations,time_s\n";
+    for (const IterationRecord& h : r.history)
+      os << fmt::format("{},{:.10g},{:.10g},{:.10g},{:.10g},{:.6g},{},{:.6g}\n", h.iteration, h.residual, h.cl, h.cd,
+                        h.cm, h.cfl, h.linear_iterations, h.time_s);
+  });
+  nlohmann::json j;
+  j["case"] = cfg.file.string();
+  j["mesh"] = a.mesh.empty() ? std::string("[flow.mesh] ") + cfg.mesh->generator : a.mesh;
+  j["mach"] = cfg.mach;
+  j["alpha_deg"] = cfg.alpha_deg;
+  j["flux"] = std::string(flux_scheme_name(cfg.disc.flux.scheme));
+  j["order"] = cfg.disc.order;
+  j["scheme"] = cfg.solver.scheme == TimeScheme::implicit_euler ? "implicit" : "explicit";
+  j["cl"] = r.forces.cl;
+  j["cd"] = r.forces.cd;
+  j["cm"] = r.forces.cm;
+  j["iterations"] = r.iterations;
+  j["residual_initial"] = r.initial_residual;
+  j["residual_final"] = r.final_residual;
+  j["residual_drop_orders"] = r.drop_orders;
+  j["converged"] = r.converged;
+  j["diverged"] = r.diverged;
+  j["message"] = r.message;
+  j["cells"] = g.num_cells();
+  j["faces"] = g.num_faces();
+  j["threads"] = omp_get_max_threads();
+  j["time_s"] = r.time_s;
+  j["restart"] = a.restart;
+  write_file_atomically(out / "report.json", [&](std::ostream& os) { os << j.dump(2) << "\n"; });
+
+  if (a.plots && fs::exists("/usr/bin/python3")) {
+    for (const char* s : {"plot_cp.py", "plot_residual.py"}) {
+      const fs::path script = find_script(s);
+      if (!fs::exists(script)) continue;
+      const std::string cmd = fmt::format("/usr/bin/python3 '{}' '{}' > /dev/null 2>&1", script.string(), out.string());
+      if (std::system(cmd.c_str()) != 0) fmt::print(stderr, "hymesh solve: warning: {} failed\n", script.string());
+    }
+  }
+  if (tty || r.diverged)
+    fmt::print("{}: {}; CL {:.6f} CD {:.6f} CM {:.6f}; {:.2f} s\n", r.diverged ? "diverged" : "done", r.message,
+               r.forces.cl, r.forces.cd, r.forces.cm, r.time_s);
+  if (r.diverged)
+    throw std::runtime_error(fmt::format("the solution diverged ({}); the last good state is in {}", r.message,
+                                         (out / "solution.h5").string()));
+}
+
+}  // namespace
+
+void register_solve(CLI::App& app) {
+  auto a = std::make_shared<SolveArgs>();
+  CLI::App* cmd = app.add_subcommand("solve", "steady Euler solution of a case ([flow] table of its case.toml)");
+  cmd->add_option("case", a->case_path, "case folder (its case.toml) or a .toml file with a [flow] table")->required();
+  cmd->add_option("--mesh", a->mesh, "mesh file (.h5, .su2, .msh); default: the case's [flow.mesh]");
+  cmd->add_option("-o,--output", a->out, "output folder")->required();
+  cmd->add_option("--restart", a->restart, "start from this solution (.h5 with a 'conserved' field)");
+  cmd->add_option("--threads", a->threads, "OpenMP threads (default: OMP_NUM_THREADS)");
+  cmd->add_option("--mach", a->mach, "override the case's Mach number");
+  cmd->add_option("--alpha", a->alpha, "override the case's angle of attack (degrees)");
+  cmd->add_option("--iterations", a->iterations, "override the iteration limit");
+  cmd->add_flag("!--no-plots", a->plots, "skip the PNG plots");
+  cmd->callback([a] { run_solve(*a); });
+}
+
+}  // namespace hymesh::app

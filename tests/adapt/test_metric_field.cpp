@@ -1,0 +1,145 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+#include "hymesh/error.hpp"
+#include "hymesh/mesh_families.hpp"
+#include "hymesh/metric_field.hpp"
+
+using namespace hymesh;
+
+namespace {
+Mesh family(MeshFamily f, int level) {
+  FamilyOptions fo;
+  fo.base = 8;
+  return family_mesh(f, level, fo);
+}
+MetricFieldOptions unbounded(double n, double p) {
+  MetricFieldOptions o;
+  o.complexity = n;
+  o.p = p;
+  o.h_min = 1e-12;
+  o.h_max = 1e12;
+  o.max_aspect = 1e12;
+  o.gradation = 0.0;
+  return o;
+}
+// A Hessian field that varies in strength and direction over the domain.
+std::vector<Hessian> varying_hessian(const Mesh& m) {
+  std::vector<Hessian> h(m.num_cells());
+  for (Index c = 0; c < m.num_cells(); ++c) {
+    const Vec2 x = cell_centroid(m, c);
+    const double s = 1.0 + 50.0 * std::exp(-20.0 * (x.x - 0.5) * (x.x - 0.5));
+    h[c] = {s * (2.0 + x.y), 0.3 * s, -s * 0.5};  // indefinite: |H| must take absolute values
+  }
+  return h;
+}
+}  // namespace
+
+// Without active bounds the Lp metric has exactly the target complexity, for every p.
+TEST(MetricField, NormalizedToTargetComplexity) {
+  const Mesh m = family(MeshFamily::perturbed_quads, 1);
+  const auto h = varying_hessian(m);
+  for (double p : {1.0, 2.0, 4.0}) {
+    MetricFieldStats stats;
+    const auto metrics = metric_field_from_hessian(m, h, unbounded(2000.0, p), &stats);
+    EXPECT_NEAR(stats.complexity, 2000.0, 1e-9 * 2000.0) << "p = " << p;
+    EXPECT_NEAR(metric_complexity(m, metrics), 2000.0, 1e-9 * 2000.0);
+    for (const auto& mm : metrics) EXPECT_TRUE(is_spd(mm));
+  }
+}
+
+// The Lp formula itself: M = D det|H|^(-1/(2p+2)) |H|. Two cells whose |H| differ by a factor k
+// get metrics whose ratio is k^(1 - 2/(2p+2)) = k^(p/(p+1)).
+TEST(MetricField, LpScalingBetweenCells) {
+  const Mesh m = family(MeshFamily::quads, 0);
+  std::vector<Hessian> h(m.num_cells(), Hessian{1.0, 0.0, 4.0});
+  const double k = 16.0;
+  h[5] = {k * 1.0, 0.0, k * 4.0};
+  for (double p : {1.0, 2.0, 3.0}) {
+    const auto metrics = metric_field_from_hessian(m, h, unbounded(500.0, p));
+    EXPECT_NEAR(metrics[5].a / metrics[0].a, std::pow(k, p / (p + 1.0)), 1e-9);
+    EXPECT_NEAR(metrics[5].c / metrics[5].a, 4.0, 1e-9);  // |H|'s anisotropy is kept
+  }
+}
+
+TEST(MetricField, BoundsOnSizeAndAnisotropy) {
+  Metric m = metric_from_spacing(1e-5, 10.0, {1.0, 0.0});
+  const int active = bound_metric(m, 1e-3, 1.0, 100.0);
+  EXPECT_EQ(active, 1 | 2 | 4);
+  const MetricEigen e = eigen(m);
+  const double h1 = 1.0 / std::sqrt(e.l1), h2 = 1.0 / std::sqrt(e.l2);
+  EXPECT_NEAR(h1, 1e-3, 1e-12);
+  EXPECT_NEAR(h2 / h1, 100.0, 1e-9);
+  EXPECT_NEAR(std::fabs(e.e1.x), 1.0, 1e-12);  // the fine direction stays along x
+}
+
+// After gradation every metric is at least as fine as each neighbour's, grown by beta per unit
+// metric length, in every direction; and gradation only refines.
+TEST(MetricField, GradationHoldsBetweenNeighbours) {
+  const Mesh m = family(MeshFamily::jittered_triangles, 1);
+  std::vector<Metric> metrics(m.num_cells(), isotropic_metric(0.2));
+  // One tiny cell in a coarse field: a jump of 200x in spacing.
+  metrics[m.num_cells() / 2] = metric_from_spacing(1e-3, 5e-3, {1.0, 1.0});
+  const auto before = metrics;
+  const double beta = 1.3;
+  const int sweeps = limit_gradation(m, metrics, beta);
+  EXPECT_GT(sweeps, 1);
+  // Neighbours by shared edges.
+  std::vector<std::pair<Index, Index>> pairs;
+  {
+    std::map<std::pair<Index, Index>, Index> first;
+    for (Index c = 0; c < m.num_cells(); ++c) {
+      const auto n = m.cell(c);
+      for (std::size_t k = 0; k < n.size(); ++k) {
+        const auto key = std::minmax(n[k], n[(k + 1) % n.size()]);
+        auto [it, ins] = first.try_emplace({key.first, key.second}, c);
+        if (!ins) pairs.push_back({it->second, c});
+      }
+    }
+  }
+  const double lb = std::log(beta);
+  for (const auto& [i, j] : pairs) {
+    const Vec2 d = cell_centroid(m, j) - cell_centroid(m, i);
+    for (int t = 0; t < 8; ++t) {
+      const Vec2 v{std::cos(t * 0.3927), std::sin(t * 0.3927)};
+      const double fj = 1.0 + metric_length(metrics[j], d) * lb;
+      const double fi = 1.0 + metric_length(metrics[i], d) * lb;
+      EXPECT_GE(metric_length(metrics[i], v) * fj * (1.0 + 1e-6), metric_length(metrics[j], v));
+      EXPECT_GE(metric_length(metrics[j], v) * fi * (1.0 + 1e-6), metric_length(metrics[i], v));
+    }
+  }
+  for (Index c = 0; c < m.num_cells(); ++c)
+    for (int t = 0; t < 8; ++t) {
+      const Vec2 v{std::cos(t * 0.3927), std::sin(t * 0.3927)};
+      EXPECT_GE(metric_length(metrics[c], v) * (1.0 + 1e-9), metric_length(before[c], v));
+    }
+}
+
+TEST(MetricField, SourcesCoverEachCell) {
+  const Mesh m = family(MeshFamily::polygons, 0);
+  std::vector<Metric> metrics(m.num_cells(), isotropic_metric(0.1));
+  const auto sources = sources_from_metric_field(m, metrics);
+  ASSERT_EQ(static_cast<Index>(sources.size()), m.num_cells());
+  for (Index c = 0; c < m.num_cells(); ++c)
+    for (Index v : m.cell(c)) EXPECT_TRUE(sources[c].extent.contains(m.points[v]));
+}
+
+TEST(MetricField, RejectsBadOptions) {
+  const Mesh m = family(MeshFamily::quads, 0);
+  const std::vector<Hessian> h(m.num_cells(), Hessian{1.0, 0.0, 1.0});
+  MetricFieldOptions o;
+  o.p = 0.5;
+  EXPECT_THROW(metric_field_from_hessian(m, h, o), InputError);
+  o = {};
+  o.h_min = 2.0;
+  o.h_max = 1.0;
+  EXPECT_THROW(metric_field_from_hessian(m, h, o), InputError);
+  o = {};
+  o.gradation = 0.9;
+  EXPECT_THROW(metric_field_from_hessian(m, h, o), InputError);
+  o = {};
+  o.complexity = 0.0;
+  EXPECT_THROW(metric_field_from_hessian(m, h, o), InputError);
+}

@@ -1,0 +1,94 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "hymesh/background_mesh.hpp"
+#include "hymesh/validity.hpp"
+
+using namespace hymesh;
+
+namespace {
+
+SplitTree airfoil_like_tree(double limit) {
+  Geometry g;
+  Loop l;
+  const int n = 120;
+  for (int k = 0; k < n; ++k) {
+    const double t = 2 * M_PI * k / n;
+    l.points.push_back({0.5 + 0.3 * std::cos(t), 0.5 + 0.05 * std::sin(t)});
+  }
+  g.loops.push_back(l);
+  SplitTreeOptions o;
+  o.aspect_ratio_limit = limit;
+  return build_split_tree({{0, 0}, {1, 1}}, sources_from_geometry(g), o);
+}
+
+Index count_hanging(const SplitTree& t) {
+  Index h = 0;
+  for (Index n = 0; n < t.num_nodes(); ++n)
+    if (t.is_leaf(n)) h += static_cast<Index>(leaf_outline(t, n).size()) - 4;
+  return h;
+}
+
+}  // namespace
+
+TEST(BackgroundMesh, AllThreeFormsAreValid) {
+  for (double limit : {1.0, 4.0}) {
+    const SplitTree t = airfoil_like_tree(limit);
+    const Index hanging = count_hanging(t);
+    ASSERT_GT(hanging, 0);
+    for (OutputForm f : {OutputForm::polygon, OutputForm::mixed, OutputForm::triangles}) {
+      SCOPED_TRACE(std::string(output_form_name(f)) + " limit " + std::to_string(limit));
+      const Mesh m = background_mesh(t, {f, "farfield"});
+      const ValidityReport v = check_mesh(m);
+      EXPECT_TRUE(v.ok()) << v.summary();
+      EXPECT_NEAR(v.cell_area, 1.0, 1e-12);
+      Index tri = 0, quad = 0, poly = 0;
+      for (Index c = 0; c < m.num_cells(); ++c) {
+        EXPECT_EQ(m.cell_region[c], Region::background);
+        (m.cell_size(c) == 3 ? tri : m.cell_size(c) == 4 ? quad : poly) += 1;
+      }
+      if (f == OutputForm::polygon) {
+        EXPECT_EQ(m.num_cells(), t.num_leaves());
+        EXPECT_GT(poly, 0);
+        EXPECT_EQ(tri, 0);
+      } else if (f == OutputForm::triangles) {
+        EXPECT_EQ(quad + poly, 0);
+        EXPECT_GT(tri, 2 * t.num_leaves());
+      } else {
+        EXPECT_EQ(poly, 0);
+        EXPECT_GT(quad, 0);
+        EXPECT_GT(tri, 0);
+      }
+      // The root box's four sides, and nothing else, are marked.
+      double perimeter = 0.0;
+      for (const BoundaryEdge& e : m.boundary) perimeter += norm(m.points[e.b] - m.points[e.a]);
+      EXPECT_NEAR(perimeter, 4.0, 1e-12);
+      EXPECT_EQ(m.markers.at(0), "farfield");
+    }
+  }
+}
+
+TEST(BackgroundMesh, HangingNodesAtMidEdges) {
+  // Root split in x, the right half split in y: the left leaf is a pentagon whose extra node is
+  // the middle of its right side (Figure 1.1).
+  SplitTree t({{0, 0}, {2, 2}});
+  const Index c = t.split(0, SplitCode::x);
+  t.split(c + 1, SplitCode::y);
+  const Mesh p = background_mesh(t, {OutputForm::polygon, "box"});
+  ASSERT_EQ(p.num_cells(), 3);
+  Index pentagon = -1;
+  for (Index k = 0; k < 3; ++k)
+    if (p.cell_size(k) == 5) pentagon = k;
+  ASSERT_GE(pentagon, 0);
+  bool has_mid = false;
+  for (Index v : p.cell(pentagon)) has_mid = has_mid || (p.points[v] == Vec2{1.0, 1.0});
+  EXPECT_TRUE(has_mid);
+  EXPECT_EQ(p.num_points(), 8);  // six corners of the root halves, (2, 1) and the hanging (1, 1)
+  // Triangles: the pentagon becomes five triangles around its centre, the two quads two each.
+  const Mesh tr = background_mesh(t, {OutputForm::triangles, "box"});
+  EXPECT_EQ(tr.num_cells(), 5 + 2 + 2);
+  const Mesh mx = background_mesh(t, {OutputForm::mixed, "box"});
+  EXPECT_EQ(mx.num_cells(), 5 + 1 + 1);
+  for (const Mesh* m : {&p, &tr, &mx}) EXPECT_TRUE(check_mesh(*m).ok()) << check_mesh(*m).summary();
+}
