@@ -1,7 +1,8 @@
-// hymesh mesh CASE --stage background -o DIR: runs the meshing pipeline on a case
-// (cases/NAME or a case.toml) and writes DIR/<stage>.h5 (+ .xdmf, and the case's other formats),
-// DIR/<stage>.png with one picture per zoom window of the case, and DIR/report.json (geometry
-// notes, stage timings, split-tree statistics and constraint checks, mesh quality).
+// hymesh mesh CASE [--stage background|viscous|full] -o DIR: runs the meshing pipeline on a case
+// (cases/NAME or a case.toml) and writes DIR/<base>.h5 (+ .xdmf, and the case's other formats),
+// DIR/<base>.png with one picture per zoom window of the case, and DIR/report.json (geometry
+// notes, stage timings, split-tree statistics and constraint checks, viscous and stitching
+// figures, mesh quality and validity). <base> is "mesh" for the full pipeline, else the stage.
 #include <filesystem>
 #include <fmt/format.h>
 #include <map>
@@ -25,7 +26,9 @@ namespace {
 
 struct MeshCommandOptions {
   std::string case_path;
-  std::string stage = "background";
+  std::string stage = "full";
+  bool no_steiner = false;
+  bool no_front_sources = false;
   std::string out_dir;
   std::string form;  // overrides the case's [mesh] output
 };
@@ -60,16 +63,63 @@ nlohmann::json tree_json(const PipelineResult& r) {
           {"metric_conforming", r.metric_violations.empty()}};
 }
 
+Index count_region(const Mesh& m, Region g) {
+  Index n = 0;
+  for (Region x : m.cell_region) n += x == g ? 1 : 0;
+  return n;
+}
+
+nlohmann::json cells_by_region(const Mesh& m) {
+  nlohmann::json j = nlohmann::json::object();
+  for (Region g : {Region::viscous, Region::background, Region::stitch})
+    j[std::string(region_name(g))] = count_region(m, g);
+  return j;
+}
+
+nlohmann::json viscous_json(const ViscousResult& v) {
+  const ViscousStats& s = v.stats;
+  return {{"bodies", s.bodies},
+          {"stacks", s.stacks},
+          {"fan_corners", s.fan_corners},
+          {"blended_nodes", s.blended_nodes},
+          {"reduced_by_geometry", s.reduced_by_geometry},
+          {"reduced_by_fronts", s.reduced_by_fronts},
+          {"strips_truncated", s.strips_truncated},
+          {"exposed_segments", s.exposed_segments},
+          {"front_iterations", s.front_iterations},
+          {"quads", s.quads},
+          {"triangles", s.triangles},
+          {"max_layers", s.max_layers}};
+}
+
+nlohmann::json stitch_json(const CarvedStitch& cs) {
+  const StitchResult& s = cs.stitch;
+  return {{"triangles", s.mesh.num_cells()},
+          {"steiner_points", s.num_steiner},
+          {"min_angle_deg", s.min_angle_deg},
+          {"below_20_deg", s.below_target},
+          {"front_angle_limited", s.front_angle_limited},
+          {"encroach_limited", s.encroach_limited},
+          {"hit_cap", s.hit_cap},
+          {"widening_rounds", cs.rounds},
+          {"released_voxels", cs.released},
+          {"carve_blocks", cs.carved.num_blocks},
+          {"voxel_fronts", cs.carved.fronts.size()}};
+}
+
 void run_mesh(const MeshCommandOptions& opt) {
   Case c = read_case(opt.case_path);
   if (!opt.form.empty()) c.mesh.output = output_form_from_name(opt.form).value();
   const auto stage = stage_from_name(opt.stage);
   if (!stage) throw InputError("--stage", fmt::format("unknown stage '{}'", opt.stage));
-  PipelineResult r = run_pipeline(c, *stage);
+  PipelineOptions po;
+  po.stitch.steiner = !opt.no_steiner;
+  po.front_sources = !opt.no_front_sources;
+  PipelineResult r = run_pipeline(c, *stage, po);
 
   const std::filesystem::path dir = opt.out_dir;
   std::filesystem::create_directories(dir);
-  const std::string base = std::string(stage_name(*stage));
+  const std::string base = *stage == Stage::full ? "mesh" : std::string(stage_name(*stage));
   MeshData data;
   data.mesh = r.mesh;
   data.metadata = {{"case", c.name}, {"stage", base},
@@ -119,7 +169,14 @@ void run_mesh(const MeshCommandOptions& opt) {
       {"total_seconds", total},
       {"tree", tree_json(r)},
       {"quality", quality_json(r.mesh)},
+      {"cells_by_region", cells_by_region(r.mesh)},
       {"files", written}};
+  if (*stage != Stage::background) report["viscous"] = viscous_json(r.viscous);
+  if (*stage == Stage::full) {
+    report["stitch"] = stitch_json(r.carved);
+    report["crossing_edges"] = r.crossing_edges;
+    report["valid"] = r.validity->ok() && r.crossing_edges == 0;
+  }
   const std::filesystem::path rp = dir / "report.json";
   write_file_atomically(rp, [&](std::ostream& os) { os << report.dump(2) << "\n"; });
 
@@ -132,6 +189,17 @@ void run_mesh(const MeshCommandOptions& opt) {
              r.metric_violations.empty() ? "conforming"
                                          : fmt::format("{} violations", r.metric_violations.size()),
              total);
+  if (r.validity) {
+    const ValidityReport& v = *r.validity;
+    fmt::print("full mesh: {} cells ({} viscous, {} background, {} stitch), {} points; {} negative, "
+               "{} crossing edges, watertight {}, area error {:.2e}; stitch min angle {:.2f} deg "
+               "({} Steiner points)\n",
+               r.mesh.num_cells(), count_region(r.mesh, Region::viscous),
+               count_region(r.mesh, Region::background), count_region(r.mesh, Region::stitch),
+               r.mesh.num_points(), v.negative_cells, r.crossing_edges, v.watertight,
+               v.area_relative_error, r.carved.stitch.min_angle_deg, r.carved.stitch.num_steiner);
+    if (!v.ok() || r.crossing_edges != 0) fmt::print("INVALID: {}\n", v.summary());
+  }
   fmt::print("wrote {} and {}\n", fmt::join(written, ", "), rp.string());
 }
 
@@ -140,11 +208,16 @@ void run_mesh(const MeshCommandOptions& opt) {
 void register_mesh(CLI::App& app) {
   auto opt = std::make_shared<MeshCommandOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "mesh", "Mesh a case (cases/NAME or a case.toml): background split-tree mesh, with report");
+      "mesh", "Mesh a case (cases/NAME or a case.toml): split-tree background, viscous layers, carving, "
+      "stitching and assembly, with report and pictures");
   cmd->add_option("case", opt->case_path, "case folder holding case.toml, or a .toml file")
       ->required();
-  cmd->add_option("--stage", opt->stage, "last stage to run (background)")
-      ->check(CLI::IsMember({"background"}));
+  cmd->add_option("--stage", opt->stage, "last stage to run: background, viscous, full (default)")
+      ->check(CLI::IsMember({"background", "viscous", "full"}));
+  cmd->add_flag("--no-steiner", opt->no_steiner,
+                "stitch without Steiner points (the thesis's plain constrained Delaunay)");
+  cmd->add_flag("--no-front-sources", opt->no_front_sources,
+                "do not add metric sources along the viscous fronts to the split-tree");
   cmd->add_option("-o,--output", opt->out_dir, "output folder")->required();
   cmd->add_option("--form", opt->form, "cell form, overriding the case: polygon, mixed, triangles")
       ->check(CLI::IsMember({"polygon", "mixed", "triangles"}));

@@ -7,23 +7,25 @@
 //                     observed orders against the previous mesh, iterations, residuals, CPU time
 //   out/table.md      the same as Markdown tables (also printed)
 //   out/<family>.png  log-log error plots (scripts/plot_mms.py, /usr/bin/python3 + matplotlib)
-#include <cstdlib>
-#include <filesystem>
 #include <fmt/core.h>
 #include <fmt/format.h>
+
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "commands.hpp"
 #include "hymesh/atomic_file.hpp"
 #include "hymesh/error.hpp"
+#include "hymesh/io.hpp"
 #include "hymesh/mesh_families.hpp"
 #include "hymesh/mms.hpp"
 #include "hymesh/mms_study.hpp"
-#include "hymesh/io.hpp"
 #include "hymesh/plot.hpp"
 
 namespace hymesh::app {
@@ -34,6 +36,11 @@ namespace fs = std::filesystem;
 
 constexpr const char* kVariables[4] = {"rho", "rhou", "rhov", "rhoE"};
 constexpr const char* kNorms[3] = {"L1", "L2", "Linf"};
+
+// A solve that diverged: the report is written, the program exits non-zero.
+struct SolveFailure : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
 struct MmsArgs {
   std::string solution = "supersonic";
@@ -62,7 +69,8 @@ fs::path find_plot_script(const MmsArgs& a) {
   std::error_code ec;
   const fs::path exe = fs::canonical("/proc/self/exe", ec);
   if (!ec) {
-    for (fs::path dir = exe.parent_path(); !dir.empty() && dir != dir.root_path(); dir = dir.parent_path()) {
+    for (fs::path dir = exe.parent_path(); !dir.empty() && dir != dir.root_path();
+         dir = dir.parent_path()) {
       if (fs::exists(dir / "scripts" / "plot_mms.py")) return dir / "scripts" / "plot_mms.py";
     }
   }
@@ -94,11 +102,12 @@ std::string family_table(const std::string& name, const std::vector<MmsMeshResul
                                                   norm_of(r.error, which, k), runs[i - 1].h, r.h));
     };
     const double drop = std::log10(r.residual_reference / r.residual_final);
-    t += fmt::format("| {} | {:.4g} | {:.3e} | {} | {:.3e} | {} | {:.3e} | {} | {:.3e} | {} | {}{} | "
-                     "{:.1f} | {:.2f} |\n",
-                     r.cells, r.h, r.error.l2[0], order(1, 0), r.error.linf[0], order(2, 0),
-                     r.error.l2[3], order(1, 3), r.error.l1[0], order(0, 0), r.iterations,
-                     r.converged ? "" : " (not converged)", drop, r.cpu_seconds);
+    t += fmt::format(
+        "| {} | {:.4g} | {:.3e} | {} | {:.3e} | {} | {:.3e} | {} | {:.3e} | {} | {}{} | "
+        "{:.1f} | {:.2f} |\n",
+        r.cells, r.h, r.error.l2[0], order(1, 0), r.error.linf[0], order(2, 0), r.error.l2[3],
+        order(1, 3), r.error.l1[0], order(0, 0), r.iterations,
+        r.converged ? "" : " (not converged)", drop, r.cpu_seconds);
   }
   return t + "\n";
 }
@@ -107,7 +116,8 @@ void run(const MmsArgs& a) {
   const MmsSet set = mms_set_from_name(a.solution);
   const ManufacturedSolution mms(set);
   std::vector<MeshFamily> families;
-  for (const std::string& name : a.families.empty() ? std::vector<std::string>{"quads"} : a.families) {
+  for (const std::string& name :
+       a.families.empty() ? std::vector<std::string>{"quads"} : a.families) {
     if (name == "all") {
       for (MeshFamily f : all_mesh_families()) families.push_back(f);
       continue;
@@ -116,14 +126,18 @@ void run(const MmsArgs& a) {
     if (!f) {
       std::string known;
       for (MeshFamily g : all_mesh_families()) known += fmt::format(" {}", mesh_family_name(g));
-      throw InputError("--family", fmt::format("unknown mesh family '{}' (known:{}, all)", name, known));
+      throw InputError("--family",
+                       fmt::format("unknown mesh family '{}' (known:{}, all)", name, known));
     }
     families.push_back(*f);
   }
-  if (a.meshes < 2) throw InputError("--meshes", fmt::format("need at least 2 meshes, got {}", a.meshes));
-  if (a.order != 1 && a.order != 2) throw InputError("--order", fmt::format("must be 1 or 2, got {}", a.order));
+  if (a.meshes < 2)
+    throw InputError("--meshes", fmt::format("need at least 2 meshes, got {}", a.meshes));
+  if (a.order != 1 && a.order != 2)
+    throw InputError("--order", fmt::format("must be 1 or 2, got {}", a.order));
   const auto flux = flux_scheme_from_name(a.flux);
-  if (!flux) throw InputError("--flux", fmt::format("unknown flux '{}' (roe, hllc, rusanov)", a.flux));
+  if (!flux)
+    throw InputError("--flux", fmt::format("unknown flux '{}' (roe, hllc, rusanov)", a.flux));
 
   MmsRunOptions run;
   run.disc.flux.scheme = *flux;
@@ -146,16 +160,26 @@ void run(const MmsArgs& a) {
                         {"quadrature_degree", run.quadrature_degree},
                         {"domain", {0.0, 1.0, 0.0, 1.0}},
                         {"families", nlohmann::json::array()}};
-  std::string tables = fmt::format("## MMS {}, order {}, {} flux, limiter {}\n\n", mms_set_name(set),
-                                   a.order, a.flux, a.limiter ? "on" : "off");
+  std::string tables = fmt::format("## MMS {}, order {}, {} flux, limiter {}\n\n",
+                                   mms_set_name(set), a.order, a.flux, a.limiter ? "on" : "off");
+  std::vector<std::string> failures;
   for (MeshFamily family : families) {
     const std::string name(mesh_family_name(family));
     std::vector<MmsMeshResult> runs;
     nlohmann::json fam{{"name", name}, {"meshes", nlohmann::json::array()}};
     for (int level = 0; level < a.meshes; ++level) {
       const Mesh mesh = family_mesh(family, level, fo);
-      runs.push_back(run_mms_on_mesh(mesh, mms, run));
-      const MmsMeshResult& r = runs.back();
+      const MmsMeshResult r = run_mms_on_mesh(mesh, mms, run);
+      if (r.diverged) {
+        fmt::print(stderr, "mms: {} level {} ({} cells): the solve diverged: {}\n", name, level,
+                   r.cells, r.message);
+        fam["meshes"].push_back(
+            {{"level", level}, {"cells", r.cells}, {"diverged", true}, {"message", r.message}});
+        failures.push_back(
+            fmt::format("{} level {} ({} cells): {}", name, level, r.cells, r.message));
+        break;
+      }
+      runs.push_back(r);
       if (a.fields) {
         MeshData data;
         data.mesh = mesh;
@@ -174,8 +198,8 @@ void run(const MmsArgs& a) {
         for (std::size_t c = 0; c < po.scalar.size(); ++c) po.scalar[c] = r.cell_error[4 * c];
         write_mesh_png(out / fmt::format("{}_{}_error.png", name, level), mesh, po);
       }
-      fmt::print(stderr, "mms: {} level {}: {} cells, L2(rho) {:.3e}, {} iterations, {:.2f} s\n", name,
-                 level, r.cells, r.error.l2[0], r.iterations, r.cpu_seconds);
+      fmt::print(stderr, "mms: {} level {}: {} cells, L2(rho) {:.3e}, {} iterations, {:.2f} s\n",
+                 name, level, r.cells, r.error.l2[0], r.iterations, r.cpu_seconds);
       nlohmann::json m{{"level", level},
                        {"cells", r.cells},
                        {"points", r.points},
@@ -191,6 +215,7 @@ void run(const MmsArgs& a) {
                        {"cpu_seconds", r.cpu_seconds},
                        {"wall_seconds", r.wall_seconds}};
       if (runs.size() >= 2) {
+        // runs.back() is r: compare with the mesh before it.
         const MmsMeshResult& p = runs[runs.size() - 2];
         nlohmann::json orders;
         for (std::size_t k = 0; k < 4; ++k) {
@@ -205,9 +230,14 @@ void run(const MmsArgs& a) {
     }
     report["families"].push_back(fam);
     tables += family_table(name, runs);
+    if (runs.size() < static_cast<std::size_t>(a.meshes)) {
+      tables +=
+          fmt::format("(the solve diverged on level {}: {})\n\n", runs.size(), failures.back());
+    }
   }
 
-  write_file_atomically(out / "report.json", [&](std::ostream& os) { os << report.dump(2) << "\n"; });
+  write_file_atomically(out / "report.json",
+                        [&](std::ostream& os) { os << report.dump(2) << "\n"; });
   write_file_atomically(out / "table.md", [&](std::ostream& os) { os << tables; });
   fmt::print("{}", tables);
   fmt::print("wrote {} and {}\n", (out / "report.json").string(), (out / "table.md").string());
@@ -225,33 +255,46 @@ void run(const MmsArgs& a) {
       fmt::print(stderr, "mms: plotting failed: {}\n", cmd);
     }
   }
+  if (!failures.empty()) {
+    std::string all;
+    for (const auto& f : failures) all += "\n  " + f;
+    throw SolveFailure(
+        fmt::format("the solve diverged on {} mesh(es) (report written):{}", failures.size(), all));
+  }
 }
 
 }  // namespace
 
 void register_mms(CLI::App& app) {
   auto args = std::make_shared<MmsArgs>();
-  CLI::App* c = app.add_subcommand("mms", "order of accuracy with a manufactured Euler solution "
-                                          "(Roy et al. 2004) on families of refined meshes");
-  c->add_option("-o,--output", args->out, "output folder (report.json, table.md, PNGs)")->required();
+  CLI::App* c = app.add_subcommand("mms",
+                                   "order of accuracy with a manufactured Euler solution "
+                                   "(Roy et al. 2004) on families of refined meshes");
+  c->add_option("-o,--output", args->out, "output folder (report.json, table.md, PNGs)")
+      ->required();
   c->add_option("--solution", args->solution, "manufactured solution: supersonic or subsonic")
       ->capture_default_str();
   c->add_option("--family", args->families,
                 "mesh family (repeatable): quads, perturbed_quads, triangles, jittered_triangles, "
                 "polygons, triangulated_polygons, or all (default quads)");
-  c->add_option("--meshes", args->meshes, "number of meshes per family (each halves h)")->capture_default_str();
+  c->add_option("--meshes", args->meshes, "number of meshes per family (each halves h)")
+      ->capture_default_str();
   c->add_option("--base", args->base, "cells per side of the coarsest mesh")->capture_default_str();
   c->add_option("--order", args->order, "1 (piecewise constant) or 2 (MUSCL, least squares)")
       ->capture_default_str();
-  c->add_option("--flux", args->flux, "numerical flux: roe, hllc or rusanov")->capture_default_str();
+  c->add_option("--flux", args->flux, "numerical flux: roe, hllc or rusanov")
+      ->capture_default_str();
   c->add_flag("--limiter,!--no-limiter", args->limiter, "Venkatakrishnan limiter (default off)");
-  c->add_option("--perturbation", args->perturbation, "random node moves of the perturbed and jittered "
-                                                      "families, fraction of h")
+  c->add_option("--perturbation", args->perturbation,
+                "random node moves of the perturbed and jittered "
+                "families, fraction of h")
       ->capture_default_str();
   c->add_option("--seed", args->seed, "random seed of the perturbed and jittered families")
       ->capture_default_str();
-  c->add_option("--drop", args->drop_orders, "orders of residual drop to converge")->capture_default_str();
-  c->add_option("--max-iterations", args->max_iterations, "implicit iterations per mesh")->capture_default_str();
+  c->add_option("--drop", args->drop_orders, "orders of residual drop to converge")
+      ->capture_default_str();
+  c->add_option("--max-iterations", args->max_iterations, "implicit iterations per mesh")
+      ->capture_default_str();
   c->add_flag("--plot,!--no-plot", args->plot, "write PNG plots with scripts/plot_mms.py");
   c->add_flag("--pictures", args->pictures, "also write a PNG of the density error on every mesh");
   c->add_flag("--fields", args->fields, "also write every mesh with its error field (.vtu)");

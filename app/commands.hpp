@@ -10,5 +10,6 @@ void register_mms(CLI::App& app);
 void register_plot(CLI::App& app);
 void register_mesh(CLI::App& app);
 void register_solve(CLI::App& app);
+void register_random_geometry(CLI::App& app);
 
 }  // namespace hymesh::app

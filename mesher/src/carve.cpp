@@ -100,8 +100,8 @@ CarveResult finish_carve(const Mesh& background, const EdgeCells& edge_cells,
                          std::vector<CarveState> state) {
   const Index nc = background.num_cells();
   auto neighbour = [&](Index c, Index a, Index b) { return edge_cells.neighbour(c, a, b); };
-  // Front edges: edges of removed cells not shared with another removed cell, in the removed
-  // cell's own (CCW) direction, so the removed region is on their left. Those on the outer
+  // Front edges: edges of removed cells facing a kept cell, or on the outer boundary, in the
+  // removed cell's own (CCW) direction, so the removed region is on their left. Those on the outer
   // boundary also go to front_boundary with the background's marker.
   std::unordered_map<std::uint64_t, int> marker_of;
   for (const auto& e : background.boundary) marker_of[directed_key(e.a, e.b)] = e.marker;
@@ -114,6 +114,10 @@ CarveResult finish_carve(const Mesh& background, const EdgeCells& edge_cells,
       const Index a = nodes[i], b = nodes[(i + 1) % nodes.size()];
       const Index d = neighbour(c, a, b);
       if (d != kNoCell && state[d] != CarveState::kept) continue;
+      // The background's own boundary bounds the gap only where the removed cells are in the
+      // domain; beyond an outer barrier loop (the root box larger than the outer boundary) the
+      // cells are enclosed and their box edges are no front.
+      if (d == kNoCell && state[c] == CarveState::enclosed) continue;
       front_edges.push_back({a, b});
       if (d != kNoCell) continue;
       const auto it = marker_of.find(directed_key(a, b));

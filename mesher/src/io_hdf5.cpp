@@ -704,6 +704,10 @@ void write_hdf5(const std::filesystem::path& path, const MeshData& data) {
   const std::string where = h5_path.string();
   io_detail::check_structure(data, where);
   check_names(data, h5_path, where);
+  // Said plainly here; HDF5's own message would name the temporary file and its open flags.
+  std::error_code ec;
+  if (const auto folder = h5_path.parent_path(); !folder.empty() && !std::filesystem::is_directory(folder, ec))
+    throw InputError(where, fmt::format("cannot write: the folder {} does not exist", folder.string()));
 
   AtomicPath h5_out(h5_path);
   AtomicPath xdmf_out(xdmf_path);

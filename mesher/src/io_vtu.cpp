@@ -4,7 +4,7 @@
 // Cell data: "region" (0 background, 1 viscous, 2 stitch) and every field with its
 // NumberOfComponents.
 //
-// Arrays are inline base64 binary (format="binary"): exact, about half the size of ASCII, and
+// Arrays are inline base64 binary (format="binary"): exact (10.7 characters per double), and
 // NaN/infinity survive (quality metrics that are undefined for a cell type are NaN, and VTK's
 // ASCII parser stops at the first "nan"). As VTK's uncompressed binary layout prescribes, each
 // array is one base64 stream of a UInt64 byte count followed by the raw values in native byte

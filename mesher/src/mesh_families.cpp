@@ -1,8 +1,9 @@
 #include "hymesh/mesh_families.hpp"
 
+#include <fmt/core.h>
+
 #include <array>
 #include <cmath>
-#include <fmt/core.h>
 #include <random>
 #include <vector>
 
@@ -16,21 +17,21 @@ namespace hymesh {
 
 namespace {
 
-constexpr std::array<std::string_view, 6> kFamilyNames{"quads", "perturbed_quads", "triangles",
-                                                       "jittered_triangles", "polygons",
-                                                       "triangulated_polygons"};
+constexpr std::array<std::string_view, 6> kFamilyNames{"quads",     "perturbed_quads",
+                                                       "triangles", "jittered_triangles",
+                                                       "polygons",  "triangulated_polygons"};
 constexpr double kTwoPi = 6.283185307179586476925;
 
 // Uniform in [0, 1) from the top 53 bits: the standard fixes mt19937_64's sequence but not
 // uniform_real_distribution's, so this keeps meshes identical everywhere.
-double unit_random(std::mt19937_64& gen) {
-  return static_cast<double>(gen() >> 11) * 0x1.0p-53;
-}
+double unit_random(std::mt19937_64& gen) { return static_cast<double>(gen() >> 11) * 0x1.0p-53; }
 
 void check_options(int level, const FamilyOptions& o) {
   const auto where = "mesh family";
-  if (level < 0) throw InputError(where, fmt::format("refinement level must be >= 0, got {}", level));
-  if (o.base < 1) throw InputError(where, fmt::format("base cells per side must be >= 1, got {}", o.base));
+  if (level < 0)
+    throw InputError(where, fmt::format("refinement level must be >= 0, got {}", level));
+  if (o.base < 1)
+    throw InputError(where, fmt::format("base cells per side must be >= 1, got {}", o.base));
   if (!(o.perturbation >= 0.0 && o.perturbation < 0.35)) {
     throw InputError(where, fmt::format("perturbation must lie in [0, 0.35) of the spacing (larger "
                                         "moves can fold cells), got {}",
@@ -59,7 +60,8 @@ Mesh split_tree_polygons(int level, const FamilyOptions& o) {
     throw InputError(where, "needs a square domain (the split-tree root is a square)");
   }
   if ((o.base & (o.base - 1)) != 0) {
-    throw InputError(where, fmt::format("needs a power-of-two base (tree leaves halve), got {}", o.base));
+    throw InputError(where,
+                     fmt::format("needs a power-of-two base (tree leaves halve), got {}", o.base));
   }
   const double h0 = side / (o.base * std::exp2(level));
   Box domain{o.domain.lo, o.domain.hi};
@@ -88,12 +90,14 @@ Mesh split_tree_polygons(int level, const FamilyOptions& o) {
 
 }  // namespace
 
-std::string_view mesh_family_name(MeshFamily f) { return kFamilyNames[static_cast<std::size_t>(f)]; }
+std::string_view mesh_family_name(MeshFamily f) {
+  return kFamilyNames[static_cast<std::size_t>(f)];
+}
 
 std::span<const MeshFamily> all_mesh_families() {
-  static constexpr MeshFamily kAll[] = {MeshFamily::quads, MeshFamily::perturbed_quads,
+  static constexpr MeshFamily kAll[] = {MeshFamily::quads,     MeshFamily::perturbed_quads,
                                         MeshFamily::triangles, MeshFamily::jittered_triangles,
-                                        MeshFamily::polygons, MeshFamily::triangulated_polygons};
+                                        MeshFamily::polygons,  MeshFamily::triangulated_polygons};
   return kAll;
 }
 
@@ -131,8 +135,10 @@ Mesh perturbed_grid(int nx, int ny, const Rectangle& domain, double perturbation
       if (!edge_x && !edge_y) {
         p += move;
       } else if (slide_boundary) {
-        if (edge_x) p.y += move.y;
-        else p.x += move.x;
+        if (edge_x)
+          p.y += move.y;
+        else
+          p.x += move.x;
       }
     }
   }
@@ -142,14 +148,15 @@ Mesh perturbed_grid(int nx, int ny, const Rectangle& domain, double perturbation
 Mesh family_mesh(MeshFamily family, int level, const FamilyOptions& options) {
   check_options(level, options);
   const int n = options.base << level;
-  const std::uint64_t seed = options.seed ^ (0x9E3779B97F4A7C15ULL * static_cast<std::uint64_t>(level + 1));
+  const std::uint64_t seed =
+      options.seed ^ (0x9E3779B97F4A7C15ULL * static_cast<std::uint64_t>(level + 1));
   switch (family) {
     case MeshFamily::quads:
       return perturbed_grid(n, n, options.domain, 0.0, seed, false, options.marker);
     case MeshFamily::perturbed_quads:
-      return perturbed_grid(n, n, options.domain, options.perturbation, seed, false, options.marker);
-    case MeshFamily::triangles:
-    {
+      return perturbed_grid(n, n, options.domain, options.perturbation, seed, false,
+                            options.marker);
+    case MeshFamily::triangles: {
       RectangleGrid grid;
       grid.lo = options.domain.lo;
       grid.hi = options.domain.hi;

@@ -1,8 +1,11 @@
 #include "hymesh/pipeline.hpp"
 
 #include <chrono>
+#include <cmath>
 
+#include "hymesh/assemble.hpp"
 #include "hymesh/background_mesh.hpp"
+#include "hymesh/carve.hpp"
 #include "hymesh/io.hpp"
 
 namespace hymesh {
@@ -10,12 +13,16 @@ namespace hymesh {
 std::string_view stage_name(Stage s) {
   switch (s) {
     case Stage::background: return "background";
+    case Stage::viscous: return "viscous";
+    case Stage::full: return "full";
   }
   return "unknown";
 }
 
 std::optional<Stage> stage_from_name(std::string_view name) {
   if (name == "background") return Stage::background;
+  if (name == "viscous") return Stage::viscous;
+  if (name == "full") return Stage::full;
   return std::nullopt;
 }
 
@@ -39,7 +46,70 @@ std::vector<MetricSource> case_sources(const Case& c, const Geometry& geometry) 
   return sources;
 }
 
-PipelineResult run_pipeline(const Case& c, Stage last) {
+std::vector<MetricSource> front_sources(const ViscousResult& v, double reach) {
+  std::vector<MetricSource> out;
+  const ExtentOptions extent{ExtentKind::circle, 0.0, 0.0};
+  for (const std::vector<Index>& front : v.fronts) {
+    const std::size_t n = front.size();
+    for (std::size_t k = 0; k < n; ++k) {
+      const Vec2 a = v.layers.points[static_cast<std::size_t>(front[k])];
+      const Vec2 b = v.layers.points[static_cast<std::size_t>(front[(k + 1) % n])];
+      const Vec2 d = b - a;
+      const double len = std::hypot(d.x, d.y);
+      if (!(len > 0.0)) continue;
+      Box box = make_extent(a, b, extent);
+      const double grow = reach * len;
+      box.lo = {box.lo.x - grow, box.lo.y - grow};
+      box.hi = {box.hi.x + grow, box.hi.y + grow};
+      out.push_back({isotropic_metric(len), box});
+    }
+  }
+  return out;
+}
+
+namespace {
+
+// The barriers of carving: the viscous fronts, the bodies without layers and the outer loop
+// (the root box always extends beyond it: root_margin > 0 or a circle inside the square).
+struct Barriers {
+  std::vector<std::vector<Vec2>> barriers;
+  GapFronts gap;
+};
+
+Barriers carving_barriers(const Geometry& g, const ViscousResult& v) {
+  Barriers b;
+  std::vector<bool> layered(g.loops.size(), false);
+  for (Index l : v.front_loop) layered[static_cast<std::size_t>(l)] = true;
+  for (const std::vector<Index>& front : v.fronts) {
+    std::vector<Vec2> pts;
+    pts.reserve(front.size());
+    for (Index id : front) pts.push_back(v.layers.points[static_cast<std::size_t>(id)]);
+    b.barriers.push_back(std::move(pts));
+  }
+  for (std::size_t l = 0; l < g.loops.size(); ++l)
+    if (!layered[l]) {
+      b.barriers.push_back(g.loops[l].points);
+      b.gap.exposed_loops.push_back(g.loops[l].points);
+    }
+  if (!v.fronts.empty()) {
+    b.gap.viscous = &v.layers;
+    b.gap.viscous_fronts = v.fronts;
+  }
+  return b;
+}
+
+MeshForm assembled_form(OutputForm f) {
+  switch (f) {
+    case OutputForm::polygon: return MeshForm::polygon;
+    case OutputForm::mixed: return MeshForm::mixed;
+    case OutputForm::triangles: return MeshForm::triangles;
+  }
+  return MeshForm::polygon;
+}
+
+}  // namespace
+
+PipelineResult run_pipeline(const Case& c, Stage last, const PipelineOptions& options) {
   using Clock = std::chrono::steady_clock;
   PipelineResult r;
   auto timed = [&](const char* name, auto&& f) {
@@ -51,7 +121,20 @@ PipelineResult run_pipeline(const Case& c, Stage last) {
     r.geometry = build_geometry(c);
     r.geometry_report = validate_geometry(r.geometry);
   });
-  timed("sources", [&] { r.sources = case_sources(c, r.geometry); });
+  const bool layers = last != Stage::background;
+  if (layers) timed("viscous", [&] { r.viscous = extrude_layers(r.geometry, options.viscous); });
+  timed("sources", [&] {
+    r.sources = case_sources(c, r.geometry);
+    if (layers && options.front_sources) {
+      std::vector<MetricSource> more = front_sources(r.viscous, options.front_source_reach);
+      r.sources.insert(r.sources.end(), more.begin(), more.end());
+    }
+  });
+  if (last == Stage::viscous) {
+    // The layers alone; the tree is not needed.
+    r.mesh = r.viscous.layers;
+    return r;
+  }
   timed("tree", [&] {
     r.tree.emplace(build_split_tree(background_root_box(r.geometry, c.mesh.root_margin), r.sources,
                                     c.mesh.tree, &r.tree_stats));
@@ -62,11 +145,29 @@ PipelineResult run_pipeline(const Case& c, Stage last) {
   });
   timed("background", [&] {
     BackgroundOptions o;
-    o.form = c.mesh.output;
+    // Carving needs the voxels themselves; the case's form applies to the assembled mesh.
+    o.form = last == Stage::full ? OutputForm::polygon : c.mesh.output;
     o.boundary_marker = c.outer.boundary;
     r.mesh = background_mesh(*r.tree, o);
   });
-  (void)last;  // background is the only stage so far; later stages will run after it
+  if (last == Stage::background) return r;
+
+  Barriers b = carving_barriers(r.geometry, r.viscous);
+  timed("carve_stitch", [&] {
+    r.carved = carve_and_stitch(r.mesh, b.barriers, b.gap, options.carve, options.stitch,
+                                options.widen_rounds);
+  });
+  timed("assemble", [&] {
+    std::vector<const Mesh*> parts;
+    if (r.viscous.layers.num_cells() > 0) parts.push_back(&r.viscous.layers);
+    parts.push_back(&r.carved.carved.kept);
+    parts.push_back(&r.carved.stitch.mesh);
+    r.mesh = assemble_mesh(parts, {.form = assembled_form(c.mesh.output), .geometry = &r.geometry});
+  });
+  timed("check", [&] {
+    r.validity = check_mesh(r.mesh);
+    r.crossing_edges = count_crossing_edges(r.mesh);
+  });
   return r;
 }
 

@@ -31,6 +31,11 @@ void SegmentTree::build(std::span<const Segment> segments) {
     Index node, begin, end;
   };
   std::vector<Work> work;
+  struct Keyed {
+    double key;
+    Index item;
+  };
+  std::vector<Keyed> keyed;
   nodes_.push_back({});
   work.push_back({0, 0, n});
   while (!work.empty()) {
@@ -51,10 +56,16 @@ void SegmentTree::build(std::span<const Segment> segments) {
     }
     const bool split_x = centres.hi.x - centres.lo.x >= centres.hi.y - centres.lo.y;
     const Index mid = w.begin + (w.end - w.begin) / 2;
-    std::nth_element(items_.begin() + w.begin, items_.begin() + mid, items_.begin() + w.end,
-                     [&](Index a, Index b) {
-                       return split_x ? centre[a].x < centre[b].x : centre[a].y < centre[b].y;
-                     });
+    // Partition (key, item) pairs rather than items through an indirect comparison: the keys sit
+    // next to each other in memory.
+    keyed.resize(static_cast<std::size_t>(w.end - w.begin));
+    for (Index k = w.begin; k < w.end; ++k) {
+      const Vec2 c = centre[items_[k]];
+      keyed[k - w.begin] = {split_x ? c.x : c.y, items_[k]};
+    }
+    std::nth_element(keyed.begin(), keyed.begin() + (mid - w.begin), keyed.end(),
+                     [](const Keyed& a, const Keyed& b) { return a.key < b.key; });
+    for (Index k = w.begin; k < w.end; ++k) items_[k] = keyed[k - w.begin].item;
     const Index child = static_cast<Index>(nodes_.size());
     nodes_.push_back({});
     nodes_.push_back({});

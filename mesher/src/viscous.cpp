@@ -2,8 +2,9 @@
 // viscous_collision and viscous_cells in order.
 #include "hymesh/viscous.hpp"
 
-#include <cmath>
 #include <fmt/format.h>
+
+#include <cmath>
 
 #include "hymesh/error.hpp"
 #include "viscous_detail.hpp"
@@ -39,14 +40,14 @@ void check_options(const ViscousOptions& o) {
           fmt::format("concave threshold must be >= 0 degrees, got {}", o.concave_threshold_deg));
   require(o.blend_passes >= 0 && o.blend_passes <= 100,
           fmt::format("blend passes must be between 0 and 100, got {}", o.blend_passes));
-  require(std::isfinite(o.max_cell_angle_deg) && o.max_cell_angle_deg > 90.0 &&
-              o.max_cell_angle_deg <= 180.0,
-          fmt::format("maximum cell angle must be in (90, 180] degrees, got {}",
-                      o.max_cell_angle_deg));
-  require(std::isfinite(o.min_cell_angle_deg) && o.min_cell_angle_deg >= 0.0 &&
-              o.min_cell_angle_deg < 90.0,
-          fmt::format("minimum cell angle must be in [0, 90) degrees, got {}",
-                      o.min_cell_angle_deg));
+  require(
+      std::isfinite(o.max_cell_angle_deg) && o.max_cell_angle_deg > 90.0 &&
+          o.max_cell_angle_deg <= 180.0,
+      fmt::format("maximum cell angle must be in (90, 180] degrees, got {}", o.max_cell_angle_deg));
+  require(
+      std::isfinite(o.min_cell_angle_deg) && o.min_cell_angle_deg >= 0.0 &&
+          o.min_cell_angle_deg < 90.0,
+      fmt::format("minimum cell angle must be in [0, 90) degrees, got {}", o.min_cell_angle_deg));
 }
 
 void check_loop(const Loop& loop, std::size_t index) {
@@ -55,11 +56,12 @@ void check_loop(const Loop& loop, std::size_t index) {
   const double h0 = loop.first_height;
   if (!std::isfinite(h0) || h0 < 0.0)
     throw InputError(where, fmt::format("first-layer height must be a positive number (0 for no "
-                                        "layers), got {}", h0));
+                                        "layers), got {}",
+                                        h0));
   if (h0 == 0.0) return;
   if (!std::isfinite(loop.growth) || loop.growth <= 0.0)
-    throw InputError(where, fmt::format("growth rate must be a positive number, got {}",
-                                        loop.growth));
+    throw InputError(where,
+                     fmt::format("growth rate must be a positive number, got {}", loop.growth));
   if (loop.is_outer)
     throw InputError(where, "the outer boundary cannot carry viscous layers (first height set)");
   const std::size_t n = loop.points.size();
@@ -77,7 +79,8 @@ void check_loop(const Loop& loop, std::size_t index) {
   const double size = std::max(hi.x - lo.x, hi.y - lo.y);
   if (h0 >= size)
     throw InputError(where, fmt::format("first-layer height {} is not smaller than the body "
-                                        "(bounding box side {})", h0, size));
+                                        "(bounding box side {})",
+                                        h0, size));
 }
 
 }  // namespace

@@ -88,9 +88,11 @@ void settle(Plan& plan) {
       for (bool changed = true; changed;) {
         changed = false;
         for (Index k = 0; k < 2 * count; ++k)
-          if (at(k) > at(k - 1) + plan.max_layer_step) at(k) = at(k - 1) + plan.max_layer_step, changed = true;
+          if (at(k) > at(k - 1) + plan.max_layer_step)
+            at(k) = at(k - 1) + plan.max_layer_step, changed = true;
         for (Index k = 2 * count; k > 0; --k)
-          if (at(k) > at(k + 1) + plan.max_layer_step) at(k) = at(k + 1) + plan.max_layer_step, changed = true;
+          if (at(k) > at(k + 1) + plan.max_layer_step)
+            at(k) = at(k + 1) + plan.max_layer_step, changed = true;
       }
     }
   }
@@ -145,8 +147,10 @@ std::vector<FrontNode> walk_front(const Plan& plan, Index b) {
     const int step = from <= to ? 1 : -1;
     for (int lev = from;; lev += step) {
       FrontNode f{t, lev, -1, -1};
-      if (lev == from) f.edge_strip = plan.prev_stack(t);
-      else f.edge_stack = t;
+      if (lev == from)
+        f.edge_strip = plan.prev_stack(t);
+      else
+        f.edge_stack = t;
       if (front.empty() || !same_node(plan, front.back(), f)) front.push_back(f);
       if (lev == to) break;
     }
@@ -203,7 +207,7 @@ ViscousResult build_result(const Plan& plan, const Geometry& geometry) {
       const Loop& loop = geometry.loops[plan.bodies[plan.body[s]].loop];
       const Index seg = plan.strip_segment[s];
       int marker = seg < static_cast<Index>(loop.segment_marker.size()) ? loop.segment_marker[seg]
-                                                                         : kNoMarker;
+                                                                        : kNoMarker;
       if (marker == kNoMarker) {
         if (wall_marker == kNoMarker) wall_marker = mesh.marker_id("wall");
         marker = wall_marker;
@@ -223,10 +227,10 @@ ViscousResult build_result(const Plan& plan, const Geometry& geometry) {
       if (f.level != 0 || f.edge_strip < 0 || plan.fan_strip[f.edge_strip]) continue;
       const Index seg = plan.strip_segment[f.edge_strip];
       int marker = seg < static_cast<Index>(loop.segment_marker.size()) ? loop.segment_marker[seg]
-                                                                         : kNoMarker;
+                                                                        : kNoMarker;
       if (marker == kNoMarker) marker = mesh.marker_id("wall");
-      r.exposed.push_back({plan.bodies[b].loop, seg, ids[(j + ids.size() - 1) % ids.size()],
-                           ids[j], marker});
+      r.exposed.push_back(
+          {plan.bodies[b].loop, seg, ids[(j + ids.size() - 1) % ids.size()], ids[j], marker});
     }
     r.fronts.push_back(std::move(ids));
     r.front_loop.push_back(plan.bodies[b].loop);

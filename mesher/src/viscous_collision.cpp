@@ -102,17 +102,43 @@ void resolve_front_conflicts(Plan& plan, const Geometry& geometry, const Viscous
     }
   }
 
+  // Items [0, num_bare) are geometry (one tree, built once), items from num_bare on are the
+  // current round's front edges (a tree per round).
+  const Index num_bare = static_cast<Index>(bare.size());
+  const SegmentTree geometry_tree(bare);
+  std::vector<Segment> segs = bare;
+  std::vector<std::array<Index, 2>> ids = bare_ids;
+  std::vector<Index> owner_stack(bare.size(), -1);
+  std::vector<Index> owner_strip(bare.size(), -1);
+  std::vector<Segment> front_segs;
+  std::vector<std::uint8_t> dirty_edge;
+  // Rounds after the first re-query only the edges at stacks whose layers changed: two edges
+  // that both stayed in place were already found clear of each other.
+  std::vector<int> last_stack_layers, last_strip_layers;
+  std::vector<std::uint8_t> dirty(plan.num_stacks(), 1);
+
   const int max_rounds = 64;
   for (int round = 0;; ++round) {
     settle(plan);
     plan.stats.front_iterations = round + 1;
     const std::vector<Index> lb = level_bases(plan);
+    if (round > 0) {
+      for (Index s = 0; s < plan.num_stacks(); ++s) {
+        const Index p = plan.prev_stack(s);
+        dirty[s] = plan.stack_layers[s] != last_stack_layers[s] ||
+                   plan.strip_layers[s] != last_strip_layers[s] ||
+                   plan.strip_layers[p] != last_strip_layers[p];
+      }
+    }
+    last_stack_layers = plan.stack_layers;
+    last_strip_layers = plan.strip_layers;
 
     // Front edges of all bodies, each with what to shorten if it is in a conflict.
-    std::vector<Segment> segs = bare;
-    std::vector<std::array<Index, 2>> ids = bare_ids;
-    std::vector<Index> owner_stack(bare.size(), -1);
-    std::vector<Index> owner_strip(bare.size(), -1);
+    segs.resize(num_bare);
+    ids.resize(num_bare);
+    owner_stack.resize(num_bare);
+    owner_strip.resize(num_bare);
+    dirty_edge.assign(num_bare, 0);
     for (Index b = 0; b < static_cast<Index>(plan.bodies.size()); ++b) {
       const std::vector<FrontNode> front = walk_front(plan, b);
       const std::size_t m = front.size();
@@ -123,10 +149,17 @@ void resolve_front_conflicts(Plan& plan, const Geometry& geometry, const Viscous
         segs.push_back({plan.node_at(from.stack, from.level), plan.node_at(to.stack, to.level)});
         ids.push_back({node_id(plan, lb, from), node_id(plan, lb, to)});
         owner_stack.push_back(to.edge_stack);
+        dirty_edge.push_back(dirty[from.stack] || dirty[to.stack] ? 1 : 0);
         owner_strip.push_back(to.edge_strip >= 0 && to.level > 0 ? to.edge_strip : -1);
       }
     }
-    const SegmentTree tree(segs);
+    front_segs.assign(segs.begin() + num_bare, segs.end());
+    const SegmentTree front_tree(front_segs);
+    // visit(item) over both trees, in the unified item numbering.
+    auto visit_near = [&](const Segment& q, auto&& visit) {
+      if (!geometry_tree.visit_near(q, visit)) return false;
+      return front_tree.visit_near(q, [&](Index j) { return visit(j + num_bare); });
+    };
 
     std::vector<std::uint8_t> cut_stack(plan.num_stacks(), 0);
     std::vector<std::uint8_t> cut_strip(plan.num_stacks(), 0);
@@ -134,8 +167,10 @@ void resolve_front_conflicts(Plan& plan, const Geometry& geometry, const Viscous
     // Height of what would be shortened for an edge: its stack, or its strip's top; -1 for
     // geometry, which cannot move.
     auto owner_height = [&](Index item) {
-      if (owner_stack[item] >= 0) return plan.height(owner_stack[item], plan.stack_layers[owner_stack[item]]);
-      if (owner_strip[item] >= 0) return plan.height(owner_strip[item], plan.strip_layers[owner_strip[item]]);
+      if (owner_stack[item] >= 0)
+        return plan.height(owner_stack[item], plan.stack_layers[owner_stack[item]]);
+      if (owner_strip[item] >= 0)
+        return plan.height(owner_strip[item], plan.strip_layers[owner_strip[item]]);
       return -1.0;
     };
     auto cut = [&](Index item) {
@@ -152,7 +187,6 @@ void resolve_front_conflicts(Plan& plan, const Geometry& geometry, const Viscous
     // Queries in parallel, each thread listing its conflicts; cuts are applied serially.
     // Geometry is validated input: its segments are only checked against front edges, and the
     // queries start from front edges (items from num_bare on).
-    const Index num_bare = static_cast<Index>(bare.size());
     const Index count = static_cast<Index>(segs.size());
     std::vector<std::array<Index, 2>> conflicts;
 #pragma omp parallel
@@ -160,9 +194,11 @@ void resolve_front_conflicts(Plan& plan, const Geometry& geometry, const Viscous
       std::vector<std::array<Index, 2>> mine;
 #pragma omp for schedule(static) nowait
       for (Index i = num_bare; i < count; ++i) {
-        tree.visit_near(segs[i], [&](Index j) {
-          if ((j > i || j < num_bare) && segments_conflict(segs[i].a, segs[i].b, ids[i][0], ids[i][1], segs[j].a,
-                                         segs[j].b, ids[j][0], ids[j][1]))
+        if (!dirty_edge[i]) continue;
+        visit_near(segs[i], [&](Index j) {
+          if ((j > i || !dirty_edge[j]) &&
+              segments_conflict(segs[i].a, segs[i].b, ids[i][0], ids[i][1], segs[j].a, segs[j].b,
+                                ids[j][0], ids[j][1]))
             mine.push_back({i, j});
           return true;
         });
@@ -173,18 +209,19 @@ void resolve_front_conflicts(Plan& plan, const Geometry& geometry, const Viscous
     for (const auto& [i, j] : conflicts) blame(i, j);
 
     // Room for stitching: the extension of each stack beyond its top must not reach any front.
-    // Pairs (stack, front edge) where it does; -1 - s marks nothing.
+    // hit[s]: the first front edge the extension of stack s meets, or -1.
     if (options.front_clearance > 0.0) {
       const Index ns = plan.num_stacks();
       std::vector<Index> hit(ns, -1);
 #pragma omp parallel for schedule(static)
       for (Index s = 0; s < ns; ++s) {
         const int n = plan.stack_layers[s];
-        if (n == 0) continue;
+        // A spacing rule, not validity: later rounds re-check moved stacks only.
+        if (n == 0 || !dirty[s]) continue;
         const Vec2 top = plan.node_at(s, n);
         const Index top_id = lb[s] + n - 1;
         const Segment ext{top, top + options.front_clearance * plan.height(s, n) * plan.dir[s]};
-        tree.visit_near(ext, [&](Index j) {
+        visit_near(ext, [&](Index j) {
           if (ids[j][0] == top_id || ids[j][1] == top_id) return true;
           if (!segments_intersect(ext.a, ext.b, segs[j].a, segs[j].b)) return true;
           hit[s] = j;

@@ -32,15 +32,15 @@ struct Plan {
   std::vector<Body> bodies;
   // Per stack.
   std::vector<Index> body;
-  std::vector<Index> wall_node;  // node id of the base
-  std::vector<Index> loop_point; // point index within the loop
+  std::vector<Index> wall_node;   // node id of the base
+  std::vector<Index> loop_point;  // point index within the loop
   std::vector<Vec2> base;
-  std::vector<Vec2> dir;          // unit
-  std::vector<double> spacing;    // local surface spacing at the base
+  std::vector<Vec2> dir;        // unit
+  std::vector<double> spacing;  // local surface spacing at the base
   std::vector<std::uint8_t> in_fan;
   std::vector<int> raw_aspect_layers;  // layers wanted by the aspect-ratio rule alone
   std::vector<int> aspect_layers;      // the same after grading along the loop
-  std::vector<int> wanted;         // after caps and reductions
+  std::vector<int> wanted;             // after caps and reductions
   // Per strip (same index as its first stack).
   std::vector<std::uint8_t> fan_strip;
   std::vector<Index> strip_segment;  // segment index within the loop, or -1 for fan strips

@@ -20,7 +20,9 @@ double radians(double deg) { return deg * std::numbers::pi / 180.0; }
 // Turning angle at point i of a loop: positive for a left turn. The domain is on the left, so a
 // left turn is a concave corner of the domain (normals converge) and a right turn a convex one
 // (a trailing edge seen from the flow: normals diverge).
-double turning_angle(Vec2 e_in, Vec2 e_out) { return std::atan2(cross(e_in, e_out), dot(e_in, e_out)); }
+double turning_angle(Vec2 e_in, Vec2 e_out) {
+  return std::atan2(cross(e_in, e_out), dot(e_in, e_out));
+}
 
 void add_stack(Plan& plan, Index body, Index wall_node, Index point, Vec2 base, Vec2 dir,
                double spacing, bool fan) {
@@ -64,7 +66,8 @@ void blend_concave(Plan& plan, Index b, const std::vector<double>& turn,
       next[k] = plan.dir[s];
       const Index i = plan.loop_point[s];
       if (plan.in_fan[s] || !near[i]) continue;
-      const Vec2 sum = plan.dir[plan.prev_stack(s)] + 2.0 * plan.dir[s] + plan.dir[plan.next_stack(s)];
+      const Vec2 sum =
+          plan.dir[plan.prev_stack(s)] + 2.0 * plan.dir[s] + plan.dir[plan.next_stack(s)];
       if (norm(sum) == 0.0) continue;
       const Vec2 d = normalized(sum);
       const Vec2 nu_in = seg_normal[(i + n - 1) % n];
@@ -136,12 +139,12 @@ Plan plan_stacks(const Geometry& geometry, const ViscousOptions& options) {
         // its neighbours' instead of one strip fanning out over the whole turn.
         const int parts = std::max(1, static_cast<int>(std::ceil(-turn[i] / fan_step)));
         for (int j = 0; j <= parts; ++j)
-          add_stack(plan, b, wall, i, loop.points[i],
-                    rotated(seg_normal[im], turn[i] * j / parts), spacing, true);
+          add_stack(plan, b, wall, i, loop.points[i], rotated(seg_normal[im], turn[i] * j / parts),
+                    spacing, true);
         ++plan.stats.fan_corners;
       } else {
-        add_stack(plan, b, wall, i, loop.points[i], rotated(seg_normal[im], 0.5 * turn[i]),
-                  spacing, false);
+        add_stack(plan, b, wall, i, loop.points[i], rotated(seg_normal[im], 0.5 * turn[i]), spacing,
+                  false);
       }
     }
     plan.bodies[b].num_stacks = plan.num_stacks() - plan.bodies[b].first_stack;

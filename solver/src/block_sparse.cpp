@@ -1,4 +1,3 @@
-#include "parallel.hpp"
 #include "hymesh/block_sparse.hpp"
 
 #include <Eigen/LU>
@@ -6,6 +5,7 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <stdexcept>
+#include "parallel.hpp"
 
 namespace hymesh {
 

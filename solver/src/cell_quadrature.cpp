@@ -1,7 +1,8 @@
 #include "hymesh/cell_quadrature.hpp"
 
-#include <array>
 #include <fmt/core.h>
+
+#include <array>
 
 #include "hymesh/error.hpp"
 
@@ -52,14 +53,19 @@ constexpr std::array<TrianglePoint, 7> kDegree5{{
 
 std::span<const TrianglePoint> triangle_rule(int degree) {
   switch (degree) {
-    case 1: return kDegree1;
-    case 2: return kDegree2;
+    case 1:
+      return kDegree1;
+    case 2:
+      return kDegree2;
     case 3:
-    case 4: return kDegree4;
-    case 5: return kDegree5;
+    case 4:
+      return kDegree4;
+    case 5:
+      return kDegree5;
     default:
-      throw InputError("quadrature", fmt::format("no triangle rule of degree {} (available: 1 to {})",
-                                                 degree, kMaxTriangleDegree));
+      throw InputError("quadrature",
+                       fmt::format("no triangle rule of degree {} (available: 1 to {})", degree,
+                                   kMaxTriangleDegree));
   }
 }
 
@@ -75,13 +81,14 @@ void cell_quadrature(const Mesh& mesh, Index c, int degree, std::vector<Quadratu
   const auto nodes = mesh.cell(c);
   const std::size_t n = nodes.size();
   if (n == 3) {  // a triangle needs no splitting
-    triangle_quadrature(mesh.points[nodes[0]], mesh.points[nodes[1]], mesh.points[nodes[2]],
-                        degree, out);
+    triangle_quadrature(mesh.points[nodes[0]], mesh.points[nodes[1]], mesh.points[nodes[2]], degree,
+                        out);
     return;
   }
   const Vec2 centre = cell_centroid(mesh, c);
   for (std::size_t i = 0; i < n; ++i) {
-    triangle_quadrature(centre, mesh.points[nodes[i]], mesh.points[nodes[(i + 1) % n]], degree, out);
+    triangle_quadrature(centre, mesh.points[nodes[i]], mesh.points[nodes[(i + 1) % n]], degree,
+                        out);
   }
 }
 

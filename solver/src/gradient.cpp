@@ -1,7 +1,7 @@
-#include "parallel.hpp"
 #include "hymesh/gradient.hpp"
 
 #include <cmath>
+#include "parallel.hpp"
 
 namespace hymesh {
 

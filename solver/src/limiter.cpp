@@ -1,8 +1,8 @@
-#include "parallel.hpp"
 #include "hymesh/limiter.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include "parallel.hpp"
 
 namespace hymesh {
 

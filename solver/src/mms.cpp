@@ -1,9 +1,10 @@
 #include "hymesh/mms.hpp"
 
+#include <fmt/core.h>
+
 #include <algorithm>
 #include <cassert>
 #include <cmath>
-#include <fmt/core.h>
 
 #include "hymesh/cell_quadrature.hpp"
 #include "hymesh/error.hpp"
@@ -41,9 +42,10 @@ std::array<T, 4> conserved_of(const std::array<T, 4>& w, double gamma) {
 MmsSet mms_set_from_name(std::string_view name) {
   if (name == "supersonic") return MmsSet::supersonic;
   if (name == "subsonic") return MmsSet::subsonic;
-  throw InputError("mms", fmt::format("unknown manufactured solution '{}' (expected 'supersonic' or "
-                                      "'subsonic')",
-                                      name));
+  throw InputError("mms",
+                   fmt::format("unknown manufactured solution '{}' (expected 'supersonic' or "
+                               "'subsonic')",
+                               name));
 }
 
 std::string_view mms_set_name(MmsSet set) {
@@ -57,7 +59,8 @@ ManufacturedSolution::ManufacturedSolution(const std::array<MmsTerm, 4>& rows, d
                                            double length)
     : rows_(rows), gamma_(gamma), length_(length) {
   if (!(gamma > 1.0)) throw InputError("mms", fmt::format("gamma must exceed 1, got {}", gamma));
-  if (!(length > 0.0)) throw InputError("mms", fmt::format("length must be positive, got {}", length));
+  if (!(length > 0.0))
+    throw InputError("mms", fmt::format("length must be positive, got {}", length));
 }
 
 State4 ManufacturedSolution::primitive(Vec2 p) const { return primitive<double>(p.x, p.y); }

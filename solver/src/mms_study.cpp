@@ -1,10 +1,11 @@
 #include "hymesh/mms_study.hpp"
 
+#include <fmt/core.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ctime>
-#include <fmt/core.h>
 
 #include "hymesh/error.hpp"
 #include "hymesh/fv_geometry.hpp"
@@ -16,9 +17,10 @@ MmsMeshResult run_mms_on_mesh(const Mesh& mesh, const ManufacturedSolution& mms,
                               const MmsRunOptions& options) {
   if (mesh.num_cells() == 0) throw InputError("mms", "the mesh has no cells");
   if (mms.gamma() != kGamma) {
-    throw InputError("mms", fmt::format("the solver's gas has gamma = {}, the manufactured solution "
-                                        "gamma = {}",
-                                        kGamma, mms.gamma()));
+    throw InputError("mms",
+                     fmt::format("the solver's gas has gamma = {}, the manufactured solution "
+                                 "gamma = {}",
+                                 kGamma, mms.gamma()));
   }
   MmsMeshResult r;
   r.cells = mesh.num_cells();
@@ -48,7 +50,8 @@ MmsMeshResult run_mms_on_mesh(const Mesh& mesh, const ManufacturedSolution& mms,
   // residual of the uniform state of the constants phi0, so "drop by N orders" means the same
   // absolute convergence as a run from a cold start, not N orders below the (small) residual of
   // the exact averages.
-  const std::vector<double> exact_avg = mms_exact_cell_averages(mesh, mms, options.quadrature_degree);
+  const std::vector<double> exact_avg =
+      mms_exact_cell_averages(mesh, mms, options.quadrature_degree);
   std::vector<Conserved> U(static_cast<std::size_t>(geo.num_cells()));
   for (std::size_t c = 0; c < U.size(); ++c) {
     for (std::size_t k = 0; k < 4; ++k) U[c][k] = exact_avg[4 * c + k];
@@ -73,9 +76,10 @@ MmsMeshResult run_mms_on_mesh(const Mesh& mesh, const ManufacturedSolution& mms,
   r.residual_initial = sr.initial_residual;
   r.residual_final = sr.final_residual;
   r.converged = sr.converged;
+  r.message = sr.message;
   if (sr.diverged) {
-    throw InputError("mms", fmt::format("the solve diverged on a mesh of {} cells: {}", r.cells,
-                                        sr.message));
+    r.diverged = true;
+    return r;
   }
 
   std::vector<double> numerical(4 * static_cast<std::size_t>(geo.num_cells()));
@@ -88,7 +92,8 @@ MmsMeshResult run_mms_on_mesh(const Mesh& mesh, const ManufacturedSolution& mms,
   return r;
 }
 
-std::vector<double> observed_orders(const std::vector<MmsMeshResult>& runs, int which, int variable) {
+std::vector<double> observed_orders(const std::vector<MmsMeshResult>& runs, int which,
+                                    int variable) {
   std::vector<double> orders;
   const auto pick = [&](const MmsMeshResult& m) {
     const ErrorNorms& e = m.error;

@@ -1,10 +1,10 @@
-#include "parallel.hpp"
 #include "hymesh/residual.hpp"
 
 #include <cmath>
 #include <fmt/format.h>
 
 #include "hymesh/error.hpp"
+#include "parallel.hpp"
 
 namespace hymesh {
 

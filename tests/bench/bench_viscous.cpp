@@ -7,10 +7,10 @@
 //                                      30P30N slat cove, flap gap, main-element cove corner, rods,
 //                                      star) into DIR, and the viscous quality table on stdout.
 #include <benchmark/benchmark.h>
+#include <fmt/format.h>
 
 #include <cstring>
 #include <filesystem>
-#include <fmt/format.h>
 #include <iostream>
 
 #include "../mesher/viscous_cases.hpp"
@@ -20,7 +20,8 @@
 
 namespace {
 
-const std::filesystem::path kData = std::filesystem::path(__FILE__).parent_path() / ".." / ".." / "cases";
+const std::filesystem::path kData =
+    std::filesystem::path(__FILE__).parent_path() / ".." / ".." / "cases";
 
 // Every segment split into `parts` equal pieces (corners and shape kept exactly).
 hymesh::Geometry refined(hymesh::Geometry g, int parts) {
@@ -33,7 +34,8 @@ hymesh::Geometry refined(hymesh::Geometry g, int parts) {
       for (int k = 0; k < parts; ++k) pts.push_back(a + (static_cast<double>(k) / parts) * (b - a));
     }
     loop.points = std::move(pts);
-    loop.segment_marker.assign(loop.points.size(), loop.segment_marker.empty() ? 0 : loop.segment_marker[0]);
+    loop.segment_marker.assign(loop.points.size(),
+                               loop.segment_marker.empty() ? 0 : loop.segment_marker[0]);
   }
   return g;
 }
@@ -81,15 +83,16 @@ void pictures(const std::filesystem::path& dir) {
     const char* name;
     hymesh::PlotWindow window;
   };
-  auto draw = [&](const std::string& label, const hymesh::Geometry& g, const std::vector<View>& views) {
+  auto draw = [&](const std::string& label, const hymesh::Geometry& g,
+                  const std::vector<View>& views) {
     const hymesh::ViscousResult r = hymesh::extrude_layers(g, {});
     const auto q = hymesh::summarize_quality(r.layers);
     const auto& v = q.region[static_cast<int>(hymesh::Region::viscous)];
-    std::cout << fmt::format("{}: {} cells ({} quads, {} triangles), {} points, {} negative, "
-                             "{} exposed segments, {} reduced by geometry, {} by fronts\n",
-                             label, v.cells, v.quads, v.triangles, v.points, v.negative_cells,
-                             r.exposed.size(), r.stats.reduced_by_geometry,
-                             r.stats.reduced_by_fronts);
+    std::cout << fmt::format(
+        "{}: {} cells ({} quads, {} triangles), {} points, {} negative, "
+        "{} exposed segments, {} reduced by geometry, {} by fronts\n",
+        label, v.cells, v.quads, v.triangles, v.points, v.negative_cells, r.exposed.size(),
+        r.stats.reduced_by_geometry, r.stats.reduced_by_fronts);
     const auto& names = hymesh::quality_metric_names();
     for (int k = 0; k < hymesh::kNumQualityMetrics; ++k)
       std::cout << fmt::format("  {:16s} min {:12.6g} mean {:12.6g} max {:12.6g}\n", names[k],

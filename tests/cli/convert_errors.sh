@@ -27,11 +27,14 @@ MARKER_ELEMS= 4
 3 2 3
 3 3 0'
 
-# name | file text | line the message must name | piece of the message
+# name | file text | line the message must name | piece of the message. The input is read before
+# anything is written, so the output format matters little: every format for the first case,
+# two for the rest (each run costs a program start).
+outputs="out.vtu out.su2 out.msh out.h5"
 check_bad() {
   local name=$1 text=$2 line=$3 what=$4
   printf '%s' "$text" > "$tmp/$name"
-  for out in out.vtu out.su2 out.msh out.h5; do
+  for out in $outputs; do
     rm -rf "$tmp/outdir" && mkdir "$tmp/outdir"
     "$hymesh" convert "$tmp/$name" "$tmp/outdir/$out" > "$tmp/stdout" 2> "$tmp/stderr"
     local rc=$?
@@ -43,6 +46,7 @@ check_bad() {
 }
 
 check_bad empty.su2 "" 1 "empty file"
+outputs="out.vtu out.msh"
 check_bad truncated.su2 "$(printf '%s' "$good_su2" | head -n 7)" 8 "end of file"
 check_bad nan.su2 "$(printf '%s' "$good_su2" | sed '7s/.*/1 nan/')" 7 "not a finite"
 check_bad code.su2 "$(printf '%s' "$good_su2" | sed '4s/^5/8/')" 4 "unknown element type code 8"

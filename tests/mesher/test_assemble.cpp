@@ -155,6 +155,38 @@ TEST(Assemble, GapReachingTheOuterBoundaryKeepsItsMarkers) {
   EXPECT_NEAR(v.cell_area, 4.0 + test::polygon_area(body), 1e-12);
 }
 
+TEST(Assemble, OuterLoopInsideTheBackgroundBox) {
+  // The root box larger than the outer boundary (a circle): the outer loop is a barrier, the voxels
+  // beyond it are enclosed, and the stitch fills the gap up to the outer loop as well.
+  const Mesh bg = test::voxel_mesh(test::quadtree_leaves(-2.0, 2.0, 32, [](const test::Leaf&, int) { return false; }));
+  auto outer = test::circle_cw({0.0, 0.0}, 1.8, 120);
+  std::reverse(outer.begin(), outer.end());  // counter-clockwise: the domain inside
+  const auto body = test::circle_cw({0.1, 0.0}, 0.4, 40);
+  GapFronts fronts;
+  fronts.exposed_loops = {outer, body};
+  const CarvedStitch cs = carve_and_stitch(bg, fronts.exposed_loops, fronts);
+  EXPECT_TRUE(cs.carved.front_boundary.empty());
+  EXPECT_EQ(cs.carved.fronts.size(), 2u);
+  EXPECT_GE(cs.stitch.min_angle_deg, 20.0);
+  Geometry g;
+  Loop o, w;
+  o.points = outer;
+  o.is_outer = true;
+  o.segment_marker.assign(outer.size(), g.marker_id("farfield"));
+  w.points = body;
+  w.segment_marker.assign(body.size(), g.marker_id("wall"));
+  g.loops = {o, w};
+  const Mesh* parts[] = {&cs.carved.kept, &cs.stitch.mesh};
+  for (MeshForm form : {MeshForm::polygon, MeshForm::triangles}) {
+    const Mesh m = assemble_mesh(parts, {.form = form, .geometry = &g});
+    const ValidityReport v = check_mesh(m);
+    EXPECT_TRUE(v.ok(1e-10)) << v.summary();
+    EXPECT_NEAR(v.cell_area, test::polygon_area(outer) + test::polygon_area(body), 1e-12);
+    EXPECT_EQ(count_marker(m, "farfield"), 120);
+    EXPECT_EQ(count_marker(m, "wall"), 40);
+  }
+}
+
 TEST(Assemble, PicturesOfTheStitchedExample) {
   // Pictures for people (region colours as in the thesis); written only when asked for.
   const char* dir = std::getenv("HYMESH_PICTURE_DIR");

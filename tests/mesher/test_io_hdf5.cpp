@@ -320,7 +320,8 @@ TEST_F(Hdf5Io, RefusedWriteLeavesNoFileAndKeepsTheOldOne) {
 
   // A folder that does not exist: an InputError, not an HDF5 stack dump.
   ::testing::internal::CaptureStderr();
-  EXPECT_NE(input_error_of([&] { write_hdf5(path("no/such/dir/x.h5"), good); }).find("x.h5"), std::string::npos);
+  const std::string no_dir = input_error_of([&] { write_hdf5(path("no/such/dir/x.h5"), good); });
+  EXPECT_NE(no_dir.find(path("no/such/dir/x.h5").string() + ": cannot write: the folder"), std::string::npos) << no_dir;
   EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
   EXPECT_EQ(files(), (std::vector<std::string>{"out.h5", "out.xdmf"}));
 }

@@ -13,8 +13,8 @@ namespace hymesh {
 namespace {
 
 // The structured-point families (the polygon families have their own test).
-constexpr MeshFamily kAll[] = {MeshFamily::quads, MeshFamily::perturbed_quads, MeshFamily::triangles,
-                               MeshFamily::jittered_triangles};
+constexpr MeshFamily kAll[] = {MeshFamily::quads, MeshFamily::perturbed_quads,
+                               MeshFamily::triangles, MeshFamily::jittered_triangles};
 
 double total_area(const Mesh& m) {
   double a = 0.0;
@@ -125,8 +125,10 @@ TEST(MeshFamilies, LevelsHalveTheSpacing) {
   FamilyOptions o;
   o.base = 5;
   for (MeshFamily f : kAll) {
-    const double h0 = std::sqrt(total_area(family_mesh(f, 0, o)) / family_mesh(f, 0, o).num_cells());
-    const double h1 = std::sqrt(total_area(family_mesh(f, 1, o)) / family_mesh(f, 1, o).num_cells());
+    const double h0 =
+        std::sqrt(total_area(family_mesh(f, 0, o)) / family_mesh(f, 0, o).num_cells());
+    const double h1 =
+        std::sqrt(total_area(family_mesh(f, 1, o)) / family_mesh(f, 1, o).num_cells());
     EXPECT_NEAR(h0 / h1, 2.0, 1e-12);
   }
 }

@@ -55,7 +55,8 @@ TEST(SegmentTree, IntersectionCountMatchesAllPairs) {
   long via_tree = 0, all_pairs = 0;
   for (Index i = 0; i < static_cast<Index>(segs.size()); ++i) {
     tree.visit_near(segs[i], [&](Index j) {
-      if (j > i && hymesh::segments_intersect(segs[i].a, segs[i].b, segs[j].a, segs[j].b)) ++via_tree;
+      if (j > i && hymesh::segments_intersect(segs[i].a, segs[i].b, segs[j].a, segs[j].b))
+        ++via_tree;
       return true;
     });
     for (Index j = i + 1; j < static_cast<Index>(segs.size()); ++j)

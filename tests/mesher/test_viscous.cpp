@@ -1,9 +1,9 @@
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <fmt/format.h>
 #include <iostream>
 #include <map>
 #include <numbers>
@@ -107,8 +107,7 @@ void expect_valid_layers(const Geometry& g, const ViscousResult& r, const std::s
       if (k == b + 1) {
         worst_first = std::max(worst_first, std::abs(h / loop.first_height - 1.0));
       } else {
-        const double prev =
-            norm(m.points[r.stack_nodes[k - 1]] - m.points[r.stack_nodes[k - 2]]);
+        const double prev = norm(m.points[r.stack_nodes[k - 1]] - m.points[r.stack_nodes[k - 2]]);
         worst_ratio = std::max(worst_ratio, std::abs(h / prev / (1.0 + loop.growth) - 1.0));
       }
     }
@@ -121,8 +120,9 @@ void expect_valid_layers(const Geometry& g, const ViscousResult& r, const std::s
 void print_quality(const Mesh& m, const std::string& label) {
   const auto summary = hymesh::summarize_quality(m);
   const auto& v = summary.region[static_cast<int>(hymesh::Region::viscous)];
-  std::cout << fmt::format("{}: viscous cells {} (quads {}, triangles {}), points {}, negative {}\n",
-                           label, v.cells, v.quads, v.triangles, v.points, v.negative_cells);
+  std::cout << fmt::format(
+      "{}: viscous cells {} (quads {}, triangles {}), points {}, negative {}\n", label, v.cells,
+      v.quads, v.triangles, v.points, v.negative_cells);
   const auto& names = hymesh::quality_metric_names();
   for (int k = 0; k < hymesh::kNumQualityMetrics; ++k)
     std::cout << fmt::format("  {:16s} min {:12.6g} mean {:12.6g} max {:12.6g}\n", names[k],
@@ -140,7 +140,8 @@ double min_quad_angle_away_from_sharp_corners(const Geometry& g, const Mesh& m, 
     for (std::size_t i = 0; i < n; ++i) {
       const Vec2 e0 = loop.points[i] - loop.points[(i + n - 1) % n];
       const Vec2 e1 = loop.points[(i + 1) % n] - loop.points[i];
-      if (std::atan2(cross(e0, e1), dot(e0, e1)) < -std::numbers::pi / 3) sharp.push_back(loop.points[i]);
+      if (std::atan2(cross(e0, e1), dot(e0, e1)) < -std::numbers::pi / 3)
+        sharp.push_back(loop.points[i]);
     }
   }
   double worst = 180.0;
@@ -185,9 +186,9 @@ TEST(Viscous, BluntNaca0012) {
   EXPECT_EQ(r.exposed.size(), 0u);
   EXPECT_GE(min_quad_angle_away_from_sharp_corners(g, r.layers, 0.0), 10.0);
   print_quality(r.layers, "naca0012 blunt");
-  maybe_write_pictures(r.layers, "naca0012",
-                       {{"leading_edge", around({0.0, 0.0}, 0.03)},
-                        {"trailing_edge", around({1.0, 0.0}, 0.01)}});
+  maybe_write_pictures(
+      r.layers, "naca0012",
+      {{"leading_edge", around({0.0, 0.0}, 0.03)}, {"trailing_edge", around({1.0, 0.0}, 0.01)}});
 }
 
 TEST(Viscous, Rae2822SharpTrailingEdgeAndCusp) {
@@ -198,9 +199,9 @@ TEST(Viscous, Rae2822SharpTrailingEdgeAndCusp) {
   EXPECT_GT(r.stats.triangles, 0);
   EXPECT_GE(min_quad_angle_away_from_sharp_corners(g, r.layers, 0.0), 10.0);
   print_quality(r.layers, "rae2822");
-  maybe_write_pictures(r.layers, "rae2822",
-                       {{"leading_edge", around({0.0, 0.0}, 0.03)},
-                        {"trailing_edge", around({1.0, 0.0}, 0.01)}});
+  maybe_write_pictures(
+      r.layers, "rae2822",
+      {{"leading_edge", around({0.0, 0.0}, 0.03)}, {"trailing_edge", around({1.0, 0.0}, 0.01)}});
 
   // Without fans the thesis's behaviour: the strips at the sharp edge fan out over the whole
   // turn, their skewed cells are removed, and the layers stay valid.
@@ -261,7 +262,8 @@ TEST(Viscous, CloseRodsReduceInTheGaps) {
   double tallest = 0.0, shortest = 1e9;
   for (std::size_t s = 0; s + 1 < r.stack_offsets.size(); ++s) {
     const Index b = r.stack_offsets[s], e = r.stack_offsets[s + 1];
-    const double h = norm(r.layers.points[r.stack_nodes[e - 1]] - r.layers.points[r.stack_nodes[b]]);
+    const double h =
+        norm(r.layers.points[r.stack_nodes[e - 1]] - r.layers.points[r.stack_nodes[b]]);
     tallest = std::max(tallest, h);
     shortest = std::min(shortest, h);
   }
@@ -284,7 +286,8 @@ TEST(Viscous, SharpConcaveStar) {
                        {{"overview", around({0.0, 0.0}, 1.2)},
                         {"tip", around({1.0, 0.0}, 0.1)},
                         {"notch", around({0.45 * std::cos(std::numbers::pi / 6),
-                                          0.45 * std::sin(std::numbers::pi / 6)}, 0.1)}});
+                                          0.45 * std::sin(std::numbers::pi / 6)},
+                                         0.1)}});
 }
 
 // The stack stops at the first layer whose aspect ratio against the surface spacing is within
@@ -380,7 +383,6 @@ TEST(Viscous, FrontChecksSeparateLayersThatTestVectorsMiss) {
   EXPECT_GT(r.stats.reduced_by_fronts, 0);
   EXPECT_EQ(r.stats.fan_corners, 8);
   maybe_write_pictures(r.layers, "plates", {{"gap", around({0.002, 0.0}, 0.03)}});
-
 }
 
 TEST(Viscous, ThirtyP30NWithoutFansStaysValid) {

@@ -72,7 +72,8 @@ inline Geometry biplane(const std::filesystem::path& cases, double h0 = 1e-4) {
   Geometry g;
   const int wall = g.marker_id("wall");
   g.loops.push_back(read_body(cases / "naca0012" / "naca0012_blunt.dat", "lower", h0, wall));
-  g.loops.push_back(read_body(cases / "naca0012" / "naca0012_blunt.dat", "upper", h0, wall, {0.0, 1.0}));
+  g.loops.push_back(
+      read_body(cases / "naca0012" / "naca0012_blunt.dat", "upper", h0, wall, {0.0, 1.0}));
   return finish(std::move(g));
 }
 
@@ -80,7 +81,8 @@ inline Geometry p30p30n(const std::filesystem::path& cases, double h0 = 2e-5) {
   Geometry g;
   const int wall = g.marker_id("wall");
   for (const char* part : {"slat", "main", "flap"})
-    g.loops.push_back(read_body(cases / "30p30n" / (std::string("30p30n_") + part + ".dat"), part, h0, wall));
+    g.loops.push_back(
+        read_body(cases / "30p30n" / (std::string("30p30n_") + part + ".dat"), part, h0, wall));
   return finish(std::move(g));
 }
 
@@ -120,7 +122,8 @@ inline Geometry star(int tips, double inner, int per_edge, double h0) {
   for (std::size_t i = 0; i < corners.size(); ++i) {
     const Vec2 a = corners[i];
     const Vec2 b = corners[(i + 1) % corners.size()];
-    for (int k = 0; k < per_edge; ++k) pts.push_back(a + (static_cast<double>(k) / per_edge) * (b - a));
+    for (int k = 0; k < per_edge; ++k)
+      pts.push_back(a + (static_cast<double>(k) / per_edge) * (b - a));
   }
   Geometry g;
   const int wall = g.marker_id("wall");

@@ -68,10 +68,14 @@ TEST(Mms, PrimitiveFollowsRoysTable) {
 
   const ManufacturedSolution sub(MmsSet::subsonic);
   const auto s = sub.primitive(Vec2{x, y});
-  EXPECT_NEAR(s[0], 1.0 + 0.1 * std::sin(0.75 * kPi * x) + 0.15 * std::cos(kPi * y) +
-                        0.08 * std::cos(1.25 * kPi * x * y), 1e-15);
-  EXPECT_NEAR(s[3], 1e5 - 0.3e5 * std::cos(kPi * x) + 0.2e5 * std::sin(1.25 * kPi * y) -
-                        0.25e5 * std::sin(0.75 * kPi * x * y), 1e-9);
+  EXPECT_NEAR(s[0],
+              1.0 + 0.1 * std::sin(0.75 * kPi * x) + 0.15 * std::cos(kPi * y) +
+                  0.08 * std::cos(1.25 * kPi * x * y),
+              1e-15);
+  EXPECT_NEAR(s[3],
+              1e5 - 0.3e5 * std::cos(kPi * x) + 0.2e5 * std::sin(1.25 * kPi * y) -
+                  0.25e5 * std::sin(0.75 * kPi * x * y),
+              1e-9);
 }
 
 TEST(Mms, MachRegimeOnUnitSquare) {
@@ -85,8 +89,10 @@ TEST(Mms, MachRegimeOnUnitSquare) {
         ASSERT_GT(w[0], 0.0);
         ASSERT_GT(w[3], 0.0);
         const double mach = std::hypot(w[1], w[2]) / std::sqrt(1.4 * w[3] / w[0]);
-        if (which == 0) min_sup = std::min(min_sup, mach);
-        else max_sub = std::max(max_sub, mach);
+        if (which == 0)
+          min_sup = std::min(min_sup, mach);
+        else
+          max_sub = std::max(max_sub, mach);
       }
     }
   }
@@ -164,40 +170,42 @@ TEST(Mms, SourceIntegralsSatisfyDivergenceTheorem) {
   const double gw[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889,
                         0.4786286704993665, 0.2369268850561891};
   for (MmsSet set : {MmsSet::supersonic, MmsSet::subsonic}) {
-   for (int cells : {6, 12}) {
-    const ManufacturedSolution mms(set);
-    const Mesh m = grid(cells, cells - 1, 0.0, 0.0, 1.0, 1.0, 0.3);
-    const auto integrals = mms_source_integrals(m, mms);
-    std::array<double, 4> total{};
-    for (Index c = 0; c < m.num_cells(); ++c)
-      for (std::size_t k = 0; k < 4; ++k) total[k] += integrals[4 * c + k];
-    // Boundary of the skewed grid: its left and right sides are straight (sin(0) = sin(pi) = 0),
-    // top and bottom are straight too (t(1 - t) = 0): the unit square, counter-clockwise.
-    const Vec2 corners[5] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}, {0, 0}};
-    std::array<double, 4> boundary{};
-    for (int e = 0; e < 4; ++e) {
-      const Vec2 a = corners[e], b = corners[e + 1];
-      const Vec2 n{b.y - a.y, -(b.x - a.x)};  // outward, length of the side
-      // 16 panels of 5-point Gauss-Legendre per side: the flux is smooth, not polynomial.
-      for (int panel = 0; panel < 16; ++panel) {
-        for (int g = 0; g < 5; ++g) {
-          const double t = (panel + 0.5 * (gx[g] + 1.0)) / 16.0;
-          const Vec2 p = a + t * (b - a);
-          const auto q = mms.conserved(p);
-          std::array<double, 4> f, gg;
-          euler_fluxes(q, mms.gamma(), f, gg);
-          for (std::size_t k = 0; k < 4; ++k) boundary[k] += 0.5 * gw[g] / 16.0 * (f[k] * n.x + gg[k] * n.y);
+    for (int cells : {6, 12}) {
+      const ManufacturedSolution mms(set);
+      const Mesh m = grid(cells, cells - 1, 0.0, 0.0, 1.0, 1.0, 0.3);
+      const auto integrals = mms_source_integrals(m, mms);
+      std::array<double, 4> total{};
+      for (Index c = 0; c < m.num_cells(); ++c)
+        for (std::size_t k = 0; k < 4; ++k) total[k] += integrals[4 * c + k];
+      // Boundary of the skewed grid: its left and right sides are straight (sin(0) = sin(pi) = 0),
+      // top and bottom are straight too (t(1 - t) = 0): the unit square, counter-clockwise.
+      const Vec2 corners[5] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}, {0, 0}};
+      std::array<double, 4> boundary{};
+      for (int e = 0; e < 4; ++e) {
+        const Vec2 a = corners[e], b = corners[e + 1];
+        const Vec2 n{b.y - a.y, -(b.x - a.x)};  // outward, length of the side
+        // 16 panels of 5-point Gauss-Legendre per side: the flux is smooth, not polynomial.
+        for (int panel = 0; panel < 16; ++panel) {
+          for (int g = 0; g < 5; ++g) {
+            const double t = (panel + 0.5 * (gx[g] + 1.0)) / 16.0;
+            const Vec2 p = a + t * (b - a);
+            const auto q = mms.conserved(p);
+            std::array<double, 4> f, gg;
+            euler_fluxes(q, mms.gamma(), f, gg);
+            for (std::size_t k = 0; k < 4; ++k)
+              boundary[k] += 0.5 * gw[g] / 16.0 * (f[k] * n.x + gg[k] * n.y);
+          }
         }
       }
+      for (std::size_t k = 0; k < 4; ++k) {
+        double scale = 0.0;
+        for (Index c = 0; c < m.num_cells(); ++c) scale += std::abs(integrals[4 * c + k]);
+        // The degree-5 rule's error falls as h^6 (h^7 summed): 1e-6 relative on 6 x 5 cells.
+        const double tol = (cells == 6 ? 1e-6 : 2e-8) * scale;
+        EXPECT_NEAR(total[k], boundary[k], tol)
+            << mms_set_name(set) << " component " << k << " cells " << cells;
+      }
     }
-    for (std::size_t k = 0; k < 4; ++k) {
-      double scale = 0.0;
-      for (Index c = 0; c < m.num_cells(); ++c) scale += std::abs(integrals[4 * c + k]);
-      // The degree-5 rule's error falls as h^6 (h^7 summed): 1e-6 relative on 6 x 5 cells.
-      const double tol = (cells == 6 ? 1e-6 : 2e-8) * scale;
-      EXPECT_NEAR(total[k], boundary[k], tol) << mms_set_name(set) << " component " << k << " cells " << cells;
-    }
-   }
   }
 }
 
@@ -223,7 +231,8 @@ TEST(Mms, CellAveragesApproachCentroidValuesAtSecondOrder) {
 TEST(Mms, ErrorNormsAreAreaWeighted) {
   // Two cells: areas 1 and 3 (a 1x1 and a 3x1 quad).
   Mesh m;
-  for (Vec2 p : {Vec2{0, 0}, Vec2{1, 0}, Vec2{4, 0}, Vec2{4, 1}, Vec2{1, 1}, Vec2{0, 1}}) m.add_point(p);
+  for (Vec2 p : {Vec2{0, 0}, Vec2{1, 0}, Vec2{4, 0}, Vec2{4, 1}, Vec2{1, 1}, Vec2{0, 1}})
+    m.add_point(p);
   m.add_cell({0, 1, 4, 5});
   m.add_cell({1, 2, 3, 4});
   const std::vector<double> exact{1, 2, 3, 4, 1, 2, 3, 4};

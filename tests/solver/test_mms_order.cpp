@@ -1,12 +1,13 @@
 // Observed order of accuracy with manufactured solutions (Roy et al. 2004): the discretization
 // error (converged numerical solution minus exact cell averages) of density must fall as h^2 with
 // the second-order scheme (MUSCL, weighted least squares, limiter off) and as h with the
-// first-order scheme, on every mesh family. Three or four meshes per family (8 x 8 base, refined by 2);
-// the order is judged between the two finest (four meshes for the second-order scheme). `hymesh mms` runs the same studies on finer meshes.
+// first-order scheme, on every mesh family. Three or four meshes per family (8 x 8 base, refined by
+// 2); the order is judged between the two finest (four meshes for the second-order scheme). `hymesh
+// mms` runs the same studies on finer meshes.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cstdio>
-#include <omp.h>
 #include <vector>
 
 #include "hymesh/mesh_families.hpp"
@@ -42,11 +43,12 @@ Study run_study(MeshFamily family, MmsSet set, int order, int meshes = 3) {
   }
   s.l2_order = observed_orders(s.runs, 1, 0).back();
   s.linf_order = observed_orders(s.runs, 2, 0).back();
-  std::printf("%s %s order %d: cells %d..%d, L2(rho) %.3e -> %.3e, observed L2 order %.3f, Linf "
-              "order %.3f\n",
-              std::string(mesh_family_name(family)).c_str(), std::string(mms_set_name(set)).c_str(),
-              order, s.runs.front().cells, s.runs.back().cells, s.runs.front().error.l2[0],
-              s.runs.back().error.l2[0], s.l2_order, s.linf_order);
+  std::printf(
+      "%s %s order %d: cells %d..%d, L2(rho) %.3e -> %.3e, observed L2 order %.3f, Linf "
+      "order %.3f\n",
+      std::string(mesh_family_name(family)).c_str(), std::string(mms_set_name(set)).c_str(), order,
+      s.runs.front().cells, s.runs.back().cells, s.runs.front().error.l2[0],
+      s.runs.back().error.l2[0], s.l2_order, s.linf_order);
   ::testing::Test::RecordProperty("l2_order", std::to_string(s.l2_order));
   ::testing::Test::RecordProperty("linf_order", std::to_string(s.linf_order));
   return s;
@@ -55,10 +57,12 @@ Study run_study(MeshFamily family, MmsSet set, int order, int meshes = 3) {
 void expect_second_order(MeshFamily family, MmsSet set = MmsSet::subsonic) {
   const Study s = run_study(family, set, 2, 4);
   EXPECT_GE(s.l2_order, 1.9) << mesh_family_name(family);
-  EXPECT_LE(s.l2_order, 2.6) << mesh_family_name(family);  // far above 2: error cancellation, not order
+  EXPECT_LE(s.l2_order, 2.6) << mesh_family_name(
+      family);  // far above 2: error cancellation, not order
   // Every conserved variable converges too (not only density).
   const auto l2 = [&](int k) { return observed_orders(s.runs, 1, k).back(); };
-  for (int k = 1; k < 4; ++k) EXPECT_GE(l2(k), 1.8) << mesh_family_name(family) << " variable " << k;
+  for (int k = 1; k < 4; ++k)
+    EXPECT_GE(l2(k), 1.8) << mesh_family_name(family) << " variable " << k;
 }
 
 void expect_first_order(MeshFamily family) {
@@ -92,7 +96,9 @@ TEST(MmsOrder, FirstOrderPerturbedQuads) { expect_first_order(MeshFamily::pertur
 TEST(MmsOrder, FirstOrderTriangles) { expect_first_order(MeshFamily::triangles); }
 TEST(MmsOrder, FirstOrderJitteredTriangles) { expect_first_order(MeshFamily::jittered_triangles); }
 TEST(MmsOrder, FirstOrderSplitTreePolygons) { expect_first_order(MeshFamily::polygons); }
-TEST(MmsOrder, FirstOrderTriangulatedPolygons) { expect_first_order(MeshFamily::triangulated_polygons); }
+TEST(MmsOrder, FirstOrderTriangulatedPolygons) {
+  expect_first_order(MeshFamily::triangulated_polygons);
+}
 
 }  // namespace
 }  // namespace hymesh

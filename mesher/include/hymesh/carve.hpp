@@ -44,8 +44,9 @@ struct CarveResult {
   std::vector<CarveState> state;      // background cell -> decision
   // The voxel front: the boundary of the removed cells, as closed polylines of node ids in `kept`
   // (first node not repeated at the end), hanging nodes included, oriented with the removed
-  // region (the gap) on their left. Where removed cells reach the background's outer boundary,
-  // those outer edges are part of the front (and of front_boundary), so every front is closed.
+  // region (the gap) on their left. Where cut cells reach the background's outer boundary, those
+  // outer edges are part of the front (and of front_boundary), so every front is closed; box
+  // edges of enclosed cells (outside an outer barrier loop lying inside the root box) are not.
   std::vector<std::vector<Index>> fronts;
   // Front edges a -> b that lie on the background's outer boundary, with the background's marker
   // (an index into kept.markers; kNoMarker when the background did not mark the edge).
@@ -56,7 +57,9 @@ struct CarveResult {
 // Carves `background` (cells: simple CCW polygons sharing nodes along common edges, hanging
 // nodes listed by both sides) against `barriers`: closed curves, each a list of points whose
 // closing segment is implied, oriented with the domain on their left (body loops clockwise,
-// viscous fronts clockwise around their body; an outer loop counter-clockwise also works). A
+// viscous fronts clockwise around their body; an outer loop counter-clockwise when the background
+// box extends beyond it, never when the outer loop is the box itself, whose cells it would all
+// cut). A
 // point is in the domain when it is on the domain side of every barrier (winding number 0 for a
 // clockwise barrier, 1 for a counter-clockwise one). Boundary edges of `background` whose cells
 // are kept carry over to `kept`.

@@ -20,8 +20,8 @@
 //   triangulated_polygons  the same polygon mesh with every cell of more than three nodes split
 //                      into triangles by triangulate_cells (io.hpp): same nodes, more cells
 //
-// A node moved by less than h / (2 sqrt 2) keeps every perturbed quad strictly convex (a corner is at
-// h / sqrt 2 from the diagonal of its neighbours, and it and that diagonal each move less than
+// A node moved by less than h / (2 sqrt 2) keeps every perturbed quad strictly convex (a corner is
+// at h / sqrt 2 from the diagonal of its neighbours, and it and that diagonal each move less than
 // half of that), hence the bound perturbation < 0.35.
 //
 // Randomness: a 64-bit Mersenne twister (fully specified by the C++ standard) with our own
@@ -59,10 +59,10 @@ struct Rectangle {
 
 struct FamilyOptions {
   Rectangle domain;
-  int base = 8;                  // cells along each side at level 0
-  double perturbation = 0.25;    // random node moves, as a fraction of the spacing, in [0, 0.35)
-  std::uint64_t seed = 20040101; // per level the seed is mixed with the level number
-  std::string marker = "mms";    // marker name of every boundary edge
+  int base = 8;                   // cells along each side at level 0
+  double perturbation = 0.25;     // random node moves, as a fraction of the spacing, in [0, 0.35)
+  std::uint64_t seed = 20040101;  // per level the seed is mixed with the level number
+  std::string marker = "mms";     // marker name of every boundary edge
 };
 
 // The mesh of `family` at refinement `level` (>= 0). InputError for a negative level, a base

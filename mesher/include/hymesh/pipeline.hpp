@@ -2,10 +2,23 @@
 // The meshing pipeline behind `hymesh mesh`: stages run in order and each reports its time.
 //
 //   geometry    read the case's loop files, place the bodies, make the outer boundary, validate
-//   sources     metric sources: geometry segments, spacing boxes, meshes to mimic
+//   viscous     layers on every body with first_height > 0 (extrude_layers)
+//   sources     metric sources: geometry segments, spacing boxes, meshes to mimic, and the
+//               viscous fronts (see below)
 //   tree        refine the split-tree to the metric, enforce the constraints
 //   background  leaves -> cells (polygon / mixed / triangles)
-// Later stages (viscous layers, carving, stitching) append to the same list.
+//   carve_stitch  remove voxels at the barriers, flood fill, constrained Delaunay of the gap
+//               (carve_and_stitch: Steiner points on by default, the gap widened where the
+//               fronts forbid 20-degree triangles)
+//   assemble    one conforming mesh with the case's boundary markers, in the case's form
+//   check       check_mesh and count_crossing_edges on the result
+//
+// Front sources (beyond the thesis, which leaves the background's spacing at the layers open):
+// every edge of a viscous outer front becomes an isotropic metric source of its own length over
+// the box of the circle through its ends grown by `front_source_reach` times that length. The
+// voxels next to the front are then as large as the stack's outermost cells, so the gap between
+// them is stitched with near-equilateral triangles instead of slivers between a fine front and
+// coarse voxels (or the reverse).
 #include <optional>
 #include <string>
 #include <string_view>
@@ -17,11 +30,14 @@
 #include "hymesh/mesh.hpp"
 #include "hymesh/metric.hpp"
 #include "hymesh/split_tree.hpp"
+#include "hymesh/stitch.hpp"
+#include "hymesh/validity.hpp"
+#include "hymesh/viscous.hpp"
 
 namespace hymesh {
 
 // The last stage to run.
-enum class Stage { background };
+enum class Stage { background, viscous, full };
 std::string_view stage_name(Stage s);
 std::optional<Stage> stage_from_name(std::string_view name);
 
@@ -38,8 +54,22 @@ struct PipelineResult {
   SplitTreeStats tree_stats;
   std::vector<TreeViolation> tree_violations;    // check_split_tree on the final tree
   std::vector<TreeViolation> metric_violations;  // check_metric_conformity on the final tree
-  Mesh mesh;                      // the last stage's mesh
+  ViscousResult viscous;          // layers (stage viscous and later)
+  CarvedStitch carved;            // carving and stitching (stage full)
+  Mesh mesh;                      // the last stage's mesh: background, layers, or assembled
+  // Stage full: check_mesh and count_crossing_edges of the assembled mesh.
+  std::optional<ValidityReport> validity;
+  Index crossing_edges = 0;
   std::vector<StageTiming> timings;
+};
+
+struct PipelineOptions {
+  StitchOptions stitch;             // Steiner points on by default
+  CarveOptions carve;
+  int widen_rounds = 3;             // carve_and_stitch max_rounds
+  ViscousOptions viscous;
+  bool front_sources = true;        // metric sources along the viscous fronts
+  double front_source_reach = 2.0;  // their extent, in front-edge lengths around the edge
 };
 
 // The root voxel for a geometry: its bounding box grown by `margin` times its larger side.
@@ -49,6 +79,10 @@ Box background_root_box(const Geometry& geometry, double margin);
 // mimic (read through read_mesh_file).
 std::vector<MetricSource> case_sources(const Case& c, const Geometry& geometry);
 
-PipelineResult run_pipeline(const Case& c, Stage last = Stage::background);
+// Sources along the viscous fronts (see the top of this file).
+std::vector<MetricSource> front_sources(const ViscousResult& v, double reach);
+
+PipelineResult run_pipeline(const Case& c, Stage last = Stage::full,
+                            const PipelineOptions& options = {});
 
 }  // namespace hymesh

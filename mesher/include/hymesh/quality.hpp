@@ -6,8 +6,9 @@
 // Triangles (nodes p0 p1 p2, edges L0 = p1-p0, L1 = p2-p1, L2 = p0-p2, area A):
 //   aspect_ratio     max|Li| (|L0|+|L1|+|L2|) / (4 sqrt(3) A)             equilateral 1
 //   condition        (|L0|^2+|L1|^2+|L2|^2) / (4 sqrt(3) A)                 equilateral 1
-//   scaled_jacobian  2A / max_i(|Li||Li+1|) * 2/sqrt(3)                     equilateral 1, range
-//                    [-2/sqrt(3), 2/sqrt(3)]: the right isosceles triangle gives 2/sqrt(3)
+//   scaled_jacobian  2A / max_i(|Li||Li+1|) * 2/sqrt(3)                     equilateral 1
+//                    = 2/sqrt(3) sin(smallest angle), so in [-1, 1] (Verdict quotes the looser
+//                    bound 2/sqrt(3)); the right isosceles triangle gives sqrt(2/3)
 //   shape            1 / condition                                           equilateral 1
 //   skew             NaN (not defined for triangles)
 // Quads (p0..p3, corner i between the edges into and out of node i, corner Jacobian

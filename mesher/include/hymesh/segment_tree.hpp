@@ -27,7 +27,7 @@ struct Segment {
 inline Box box_of(Segment s) { return box_of(s.a, s.b); }
 
 class SegmentTree {
-public:
+ public:
   SegmentTree() = default;
   explicit SegmentTree(std::span<const Segment> segments) { build(segments); }
 
@@ -66,7 +66,7 @@ public:
     return visit_overlapping(box_of(s), std::forward<Visit>(visit));
   }
 
-private:
+ private:
   // Inner node: count == 0, children at first and first + 1. Leaf: items [first, first + count).
   struct Node {
     Box box;

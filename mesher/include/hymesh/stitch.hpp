@@ -17,7 +17,14 @@
 //
 // Triangles below the target angle remain only where the fronts forbid better: an angle formed
 // by two front edges, or a triangle whose refinement point would encroach a front edge (a gap
-// narrower than the front spacing). StitchResult counts them.
+// narrower than the front spacing). StitchResult counts them. carve_and_stitch removes the second
+// kind by widening the gap: it releases the voxels at such triangles and stitches again.
+//
+// Pipeline use: carve_background (or carve_and_stitch) with barriers = the viscous fronts'
+// coordinates, the body loops without layers, and the outer loop when the background box extends
+// beyond it; the gap loops = the voxel fronts (with front_boundary), the viscous fronts, and the
+// loops without layers (GapFronts); then assemble_mesh({layers, kept, stitch}) with the Geometry,
+// which marks the stitch's edges on exposed geometry segments.
 //
 // CGAL (Constrained_Delaunay_triangulation_2 over Exact_predicates_inexact_constructions_kernel)
 // is used inside stitch_cdt.cpp only; no CGAL type crosses this interface.

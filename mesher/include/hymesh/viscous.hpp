@@ -21,16 +21,19 @@
 //     height is tested against every geometry segment through a SegmentTree; on a hit the height
 //     is divided by `reduction` until it passes (Figures 5.6-5.7). Then the outer fronts of all
 //     stacks are checked against each other and against all geometry with exact predicates
-//     (through a SegmentTree): any touching or crossing, or a stack whose extension by `front_clearance`
-//     times its height reaches another front, divides the offending stacks' heights by
-//     `reduction` again, until none is left. The layers of all bodies therefore never overlap.
+//     (through SegmentTrees): any touching or crossing, or a stack whose extension by
+//     `front_clearance` times its height reaches another front, divides the height of the taller
+//     offender by `reduction` again (strip layers are also graded to `max_layer_step`), until
+//     none is left. With every cell strictly convex, simple fronts that cross neither each other
+//     nor any wall mean the layers of all bodies never overlap. (The thesis's 3x rule is kept for
+//     geometry; against other stacks' fronts it would cut a symmetric gap twice, to 1/9 each.)
 //  4. cells (viscous_cells.cpp): quads between neighbouring stacks up to the lower of the two
 //     (the thesis's march along each pair of normals), triangles then quads inside fans. A cell
 //     that is not strictly convex, has an angle under `min_cell_angle_deg` or over
-//     `max_cell_angle_deg` ends its strip
-//     there (with the cells above it); a strip removed down to the wall leaves its geometry
-//     segment exposed (Figure 5.10). A stack keeps only the nodes its strips use, so no orphan
-//     node remains (Figure 5.8); node and cell lists are compact.
+//     `max_cell_angle_deg` ends its strip there (with the cells above it); a strip removed down
+//     to the wall leaves its geometry segment exposed (Figure 5.10). A stack keeps only the
+//     nodes its strips use, so no orphan node remains (Figure 5.8); node and cell lists are
+//     compact.
 //
 // Per body (Loop): first_height h0 (0: no layers) and growth r. Everything else is in
 // ViscousOptions, shared by all bodies.
@@ -47,21 +50,23 @@
 namespace hymesh {
 
 struct ViscousOptions {
-  double reduction = 3.0;          // height divisor on a collision; > 1
-  double aspect_tolerance = 0.25;  // stop once outer cell aspect (spacing / height) <= 1 + this; >= 0
-  double test_vector_factor = 3.0; // test vector length / stack height against geometry; >= 1
-  double front_clearance = 0.5;    // required free length beyond a stack's top, in stack heights; >= 0
-  int max_layers = 60;             // hard cap on layers per stack; >= 1
-  int max_layer_step = 2;          // most layers between neighbouring stacks' aspect-ratio
-                                   // heights (notches filled first); -1: no grading
-  bool fans = true;                // fan normals at sharp convex corners
-  double fan_threshold_deg = 30.0; // convex turning angle above which a corner gets a fan
-  double fan_max_angle_deg = 20.0; // largest angle between neighbouring fan normals
+  double reduction = 3.0;  // height divisor on a collision; > 1
+  double aspect_tolerance =
+      0.25;  // stop once outer cell aspect (spacing / height) <= 1 + this; >= 0
+  double test_vector_factor = 3.0;  // test vector length / stack height against geometry; >= 1
+  double front_clearance =
+      0.5;                 // required free length beyond a stack's top, in stack heights; >= 0
+  int max_layers = 60;     // hard cap on layers per stack; >= 1
+  int max_layer_step = 2;  // most layers between neighbouring stacks' aspect-ratio
+                           // heights (notches filled first); -1: no grading
+  bool fans = true;        // fan normals at sharp convex corners
+  double fan_threshold_deg = 30.0;      // convex turning angle above which a corner gets a fan
+  double fan_max_angle_deg = 20.0;      // largest angle between neighbouring fan normals
   double concave_threshold_deg = 15.0;  // concave turning angle above which normals are blended
-  int blend_passes = 4;            // smoothing passes (and node radius) of the concave blend
-  double min_cell_angle_deg = 5.0; // cells with a smaller angle are removed
-  double max_cell_angle_deg = 150.0;  // cells with a larger angle are removed (over-skewed: the
-                                      // cells fanning over a sharp edge without fans have ~175)
+  int blend_passes = 4;                 // smoothing passes (and node radius) of the concave blend
+  double min_cell_angle_deg = 5.0;      // cells with a smaller angle are removed
+  double max_cell_angle_deg = 150.0;    // cells with a larger angle are removed (over-skewed: the
+                                        // cells fanning over a sharp edge without fans have ~175)
 };
 
 // Where stitching must close the mesh against bare geometry: a segment of a layered body that no
@@ -75,18 +80,18 @@ struct ExposedSegment {
 };
 
 struct ViscousStats {
-  Index bodies = 0;            // loops that received layers
-  Index stacks = 0;            // stacks built (fans count each normal)
-  Index fan_corners = 0;       // convex corners that received a fan
-  Index blended_nodes = 0;     // nodes whose normal was blended near a concave corner
+  Index bodies = 0;               // loops that received layers
+  Index stacks = 0;               // stacks built (fans count each normal)
+  Index fan_corners = 0;          // convex corners that received a fan
+  Index blended_nodes = 0;        // nodes whose normal was blended near a concave corner
   Index reduced_by_geometry = 0;  // stacks shortened by a test-vector hit on geometry
   Index reduced_by_fronts = 0;    // stack/strip reductions from the front checks
-  Index strips_truncated = 0;  // strips ended early by a negative or over-skewed cell
-  Index exposed_segments = 0;  // geometry segments left bare
-  Index front_iterations = 0;  // rounds of the front check until clean
+  Index strips_truncated = 0;     // strips ended early by a negative or over-skewed cell
+  Index exposed_segments = 0;     // geometry segments left bare
+  Index front_iterations = 0;     // rounds of the front check until clean
   Index quads = 0;
   Index triangles = 0;
-  Index max_layers = 0;        // tallest stack, in layers
+  Index max_layers = 0;  // tallest stack, in layers
 };
 
 struct ViscousResult {
@@ -104,9 +109,12 @@ struct ViscousResult {
   // (clockwise around the body) with the UNMESHED GAP ON ITS LEFT and the viscous cells (or the
   // body, along exposed segments) on its right. It consists of cell edges of `layers` (tops of
   // strips and exposed sides of taller stacks) and of exposed geometry segments; where a body has
-  // no cell at all, its front is the body loop itself. Fronts do not touch or cross each other,
-  // nor the geometry of loops without layers; a front touches its own body only at exposed
-  // segments and their nodes.
+  // no cell at all, its front is the body loop itself. Checked with exact predicates: fronts do
+  // not touch or cross each other or themselves (each is a simple polygon), nor any geometry
+  // segment of any loop, except that a front contains its body's exposed segments and passes
+  // through its body's wall nodes at their ends (where a stack side comes down to the wall).
+  // Node ids of different fronts are disjoint. Stitching meshes the region left of all fronts
+  // (and of the loops without layers) and adds the exposed segments' markers as boundary edges.
   std::vector<std::vector<Index>> fronts;
   std::vector<Index> front_loop;
   std::vector<ExposedSegment> exposed;

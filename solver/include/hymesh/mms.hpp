@@ -11,8 +11,8 @@
 // so the discrete problem solved is  sum over faces of F.n ds = integral over the cell of S.
 // S is computed exactly with forward-mode automatic differentiation (dual.hpp).
 //
-// Conserved state order everywhere: (rho, rho u, rho v, rho E), E = p / ((gamma - 1) rho) + |u|^2/2.
-// SI units (Roy's constants: velocities in m/s, pressure in Pa, density in kg/m^3).
+// Conserved state order everywhere: (rho, rho u, rho v, rho E), E = p / ((gamma - 1) rho) +
+// |u|^2/2. SI units (Roy's constants: velocities in m/s, pressure in Pa, density in kg/m^3).
 #include <array>
 #include <span>
 #include <string_view>
@@ -46,7 +46,7 @@ struct MmsTerm {
 enum class Trig : unsigned char { sin, cos };
 
 class ManufacturedSolution {
-public:
+ public:
   static constexpr double kGasConstant = 287.0;  // J/(kg K), Roy's value; Euler does not need it
 
   // The published constants of `set`; gamma = 1.4, L = 1.
@@ -67,7 +67,7 @@ public:
   // S = div(F, G) of the exact state at p (see the header comment).
   State4 source(Vec2 p) const;
 
-private:
+ private:
   std::array<MmsTerm, 4> rows_;
   double gamma_ = 1.4;
   double length_ = 1.0;
@@ -75,7 +75,8 @@ private:
 
 // Euler fluxes (F, G) of the conserved state, templated so the source can be differentiated.
 template <class T>
-void euler_fluxes(const std::array<T, 4>& q, double gamma, std::array<T, 4>& f, std::array<T, 4>& g);
+void euler_fluxes(const std::array<T, 4>& q, double gamma, std::array<T, 4>& f,
+                  std::array<T, 4>& g);
 
 // ---------------------------------------------------------------------------------------------
 // Per-cell quantities on a mesh (cell-major, 4 values per cell). The integrals use
@@ -143,7 +144,8 @@ std::array<T, 4> ManufacturedSolution::primitive(const T& x, const T& y) const {
 }
 
 template <class T>
-void euler_fluxes(const std::array<T, 4>& q, double gamma, std::array<T, 4>& f, std::array<T, 4>& g) {
+void euler_fluxes(const std::array<T, 4>& q, double gamma, std::array<T, 4>& f,
+                  std::array<T, 4>& g) {
   const T& rho = q[0];
   const T u = q[1] / rho;
   const T v = q[2] / rho;

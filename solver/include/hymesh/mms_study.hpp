@@ -19,35 +19,39 @@
 namespace hymesh {
 
 struct MmsRunOptions {
-  Discretization disc;           // order, flux, limiter
+  Discretization disc;                 // order, flux, limiter
   double residual_drop_orders = 10.0;  // orders of magnitude the residual must fall
   int max_iterations = 300;            // implicit iterations
-  int quadrature_degree = 5;     // source integrals and exact cell averages
+  int quadrature_degree = 5;           // source integrals and exact cell averages
 };
 
 struct MmsMeshResult {
   Index cells = 0;
   Index points = 0;
   Index faces = 0;
-  double h = 0.0;             // sqrt(area / cells)
+  double h = 0.0;  // sqrt(area / cells)
   ErrorNorms error;
-  double cpu_seconds = 0.0;   // CPU time of the solve alone (all threads): no mesh, geometry or
-                              // source set-up
+  double cpu_seconds = 0.0;  // CPU time of the solve alone (all threads): no mesh, geometry or
+                             // source set-up
   double wall_seconds = 0.0;
   int iterations = 0;
   double residual_reference = 0.0;  // of the uniform state: what residual_drop_orders refers to
   double residual_initial = 0.0;
   double residual_final = 0.0;
   bool converged = false;
+  bool diverged = false;           // the solve hit a non-physical state: no error norms
+  std::string message;             // the solver's reason for stopping
   std::vector<double> cell_error;  // numerical - exact cell average, 4 per cell (for pictures)
 };
 
-// InputError for an empty mesh or invalid connectivity (from build_fv_geometry).
+// InputError for an empty mesh or invalid connectivity (from build_fv_geometry). A solve that
+// diverges returns with `diverged` set and the solver's message (and no error norms).
 MmsMeshResult run_mms_on_mesh(const Mesh& mesh, const ManufacturedSolution& mms,
                               const MmsRunOptions& options);
 
 // Observed orders of one norm between successive meshes: entry i compares meshes i and i + 1.
 // which: 0 L1, 1 L2, 2 Linf; variable: 0..3 (rho, rho u, rho v, rho E).
-std::vector<double> observed_orders(const std::vector<MmsMeshResult>& runs, int which, int variable);
+std::vector<double> observed_orders(const std::vector<MmsMeshResult>& runs, int which,
+                                    int variable);
 
 }  // namespace hymesh

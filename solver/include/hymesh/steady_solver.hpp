@@ -46,7 +46,7 @@ struct SolverOptions {
   // dropped this many orders, the linear systems use the exact (second-order) Jacobian by
   // matrix-free products, (R(U + e v) - R(U)) / e, still preconditioned by the first-order ILU(0):
   // Newton-Krylov, with the CFL number then allowed up to cfl_max_newton (<= 0: never).
-  double newton_krylov_orders = 3.0;
+  double newton_krylov_orders = 0.0;
   double cfl_max_newton = 1e6;
   ForceReference forces;   // for the far-field vortex correction and the history
   // Called after every iteration (progress lines, logging); may be empty.
