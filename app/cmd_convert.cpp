@@ -45,7 +45,7 @@ void run_convert(const ConvertOptions& opt) {
   if (poly > 0 && (out_format == MeshFormat::su2 || out_format == MeshFormat::gmsh))
     note += fmt::format("; {} polygons written as triangles", poly);
   for (const auto& [key, value] : data.metadata)
-    if (key == "reoriented_clockwise_cells") note += fmt::format("; {} clockwise cells reversed on reading", value);
+    if (key == kMetaReorientedCells) note += fmt::format("; {} clockwise cells reversed on reading", value);
   fmt::print("{} -> {}: {} points, {} cells ({} triangles, {} quads, {} polygons), {} markers ({}){}\n",
              opt.input, opt.output, m.num_points(), m.num_cells(), tri, quad, poly, m.markers.size(),
              markers.empty() ? "none" : markers, note);

@@ -137,13 +137,15 @@ void run_mesh(const MeshCommandOptions& opt) {
     if (!line.empty()) line.push_back(line.front());
     plot.overlay_polylines.push_back(std::move(line));
   }
-  plot.title = fmt::format("{}: {} mesh, {} cells", c.name, base, r.mesh.num_cells());
+  const std::string what = *stage == Stage::full ? "hybrid" : base;
+  plot.title = fmt::format("{}: {} mesh, {} cells (viscous green, background red, stitch blue)",
+                           c.name, what, r.mesh.num_cells());
   const std::filesystem::path png = dir / (base + ".png");
   write_mesh_png(png, r.mesh, plot);
   written.push_back(png.string());
   for (const ZoomWindow& z : c.zoom) {
     PlotOptions zp = plot;
-    zp.title = fmt::format("{}: {} mesh, {}", c.name, base, z.name);
+    zp.title = fmt::format("{}: {} mesh, {}", c.name, what, z.name);
     zp.window = PlotWindow{z.box.lo.x, z.box.hi.x, z.box.lo.y, z.box.hi.y};
     const std::filesystem::path p = dir / fmt::format("{}_{}.png", base, z.name);
     write_mesh_png(p, r.mesh, zp);
@@ -174,6 +176,7 @@ void run_mesh(const MeshCommandOptions& opt) {
   if (*stage != Stage::background) report["viscous"] = viscous_json(r.viscous);
   if (*stage == Stage::full) {
     report["stitch"] = stitch_json(r.carved);
+    report["stitch"]["clearance_retries"] = r.clearance_retries;
     report["crossing_edges"] = r.crossing_edges;
     report["valid"] = r.validity->ok() && r.crossing_edges == 0;
   }

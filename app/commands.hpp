@@ -6,6 +6,7 @@ namespace hymesh::app {
 
 void register_quality(CLI::App& app);
 void register_convert(CLI::App& app);
+void register_adapt(CLI::App& app);
 void register_mms(CLI::App& app);
 void register_plot(CLI::App& app);
 void register_mesh(CLI::App& app);

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   hymesh::app::register_plot(app);
   hymesh::app::register_mesh(app);
   hymesh::app::register_solve(app);
+  hymesh::app::register_adapt(app);
   hymesh::app::register_random_geometry(app);
   try {
     app.parse(argc, argv);

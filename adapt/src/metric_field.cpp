@@ -141,23 +141,37 @@ std::vector<Metric> metric_field_from_hessian(const Mesh& mesh, std::span<const 
     integral += std::pow(abs_h[c].l1 * abs_h[c].l2, exponent_det) * cell_area(mesh, c);
   const double scale = o.complexity / integral;
 
-  std::vector<Metric> metrics(nc);
+  // The unbounded Lp metric has complexity N exactly. Bounds (the aspect cap refines the coarse
+  // direction) and gradation (it only refines) raise it, so the scale is corrected until the
+  // final field meets the target: complexity is linear in a uniform scale of the metric in 2D.
   MetricFieldStats s;
-  for (Index c = 0; c < nc; ++c) {
-    MetricEigen e = abs_h[c];
-    const double f = scale * std::pow(e.l1 * e.l2, -1.0 / (2.0 * o.p + 2.0));
-    e.l1 *= f;
-    e.l2 *= f;
-    metrics[c] = from_eigen(e);
+  std::vector<Metric> metrics(nc);
+  double scale_now = scale;
+  for (int pass = 0; pass < 8; ++pass) {
+    for (Index c = 0; c < nc; ++c) {
+      MetricEigen e = abs_h[c];
+      const double f = scale_now * std::pow(e.l1 * e.l2, -1.0 / (2.0 * o.p + 2.0));
+      e.l1 *= f;
+      e.l2 *= f;
+      metrics[c] = from_eigen(e);
+    }
+    if (pass == 0) s.complexity_before_bounds = metric_complexity(mesh, metrics);
+    s.clipped_min_size = s.clipped_max_size = s.clipped_aspect = 0;
+    for (Index c = 0; c < nc; ++c) {
+      const int active = bound_metric(metrics[c], o.h_min, o.h_max, o.max_aspect);
+      if (active & 1) ++s.clipped_min_size;
+      if (active & 2) ++s.clipped_max_size;
+      if (active & 4) ++s.clipped_aspect;
+    }
+    if (o.gradation > 1.0) s.gradation_sweeps = limit_gradation(mesh, metrics, o.gradation);
+    const double achieved = metric_complexity(mesh, metrics);
+    s.normalization_passes = pass + 1;
+    if (std::fabs(achieved - o.complexity) <= 0.02 * o.complexity) break;
+    // Size bounds can make the target unreachable (all cells at h_min or h_max): stop there.
+    const double next = scale_now * o.complexity / achieved;
+    if (std::fabs(next - scale_now) <= 1e-12 * scale_now) break;
+    scale_now = next;
   }
-  s.complexity_before_bounds = metric_complexity(mesh, metrics);
-  for (Index c = 0; c < nc; ++c) {
-    const int active = bound_metric(metrics[c], o.h_min, o.h_max, o.max_aspect);
-    if (active & 1) ++s.clipped_min_size;
-    if (active & 2) ++s.clipped_max_size;
-    if (active & 4) ++s.clipped_aspect;
-  }
-  if (o.gradation > 1.0) s.gradation_sweeps = limit_gradation(mesh, metrics, o.gradation);
   s.complexity = metric_complexity(mesh, metrics);
   if (stats) *stats = s;
   return metrics;

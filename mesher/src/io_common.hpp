@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "hymesh/error.hpp"
+#include "hymesh/io.hpp"
 #include "hymesh/mesh.hpp"
 
 namespace hymesh::io_detail {
@@ -127,7 +128,8 @@ void check_writable(const MeshData& data, const std::filesystem::path& path);
 // formats without polygons keep their quads with max_nodes = 4.
 MeshData split_cells_larger_than(const MeshData& data, int max_nodes);
 
-// Metadata key under which readers record how many clockwise cells they reversed.
-inline constexpr std::string_view kReversedCellsKey = "reoriented_clockwise_cells";
+// The readers' name for kMetaReorientedCells (io.hpp), the key that holds how many clockwise cells
+// they reversed.
+inline constexpr std::string_view kReversedCellsKey = kMetaReorientedCells;
 
 }  // namespace hymesh::io_detail

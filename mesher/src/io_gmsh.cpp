@@ -4,18 +4,22 @@
 // entity; the cells of each region are one surface entity in a physical surface group named after
 // the region (background, viscous, stitch), so regions survive a round trip. Node k is written with
 // tag k + 1 and cell c with element tag c + 1 (boundary edges follow), and the reader orders nodes
-// and cells by tag, so the order survives too. Cell fields go to $ElementData sections.
+// and cells by tag, so the order survives too. Cell fields go to $ElementData sections with an
+// entry for every element in $Elements order, boundary lines included (NaN), because meshio
+// assigns the entries to elements by position, not by tag.
 //
 // Read: files from the gmsh program itself as well: $Entities with bounding boxes, nodes with
 // parametric coordinates, point elements (type 15, ignored), surfaces without physical groups
 // (region background), curves without physical groups (marker "curve_<entity tag>"), physical
 // groups without names (marker "physical_<tag>"), sections we do not use ($Comments, $NodeData,
-// $Periodic, ...) skipped. Boundary edges are turned so the domain is on their left.
+// $Periodic, ...) skipped, $ElementData entries of line and point elements ignored. Boundary edges
+// are turned so the domain is on their left.
 #include <algorithm>
 #include <fmt/format.h>
 #include <map>
 #include <numeric>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "hymesh/atomic_file.hpp"
 #include "hymesh/io.hpp"
@@ -127,6 +131,7 @@ private:
   std::vector<long> cell_node_tags_;  // 4 slots per cell, -1 in the fourth for triangles
   std::vector<RawEdge> edges_;
   std::vector<long> edge_node_tags_;  // 2 per edge
+  std::vector<long> point_tags_;      // point elements, kept only to recognise their data entries
   std::vector<RawField> fields_;
 
   void expect_end(std::string_view section) {
@@ -339,7 +344,10 @@ private:
           in_.fail(fmt::format("element of type {} needs its tag and {} node tags, found {} values", type,
                                kind.nodes, e.size()));
         const long tag = parse_int<long>(in_, e[0], "element tag");
-        if (dim == 0) continue;
+        if (dim == 0) {
+          point_tags_.push_back(tag);
+          continue;
+        }
         long v[4] = {-1, -1, -1, -1};
         for (int i = 0; i < kind.nodes; ++i) {
           v[i] = parse_int<long>(in_, e[static_cast<std::size_t>(i) + 1], "node tag");
@@ -529,6 +537,14 @@ private:
       edge_lines.push_back(re.line);
     }
 
+    // Entries for line and point elements are legitimate (our writer lists every element, as
+    // meshio needs; Gmsh views may cover lines) but a cell field has no place for them.
+    std::unordered_set<long> non_cell_tags;
+    if (!fields_.empty()) {
+      non_cell_tags.reserve(2 * (edges_.size() + point_tags_.size()));
+      for (const RawEdge& re : edges_) non_cell_tags.insert(re.tag);
+      non_cell_tags.insert(point_tags_.begin(), point_tags_.end());
+    }
     for (RawField& rf : fields_) {
       CellField f{rf.name, rf.components, {}};
       const auto k = static_cast<std::size_t>(rf.components);
@@ -536,9 +552,11 @@ private:
       f.values.assign(cells_.size() * k, std::numeric_limits<double>::quiet_NaN());
       for (std::size_t e = 0; e < rf.tags.size(); ++e) {
         const auto it = cell_of_tag.find(rf.tags[e]);
-        if (it == cell_of_tag.end())
+        if (it == cell_of_tag.end()) {
+          if (non_cell_tags.count(rf.tags[e])) continue;
           throw InputError(in_.where(rf.lines[e]),
-                           fmt::format("element data for element {}, which is not a 2D cell", rf.tags[e]));
+                           fmt::format("element data for element {}, which $Elements does not define", rf.tags[e]));
+        }
         std::copy_n(rf.values.begin() + static_cast<std::ptrdiff_t>(e * k), k,
                     f.values.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(it->second) * k));
       }
@@ -549,7 +567,7 @@ private:
     }
 
     const Index reversed = io_detail::orient_cells_counter_clockwise(m);
-    if (reversed > 0) data.metadata.emplace_back(io_detail::kReversedCellsKey, std::to_string(reversed));
+    if (reversed > 0) data.metadata.emplace_back(kMetaReorientedCells, std::to_string(reversed));
     io_detail::orient_boundary_by_cells(m, edge_lines, in_.file());
     return data;
   }
@@ -635,6 +653,10 @@ void write_gmsh(const std::filesystem::path& path, const MeshData& data) {
       blocks += static_cast<std::size_t>(tri) + static_cast<std::size_t>(quad);
     }
     for (const auto& e : edges_of) blocks += e.empty() ? 0 : 1;
+    // Element tags in the order $Elements lists them (cells by region and size, then boundary
+    // edges by marker), for $ElementData below.
+    std::vector<Index> file_order;
+    file_order.reserve(static_cast<std::size_t>(nc + nb));
     w.print("$Elements\n{} {} {} {}\n", blocks, nc + nb, nc + nb > 0 ? 1 : 0, nc + nb);
     for (std::size_t i = 0; i < regions.size(); ++i) {
       const auto& cells = cells_of[static_cast<std::size_t>(regions[i])];
@@ -647,23 +669,35 @@ void write_gmsh(const std::filesystem::path& path, const MeshData& data) {
           const auto n = m.cell(c);
           if (size == 3) w.print("{} {} {} {}\n", c + 1, n[0] + 1, n[1] + 1, n[2] + 1);
           else w.print("{} {} {} {} {}\n", c + 1, n[0] + 1, n[1] + 1, n[2] + 1, n[3] + 1);
+          file_order.push_back(c + 1);
         }
       }
     }
     for (std::size_t k = 0; k < nmark; ++k) {
       if (edges_of[k].empty()) continue;
       w.print("1 {} {} {}\n", k + 1, kGmshLine, edges_of[k].size());
-      for (Index e : edges_of[k])
+      for (Index e : edges_of[k]) {
         w.print("{} {} {}\n", nc + 1 + e, m.boundary[e].a + 1, m.boundary[e].b + 1);
+        file_order.push_back(nc + 1 + e);
+      }
     }
     w.print("$EndElements\n");
 
+    // Every element gets an entry, in $Elements order: Gmsh matches entries by tag, but meshio
+    // ignores the tags and cuts the list into the element blocks in file order, so a section that
+    // skips the boundary lines or lists cells in tag order is refused or misread there. Lines
+    // carry NaN (a value that reads back as itself, and Gmsh's own "no value").
     for (const CellField& f : split.fields) {
-      w.print("$ElementData\n1\n\"{}\"\n1\n0\n3\n0\n{}\n{}\n", f.name, f.components, nc);
+      w.print("$ElementData\n1\n\"{}\"\n1\n0\n3\n0\n{}\n{}\n", f.name, f.components, nc + nb);
       const auto k = static_cast<std::size_t>(f.components);
-      for (Index c = 0; c < nc; ++c) {
-        w.print("{}", c + 1);
-        for (std::size_t j = 0; j < k; ++j) w.print(" {}", f.values[static_cast<std::size_t>(c) * k + j]);
+      for (const Index tag : file_order) {
+        w.print("{}", tag);
+        if (tag <= nc) {
+          const auto c = static_cast<std::size_t>(tag - 1);
+          for (std::size_t j = 0; j < k; ++j) w.print(" {}", f.values[c * k + j]);
+        } else {
+          for (std::size_t j = 0; j < k; ++j) w.print(" nan");
+        }
         w.print("\n");
       }
       w.print("$EndElementData\n");

@@ -101,7 +101,10 @@ std::vector<Vec2> naca0012_loop(int per_side, bool sharp) {
     const double x = 0.5 * (1.0 + std::cos(std::numbers::pi * k / per_side));
     p.push_back({x, -half_thickness(x)});
   }
-  if (sharp) p.pop_back();  // (1, 0) closes onto the first point
+  if (sharp) {
+    p.pop_back();  // (1, 0) closes onto the first point
+    p.front().y = 0.0;  // the formula leaves round-off at x = 1
+  }
   return p;
 }
 

@@ -1,5 +1,6 @@
 #include "hymesh/pipeline.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -67,6 +68,29 @@ std::vector<MetricSource> front_sources(const ViscousResult& v, double reach) {
   return out;
 }
 
+std::vector<MetricSource> outer_sources(const Geometry& geometry, const Box& root) {
+  std::vector<MetricSource> out;
+  for (const Loop& l : geometry.loops) {
+    if (!l.is_outer) continue;
+    const Box b = bounding_box(l);
+    // The free band between the outer loop and the root box, on its narrowest side.
+    const double band = std::min({b.lo.x - root.lo.x, b.lo.y - root.lo.y, root.hi.x - b.hi.x,
+                                  root.hi.y - b.hi.y});
+    if (!(band > 0.0)) continue;
+    const std::size_t n = l.points.size();
+    for (std::size_t k = 0; k < n; ++k) {
+      const Vec2 a = l.points[k], c = l.points[(k + 1) % n];
+      const double len = std::hypot(c.x - a.x, c.y - a.y);
+      if (!(len > 0.0)) continue;
+      Box e = make_extent(a, c, {ExtentKind::circle, 0.0, 0.0});
+      e.lo = {e.lo.x - band, e.lo.y - band};
+      e.hi = {e.hi.x + band, e.hi.y + band};
+      out.push_back({isotropic_metric(std::min(len, band / 4.0)), e});
+    }
+  }
+  return out;
+}
+
 namespace {
 
 // The barriers of carving: the viscous fronts, the bodies without layers and the outer loop
@@ -129,6 +153,12 @@ PipelineResult run_pipeline(const Case& c, Stage last, const PipelineOptions& op
       std::vector<MetricSource> more = front_sources(r.viscous, options.front_source_reach);
       r.sources.insert(r.sources.end(), more.begin(), more.end());
     }
+    if (last == Stage::full) {
+      std::vector<MetricSource> more =
+          outer_sources(r.geometry, background_root_box(r.geometry, c.mesh.root_margin));
+      r.sources.insert(r.sources.end(), more.begin(), more.end());
+    }
+    r.sources.insert(r.sources.end(), options.extra_sources.begin(), options.extra_sources.end());
   });
   if (last == Stage::viscous) {
     // The layers alone; the tree is not needed.
@@ -157,6 +187,23 @@ PipelineResult run_pipeline(const Case& c, Stage last, const PipelineOptions& op
     r.carved = carve_and_stitch(r.mesh, b.barriers, b.gap, options.carve, options.stitch,
                                 options.widen_rounds);
   });
+  // A passage between two viscous fronts narrower than their spacing cannot be widened by
+  // releasing voxels (there are none in it): the stitch keeps slivers there. Extrude again with
+  // more clearance between fronts, so the layers stop further apart, and keep the better stitch.
+  if (r.carved.stitch.min_angle_deg < options.retry_below_deg && options.clearance_retries > 0 &&
+      !r.viscous.fronts.empty() && r.carved.stitch.encroach_limited > 0) {
+    PipelineOptions more = options;
+    more.clearance_retries = options.clearance_retries - 1;
+    more.viscous.front_clearance = 3.0 * options.viscous.front_clearance + 1.0;
+    PipelineResult again = run_pipeline(c, last, more);
+    if (again.carved.stitch.min_angle_deg > r.carved.stitch.min_angle_deg) {
+      double spent = 0.0;
+      for (const StageTiming& t : r.timings) spent += t.seconds;
+      again.timings.insert(again.timings.begin(), {"clearance_retry", spent});
+      again.clearance_retries += 1;
+      return again;
+    }
+  }
   timed("assemble", [&] {
     std::vector<const Mesh*> parts;
     if (r.viscous.layers.num_cells() > 0) parts.push_back(&r.viscous.layers);

@@ -438,3 +438,10 @@ RgbImage read_png(const std::filesystem::path& path) {
 }
 
 }  // namespace hymesh
+
+#if defined(__SANITIZE_ADDRESS__)
+// Fontconfig (used by cairo's text) keeps its caches until exit, which LeakSanitizer reports as
+// leaks in every program that draws a title. This hook of LeakSanitizer, linked in with the
+// plotting code, silences exactly that library's allocations.
+extern "C" const char* __lsan_default_suppressions() { return "leak:libfontconfig.so\n"; }
+#endif

@@ -55,7 +55,7 @@ test ! -e "$work/bad_out"
 
 # Unknown stage is refused by the command line.
 set +e
-"$hymesh" mesh "$src/cases/naca0012" --stage full -o "$work/x" 2> /dev/null
+"$hymesh" mesh "$src/cases/naca0012" --stage carving -o "$work/x" 2> /dev/null
 rc=$?
 set -e
 test "$rc" -ne 0

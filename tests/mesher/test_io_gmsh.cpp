@@ -1,7 +1,13 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "hymesh/error.hpp"
 #include "hymesh/io.hpp"
@@ -71,6 +77,130 @@ TEST(IoGmsh, MeshWithoutPolygonsRoundTripsExactly) {
       else EXPECT_EQ(back.fields[k].values[i], d.fields[k].values[i]) << d.fields[k].name << " " << i;
     }
   }
+}
+
+// The lines of `text` between `begin` (exclusive) and the next `end`, starting at `from`.
+std::vector<std::string> section_lines(const std::string& text, const std::string& begin, const std::string& end,
+                                       std::size_t& from) {
+  std::vector<std::string> out;
+  std::istringstream in(text.substr(from));
+  std::string line;
+  bool inside = false;
+  std::size_t used = 0;
+  while (std::getline(in, line)) {
+    used += line.size() + 1;
+    if (!inside) {
+      inside = line == begin;
+      continue;
+    }
+    if (line == end) break;
+    out.push_back(line);
+  }
+  from += used;
+  return out;
+}
+
+std::vector<std::string> split(const std::string& line) {
+  std::istringstream in(line);
+  std::vector<std::string> t;
+  for (std::string w; in >> w;) t.push_back(w);
+  return t;
+}
+
+TEST(IoGmsh, ElementDataListsEveryElementInElementsOrder) {
+  // meshio (5.0.0) drops the tags of $ElementData entries and cuts the list into the $Elements
+  // blocks in file order: each section must hold one entry per element, boundary lines included,
+  // in exactly the order $Elements lists them.
+  const TempDir dir;
+  const MeshData d = test::mixed_mesh();
+  write_gmsh(dir / "mixed.msh", d);
+  std::ifstream file(dir / "mixed.msh");
+  const std::string text((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  std::size_t pos = 0;
+  const auto elements = section_lines(text, "$Elements", "$EndElements", pos);
+  ASSERT_FALSE(elements.empty());
+  std::vector<long> order;
+  std::vector<int> dim_of;
+  for (std::size_t i = 1; i < elements.size();) {
+    const auto head = split(elements[i]);
+    ASSERT_EQ(head.size(), 4u) << elements[i];
+    const int dim = std::stoi(head[0]);
+    const long n = std::stol(head[3]);
+    for (long k = 1; k <= n; ++k) {
+      order.push_back(std::stol(split(elements[i + static_cast<std::size_t>(k)])[0]));
+      dim_of.push_back(dim);
+    }
+    i += static_cast<std::size_t>(n) + 1;
+  }
+  const std::size_t cells = 11, edges = d.mesh.boundary.size();  // the pentagon is 3 triangles
+  ASSERT_EQ(order.size(), cells + edges);
+  // Regions are interleaved in the mesh, so file order is not tag order: the test has teeth.
+  EXPECT_FALSE(std::is_sorted(order.begin(), order.end()));
+
+  const std::vector<std::size_t> parent{0, 1, 2, 2, 2, 3, 4, 5, 6, 7, 8};  // the written cells' origins
+  for (const CellField& f : d.fields) {
+    const auto data = section_lines(text, "$ElementData", "$EndElementData", pos);
+    ASSERT_GE(data.size(), 9u);
+    EXPECT_EQ(data[1], "\"" + f.name + "\"");
+    EXPECT_EQ(std::stol(data[7]), static_cast<long>(cells + edges)) << f.name;  // entry count tag
+    ASSERT_EQ(data.size() - 8, order.size()) << f.name;
+    const auto k = static_cast<std::size_t>(f.components);
+    for (std::size_t e = 0; e < order.size(); ++e) {
+      const auto t = split(data[8 + e]);
+      ASSERT_EQ(t.size(), 1 + k) << data[8 + e];
+      EXPECT_EQ(std::stol(t[0]), order[e]) << f.name << " entry " << e;
+      for (std::size_t j = 0; j < k; ++j) {
+        const double v = std::stod(t[1 + j]);
+        if (dim_of[e] == 1) {
+          EXPECT_TRUE(std::isnan(v)) << "line element " << order[e] << ": " << t[1 + j];
+        } else {
+          // Position e holds the exact value of the cell with tag order[e].
+          const std::size_t c = parent.at(static_cast<std::size_t>(order[e] - 1));
+          EXPECT_EQ(v, f.values[c * k + j]) << f.name << " element " << order[e];
+        }
+      }
+    }
+  }
+}
+
+TEST(IoGmsh, IgnoresElementDataOfLinesAndPointsAndRefusesUnknownElements) {
+  const TempDir dir;
+  // The unit square as two triangles (tags 1, 2), a point element (3) and boundary lines (4-7).
+  const std::string mesh =
+      "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n"
+      "$Nodes\n1 4 1 4\n2 1 0 4\n1\n2\n3\n4\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n$EndNodes\n"
+      "$Elements\n3 7 1 7\n2 1 2 2\n1 1 2 3\n2 1 3 4\n0 1 15 1\n3 1\n"
+      "1 1 1 4\n4 1 2\n5 2 3\n6 3 4\n7 4 1\n$EndElements\n";
+  const std::string head = "$ElementData\n1\n\"rho\"\n1\n0\n3\n0\n1\n";
+  // Lines and the point carry values (not NaN): they must not leak into the cells.
+  const auto path = dir.write("lines.msh", mesh + head + "7\n4 9\n2 0.25\n3 8\n1 -0.5\n5 9\n6 9\n7 9\n$EndElementData\n");
+  const MeshData d = read_gmsh(path);
+  ASSERT_EQ(d.mesh.num_cells(), 2);
+  ASSERT_EQ(d.fields.size(), 1u);
+  EXPECT_EQ(d.fields[0].values, (std::vector<double>{-0.5, 0.25}));
+
+  const auto bad = dir.write("unknown.msh", mesh + head + "2\n1 1\n8 2\n$EndElementData\n");
+  try {
+    read_gmsh(bad);
+    ADD_FAILURE() << "element data for an undefined element accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown.msh:39"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("element 8"), std::string::npos) << e.what();
+  }
+}
+
+TEST(IoGmsh, RecordsReversedClockwiseCellsUnderThePublicMetadataKey) {
+  const TempDir dir;
+  // One counter-clockwise and one clockwise triangle of the unit square.
+  const auto path = dir.write("cw.msh",
+                              "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n"
+                              "$Nodes\n1 4 1 4\n2 1 0 4\n1\n2\n3\n4\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n$EndNodes\n"
+                              "$Elements\n1 2 1 2\n2 1 2 2\n1 1 2 3\n2 1 4 3\n$EndElements\n");
+  const MeshData d = read_gmsh(path);
+  ASSERT_EQ(d.metadata.size(), 1u);
+  EXPECT_EQ(d.metadata[0].first, kMetaReorientedCells);
+  EXPECT_EQ(d.metadata[0].second, "1");
+  EXPECT_GT(cell_area(d.mesh, 1), 0.0);
 }
 
 TEST(IoGmsh, ReadsAFileWrittenByGmsh484) {

@@ -30,3 +30,41 @@ TEST(Pipeline, Naca0012BackgroundInAllForms) {
     EXPECT_LT(r.tree_stats.min_leaf_size, 0.01);
   }
 }
+
+TEST(Pipeline, Naca0012FullHybridMeshIsValid) {
+  const Case c = read_case(std::string(HYMESH_SOURCE_DIR) + "/cases/naca0012");
+  const PipelineResult r = run_pipeline(c, Stage::full);
+  ASSERT_TRUE(r.validity.has_value());
+  EXPECT_TRUE(r.validity->ok(1e-10)) << r.validity->summary();
+  EXPECT_EQ(r.crossing_edges, 0);
+  Index by_region[kNumRegions] = {};
+  for (Region g : r.mesh.cell_region) ++by_region[static_cast<int>(g)];
+  EXPECT_GT(by_region[static_cast<int>(Region::viscous)], 1000);
+  EXPECT_GT(by_region[static_cast<int>(Region::background)], 1000);
+  EXPECT_GT(by_region[static_cast<int>(Region::stitch)], 100);
+  // Walls of the airfoil and the far-field circle are both marked.
+  Index wall = 0, farfield = 0;
+  for (const BoundaryEdge& e : r.mesh.boundary) {
+    wall += r.mesh.markers[static_cast<std::size_t>(e.marker)] == "wall" ? 1 : 0;
+    farfield += r.mesh.markers[static_cast<std::size_t>(e.marker)] == "farfield" ? 1 : 0;
+  }
+  EXPECT_EQ(wall, num_segments(r.geometry.loops[1]));
+  EXPECT_EQ(farfield, num_segments(r.geometry.loops[0]));
+  // The stitch reaches angles a plain triangulation of staircase fronts would not guarantee.
+  EXPECT_GT(r.carved.stitch.min_angle_deg, 5.0);
+  EXPECT_EQ(r.timings.back().stage, "check");
+}
+
+TEST(Pipeline, FrontSourcesMatchTheVoxelsToTheLayers) {
+  // With sources along the viscous front, the voxels next to the front are about the size of the
+  // front's edges; without them they follow the coarser geometry spacing, and the stitch has to
+  // grade across the mismatch with many Steiner points (both meshes stay valid).
+  const Case c = read_case(std::string(HYMESH_SOURCE_DIR) + "/cases/naca0012");
+  PipelineOptions without;
+  without.front_sources = false;
+  const PipelineResult a = run_pipeline(c, Stage::full);
+  const PipelineResult b = run_pipeline(c, Stage::full, without);
+  EXPECT_TRUE(b.validity->ok(1e-10)) << b.validity->summary();
+  EXPECT_GT(a.sources.size(), b.sources.size());
+  EXPECT_LT(2 * a.carved.stitch.num_steiner, b.carved.stitch.num_steiner);
+}

@@ -38,8 +38,18 @@ Study run_study(MeshFamily family, MmsSet set, int order, int meshes = 3) {
   for (int level = 0; level < meshes; ++level) {
     s.runs.push_back(run_mms_on_mesh(family_mesh(family, level, fo), mms, run));
     const MmsMeshResult& r = s.runs.back();
+    if (r.diverged) {
+      ADD_FAILURE() << mesh_family_name(family) << " level " << level << " (" << r.cells
+                    << " cells) diverged: " << r.message;
+      s.runs.pop_back();
+      break;
+    }
     EXPECT_TRUE(r.converged) << mesh_family_name(family) << " level " << level << " stopped after "
                              << r.iterations << " iterations at residual " << r.residual_final;
+  }
+  if (s.runs.size() < 2) {
+    ADD_FAILURE() << mesh_family_name(family) << ": fewer than two meshes solved";
+    return s;
   }
   s.l2_order = observed_orders(s.runs, 1, 0).back();
   s.linf_order = observed_orders(s.runs, 2, 0).back();
@@ -56,6 +66,7 @@ Study run_study(MeshFamily family, MmsSet set, int order, int meshes = 3) {
 
 void expect_second_order(MeshFamily family, MmsSet set = MmsSet::subsonic) {
   const Study s = run_study(family, set, 2, 4);
+  if (s.runs.size() < 2) return;  // the failure is already recorded
   EXPECT_GE(s.l2_order, 1.9) << mesh_family_name(family);
   EXPECT_LE(s.l2_order, 2.6) << mesh_family_name(
       family);  // far above 2: error cancellation, not order
@@ -67,6 +78,7 @@ void expect_second_order(MeshFamily family, MmsSet set = MmsSet::subsonic) {
 
 void expect_first_order(MeshFamily family) {
   const Study s = run_study(family, MmsSet::subsonic, 1);
+  if (s.runs.size() < 2) return;
   EXPECT_GE(s.l2_order, 0.8) << mesh_family_name(family);
   EXPECT_LE(s.l2_order, 1.2) << mesh_family_name(family);
 }
@@ -82,8 +94,8 @@ TEST(MmsOrder, SecondOrderSupersonicTriangles) {
 // Disabled, failing with the solver of this commit: on Delaunay triangles of jittered points and
 // on the ear-clipped triangles of split-tree polygons the unlimited second-order scheme does not
 // converge (explicit Runge-Kutta grows slowly too, so the discrete operator itself is unstable on
-// some cells), or converges to errors with erratic orders (about 1.5). Enable once the solver's
-// reconstruction is stable on irregular triangles.
+// some cells), or converges with erratic orders (1.5 to 1.9 between the finest meshes). Enable once
+// the solver's reconstruction is stable on irregular triangles.
 TEST(MmsOrder, DISABLED_SecondOrderJitteredTriangles) {
   expect_second_order(MeshFamily::jittered_triangles);
 }

@@ -12,6 +12,8 @@
 //  4. Gradation: spacing grows by at most `gradation` per unit metric length between neighbouring
 //     cells (metric-space gradation: M_j seen from i is (1 + l_ij ln beta)^-2 M_j, intersected
 //     into M_i until nothing changes).
+//  5. Steps 2-4 repeat with a corrected scale until the final complexity is within 2% of N
+//     (bounds and gradation change it), or the size bounds make N unreachable.
 #include <span>
 #include <vector>
 
@@ -32,12 +34,13 @@ struct MetricFieldOptions {
 };
 
 struct MetricFieldStats {
-  double complexity_before_bounds = 0.0;  // equals the target up to round-off
-  double complexity = 0.0;                // integral sqrt(det M) dA after bounds and gradation
+  double complexity_before_bounds = 0.0;  // first pass, before bounds: the target to round-off
+  double complexity = 0.0;                // integral sqrt(det M) dA of the final field
   Index clipped_min_size = 0;             // cells whose spacing hit h_min
   Index clipped_max_size = 0;             // cells whose spacing hit h_max
   Index clipped_aspect = 0;               // cells whose anisotropy hit max_aspect
   int gradation_sweeps = 0;
+  int normalization_passes = 0;  // rescalings until the bounded, graded field met the target
 };
 
 // Complexity of a cell-wise metric field: sum over cells of sqrt(det M_c) area_c.

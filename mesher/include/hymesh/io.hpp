@@ -12,10 +12,15 @@
 // | .msh          | Gmsh MSH 4.1 ASCII with physical groups     | yes  | yes   |
 // | .vtu          | VTK XML unstructured grid (VTK_POLYGON)     | no   | yes   |
 #include <filesystem>
+#include <string_view>
 
 #include "hymesh/mesh.hpp"
 
 namespace hymesh {
+
+// MeshData::metadata key under which the .su2 and .msh readers record how many clockwise cells
+// they reversed into counter-clockwise order (absent when none was).
+inline constexpr std::string_view kMetaReorientedCells = "reoriented_clockwise_cells";
 
 enum class MeshFormat { hdf5, su2, gmsh, vtu };
 // Format from the file name's extension; InputError for an unknown one.
@@ -36,9 +41,15 @@ void write_vtu(const std::filesystem::path& path, const MeshData& data);
 MeshData read_hdf5(const std::filesystem::path& path);
 void write_hdf5(const std::filesystem::path& path, const MeshData& data);
 
-// Splits every cell of more than three nodes into triangles (for formats without polygons);
-// fields are copied to the pieces, regions kept. Convex cells fan from their first node; a
-// non-convex polygon is ear-clipped. Boundary edges are unchanged.
+// Splits every cell of more than three nodes into triangles (for formats without polygons), adding
+// no points: the pieces take the cell's place in the cell order, its region and its field values.
+// A strictly convex cell (orient2d > 0 at every vertex) fans from its first node. Any other cell
+// (a straight-through vertex such as a hanging mid-edge node, where a fan could make zero-area
+// triangles, or a reflex vertex) is ear-clipped: at each step, among the strictly convex corners
+// whose triangle holds no other vertex of the remaining outline, it cuts the one whose triangle
+// has the largest minimum angle. InputError naming the cell for an outline that is not a simple
+// counter-clockwise polygon: clockwise, two non-adjacent sides touching or crossing, or a side
+// folding back onto the next. Boundary edges are unchanged.
 MeshData triangulate_cells(const MeshData& data);
 
 }  // namespace hymesh

@@ -60,6 +60,7 @@ struct PipelineResult {
   // Stage full: check_mesh and count_crossing_edges of the assembled mesh.
   std::optional<ValidityReport> validity;
   Index crossing_edges = 0;
+  Index clearance_retries = 0;    // extrusions repeated with more front clearance (see options)
   std::vector<StageTiming> timings;
 };
 
@@ -69,7 +70,15 @@ struct PipelineOptions {
   int widen_rounds = 3;             // carve_and_stitch max_rounds
   ViscousOptions viscous;
   bool front_sources = true;        // metric sources along the viscous fronts
+  // More (tensor, extent) pairs for the tree, e.g. a solution's metric field in the adaptation
+  // loop: they enter exactly like the geometry's own sources.
+  std::vector<MetricSource> extra_sources;
   double front_source_reach = 2.0;  // their extent, in front-edge lengths around the edge
+  // When the stitch's smallest angle is below retry_below_deg because the fronts are too close
+  // (encroachment-limited triangles), the layers are extruded again with 3x + 1 the front
+  // clearance, up to clearance_retries times; the better stitch is kept.
+  double retry_below_deg = 5.0;
+  int clearance_retries = 2;
 };
 
 // The root voxel for a geometry: its bounding box grown by `margin` times its larger side.
@@ -78,6 +87,12 @@ Box background_root_box(const Geometry& geometry, double margin);
 // Metric sources of a case for a geometry: its segments, the spacing boxes and the meshes to
 // mimic (read through read_mesh_file).
 std::vector<MetricSource> case_sources(const Case& c, const Geometry& geometry);
+
+// Sources along the outer loop for carving: voxels between the outer loop and the root box are
+// at most the outer segment length and a quarter of the free band, so the voxels that carving
+// cuts at the outer loop never reach the root box (the carved front stays one closed loop
+// around the gap; cut voxels on the box side would open it).
+std::vector<MetricSource> outer_sources(const Geometry& geometry, const Box& root);
 
 // Sources along the viscous fronts (see the top of this file).
 std::vector<MetricSource> front_sources(const ViscousResult& v, double reach);

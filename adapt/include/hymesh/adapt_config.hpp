@@ -1,0 +1,27 @@
+#pragma once
+// The [adapt] table of a case file (documented in cases/README.md, "Adaptation"):
+//
+//   [adapt]
+//   complexities = [4000, 8000, 16000, 32000]  # target complexity of each adapted cycle
+//   cycles = 5                 # at most this many cycles, the case's own mesh being cycle 0
+//   force_tolerance = 1e-4     # stop when |dCL| and |dCD| both fall below (0: never)
+//   p = 2                      # Lp norm of the metric
+//   h_min = 1e-5               # spacing bounds of the metric
+//   h_max = 20.0
+//   max_aspect = 1000.0        # anisotropy cap of the metric
+//   gradation = 1.5            # size growth per unit metric length between cells (0: off)
+//
+// Unknown keys and values out of range are InputErrors naming file and line.
+#include <filesystem>
+#include <string>
+
+#include "hymesh/adapt_loop.hpp"
+
+namespace hymesh {
+
+// `path`: a case folder (its case.toml) or a .toml file. A file without an [adapt] table gives
+// the defaults.
+AdaptOptions read_adapt_config(const std::filesystem::path& path);
+AdaptOptions parse_adapt_config(const std::string& text, const std::string& file);
+
+}  // namespace hymesh

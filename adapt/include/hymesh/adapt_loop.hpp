@@ -1,0 +1,81 @@
+#pragma once
+// The closed adaptation loop: mesh, solve, recover the metric of the solution, remesh with it,
+// transfer the solution to the new mesh as its initial state, and repeat over a schedule of
+// complexities, until the schedule ends or the force coefficients settle.
+//
+// The loop knows the stages only through callbacks, so the mesher (the full hybrid pipeline with
+// the solution's metric as extra split-tree sources), the solver and the writers plug in without
+// the loop depending on their options; tests drive it with meshes and "solvers" built in code.
+#include <functional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "hymesh/gas.hpp"
+#include "hymesh/hessian_recovery.hpp"
+#include "hymesh/mesh.hpp"
+#include "hymesh/metric.hpp"
+#include "hymesh/metric_field.hpp"
+
+namespace hymesh {
+
+struct AdaptOptions {
+  // Target complexity of each adapted cycle (cycle 0 is the case's own mesh); the loop runs at
+  // most complexities.size() + 1 cycles, the last complexity repeating if max_cycles is larger.
+  std::vector<double> complexities{4e3, 8e3, 16e3, 32e3};
+  int max_cycles = 5;
+  // Stop when both |delta cl| and |delta cd| between successive cycles fall below this
+  // (<= 0: never stop early).
+  double force_tolerance = 1e-4;
+  MetricFieldOptions metric;  // complexity is taken from the schedule
+  HessianOptions hessian;
+};
+
+struct SolveOutcome {
+  double cl = 0.0, cd = 0.0, cm = 0.0;
+  int iterations = 0;
+  bool converged = false;
+  double residual_drop_orders = 0.0;
+};
+
+struct CycleRecord {
+  int cycle = 0;
+  Index cells = 0;
+  double complexity = 0.0;  // target of this cycle's metric (0 for cycle 0)
+  double cl = 0.0, cd = 0.0, cm = 0.0;
+  int iterations = 0;
+  bool converged = false;
+  double residual_drop_orders = 0.0;
+  double mesh_s = 0.0, transfer_s = 0.0, solve_s = 0.0, metric_s = 0.0, write_s = 0.0;
+  double time_s = 0.0;
+  MetricFieldStats metric_stats;  // of the metric made from this cycle's solution
+};
+
+struct AdaptCallbacks {
+  // The mesh of a cycle; `sources` is empty for cycle 0, else the previous solution's metric.
+  std::function<Mesh(int cycle, std::span<const MetricSource> sources)> make_mesh;
+  // Solves on `mesh`; `state` holds one Conserved per cell: the transferred solution (or, in
+  // cycle 0, empty: the solver starts from its free stream) on entry, the solution on exit.
+  std::function<SolveOutcome(int cycle, const Mesh& mesh, std::vector<Conserved>& state)> solve;
+  // Writes a cycle's mesh, solution and metric field (may be empty).
+  std::function<void(const CycleRecord& record, const Mesh& mesh, std::span<const Conserved> state,
+                     std::span<const Metric> metric)>
+      write_cycle;
+  // Called after each cycle (progress lines); may be empty.
+  std::function<void(const CycleRecord& record)> progress;
+};
+
+struct AdaptResult {
+  std::vector<CycleRecord> cycles;
+  std::string stop_reason;  // "schedule", "max_cycles" or "forces settled"
+};
+
+// The metric field of a solution: density's recovered Hessian through the Lp metric.
+std::vector<Metric> solution_metric(const Mesh& mesh, std::span<const Conserved> state,
+                                    const AdaptOptions& options, double complexity,
+                                    MetricFieldStats* stats = nullptr);
+
+// Throws InputError for an empty schedule, a non-positive complexity or max_cycles < 1.
+AdaptResult run_adaptation(const AdaptOptions& options, const AdaptCallbacks& callbacks);
+
+}  // namespace hymesh

@@ -1,0 +1,92 @@
+#include "hymesh/adapt_config.hpp"
+
+#include <cmath>
+#include <fmt/format.h>
+#include <fstream>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "hymesh/error.hpp"
+
+namespace hymesh {
+
+namespace {
+std::string at(const std::string& file, const toml::node& n) {
+  return file_line(file, static_cast<long>(n.source().begin.line));
+}
+
+double number(const std::string& file, const toml::table& t, std::string_view key, double fallback,
+              double lo, bool lo_inclusive) {
+  const toml::node* n = t.get(key);
+  if (!n) return fallback;
+  if (!n->is_number()) throw InputError(at(file, *n), fmt::format("'{}' must be a number", key));
+  const double v = n->value<double>().value();
+  if (!std::isfinite(v) || (lo_inclusive ? v < lo : v <= lo))
+    throw InputError(at(file, *n),
+                     fmt::format("'{}' = {} must be {} {}", key, v, lo_inclusive ? ">=" : ">", lo));
+  return v;
+}
+}  // namespace
+
+AdaptOptions parse_adapt_config(const std::string& text, const std::string& file) {
+  toml::table root;
+  try {
+    root = toml::parse(text, file);
+  } catch (const toml::parse_error& e) {
+    throw InputError(file_line(file, static_cast<long>(e.source().begin.line)),
+                     std::string(e.description()));
+  }
+  AdaptOptions o;
+  const toml::table* t = root["adapt"].as_table();
+  if (!t) return o;
+  static constexpr std::string_view keys[] = {"complexities", "cycles", "force_tolerance", "p",
+                                              "h_min", "h_max", "max_aspect", "gradation"};
+  for (auto&& [k, v] : *t) {
+    bool known = false;
+    for (auto key : keys) known = known || k.str() == key;
+    if (!known)
+      throw InputError(at(file, v), fmt::format("unknown key '{}' in [adapt] (known: complexities, "
+                                                "cycles, force_tolerance, p, h_min, h_max, "
+                                                "max_aspect, gradation)",
+                                                k.str()));
+  }
+  if (const toml::node* n = t->get("complexities")) {
+    const toml::array* a = n->as_array();
+    if (!a || a->empty())
+      throw InputError(at(file, *n), "'complexities' must be a non-empty array of numbers");
+    o.complexities.clear();
+    for (const toml::node& e : *a) {
+      const auto v = e.value<double>();
+      if (!v || !(*v > 0.0))
+        throw InputError(at(file, e), "each complexity must be a positive number");
+      o.complexities.push_back(*v);
+    }
+  }
+  if (const toml::node* n = t->get("cycles")) {
+    const auto v = n->value<std::int64_t>();
+    if (!n->is_integer() || !v || *v < 1 || *v > 100)
+      throw InputError(at(file, *n), "'cycles' must be an integer from 1 to 100");
+    o.max_cycles = static_cast<int>(*v);
+  }
+  o.force_tolerance = number(file, *t, "force_tolerance", o.force_tolerance, 0.0, true);
+  o.metric.p = number(file, *t, "p", o.metric.p, 1.0, true);
+  o.metric.h_min = number(file, *t, "h_min", o.metric.h_min, 0.0, false);
+  o.metric.h_max = number(file, *t, "h_max", o.metric.h_max, o.metric.h_min, true);
+  o.metric.max_aspect = number(file, *t, "max_aspect", o.metric.max_aspect, 1.0, true);
+  o.metric.gradation = number(file, *t, "gradation", o.metric.gradation, 0.0, true);
+  if (o.metric.gradation != 0.0 && o.metric.gradation <= 1.0)
+    throw InputError(at(file, *t->get("gradation")), "'gradation' must be above 1, or 0 for none");
+  return o;
+}
+
+AdaptOptions read_adapt_config(const std::filesystem::path& path) {
+  const std::filesystem::path file =
+      std::filesystem::is_directory(path) ? path / "case.toml" : path;
+  std::ifstream in(file);
+  if (!in) throw InputError(file.string(), "cannot open");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_adapt_config(ss.str(), file.string());
+}
+
+}  // namespace hymesh

@@ -1,0 +1,121 @@
+#include "hymesh/adapt_loop.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+#include <optional>
+
+#include "hymesh/error.hpp"
+#include "hymesh/solution_transfer.hpp"
+
+namespace hymesh {
+namespace {
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+}  // namespace
+
+std::vector<Metric> solution_metric(const Mesh& mesh, std::span<const Conserved> state,
+                                    const AdaptOptions& options, double complexity,
+                                    MetricFieldStats* stats) {
+  std::vector<double> rho(state.size());
+  for (std::size_t c = 0; c < state.size(); ++c) rho[c] = state[c][0];
+  const auto hessian = recover_hessian(mesh, rho, options.hessian);
+  MetricFieldOptions mo = options.metric;
+  mo.complexity = complexity;
+  return metric_field_from_hessian(mesh, hessian, mo, stats);
+}
+
+AdaptResult run_adaptation(const AdaptOptions& options, const AdaptCallbacks& cb) {
+  if (options.complexities.empty()) throw InputError("adapt", "the complexity schedule is empty");
+  for (double n : options.complexities)
+    if (!(n > 0.0)) throw InputError("adapt", fmt::format("complexity {} must be positive", n));
+  if (options.max_cycles < 1)
+    throw InputError("adapt", fmt::format("max_cycles {} must be at least 1", options.max_cycles));
+
+  AdaptResult result;
+  Mesh previous_mesh;
+  std::vector<Conserved> previous_state;
+  std::vector<MetricSource> sources;
+  const int cycles = std::min<int>(options.max_cycles,
+                                   static_cast<int>(options.complexities.size()) + 1);
+  result.stop_reason = cycles == options.max_cycles ? "max_cycles" : "schedule";
+  for (int k = 0; k < cycles; ++k) {
+    const auto t_cycle = std::chrono::steady_clock::now();
+    CycleRecord rec;
+    rec.cycle = k;
+    rec.complexity = k == 0 ? 0.0 : options.complexities[k - 1];
+
+    auto t = std::chrono::steady_clock::now();
+    Mesh mesh = cb.make_mesh(k, sources);
+    rec.mesh_s = seconds_since(t);
+    rec.cells = mesh.num_cells();
+
+    t = std::chrono::steady_clock::now();
+    std::vector<Conserved> state;
+    if (k > 0) {
+      std::vector<double> flat(previous_state.size() * 4);
+      for (std::size_t c = 0; c < previous_state.size(); ++c)
+        for (int q = 0; q < 4; ++q) flat[4 * c + q] = previous_state[c][q];
+      const auto moved = transfer_cell_field(previous_mesh, flat, 4, mesh);
+      state.resize(mesh.num_cells());
+      std::optional<CellLocator> locator;
+      for (Index c = 0; c < mesh.num_cells(); ++c) {
+        for (int q = 0; q < 4; ++q) state[c][q] = moved[4 * c + q];
+        // The linear reconstruction can overshoot across a shock; fall back to the plain cell
+        // value where it would leave the state unphysical.
+        if (!is_physical(state[c])) {
+          if (!locator) locator.emplace(previous_mesh);
+          const Vec2 p = cell_centroid(mesh, c);
+          Index src = locator->locate(p);
+          if (src == kNoCell) src = locator->nearest(p);
+          state[c] = previous_state[src];
+        }
+      }
+    }
+    rec.transfer_s = seconds_since(t);
+
+    t = std::chrono::steady_clock::now();
+    const SolveOutcome out = cb.solve(k, mesh, state);
+    rec.solve_s = seconds_since(t);
+    rec.cl = out.cl;
+    rec.cd = out.cd;
+    rec.cm = out.cm;
+    rec.iterations = out.iterations;
+    rec.converged = out.converged;
+    rec.residual_drop_orders = out.residual_drop_orders;
+
+    // The metric for the next cycle (also written with this one, to show what drove the next).
+    std::vector<Metric> metric;
+    const bool more = k + 1 < cycles;
+    if (more) {
+      t = std::chrono::steady_clock::now();
+      metric = solution_metric(mesh, state, options, options.complexities[k], &rec.metric_stats);
+      sources = sources_from_metric_field(mesh, metric);
+      rec.metric_s = seconds_since(t);
+    }
+    rec.time_s = seconds_since(t_cycle);
+    if (cb.write_cycle) {
+      t = std::chrono::steady_clock::now();
+      cb.write_cycle(rec, mesh, state, metric);
+      rec.write_s = seconds_since(t);
+      rec.time_s += rec.write_s;
+    }
+    result.cycles.push_back(rec);
+    if (cb.progress) cb.progress(rec);
+
+    if (k > 0 && options.force_tolerance > 0.0) {
+      const CycleRecord& before = result.cycles[k - 1];
+      if (std::fabs(rec.cl - before.cl) < options.force_tolerance &&
+          std::fabs(rec.cd - before.cd) < options.force_tolerance) {
+        result.stop_reason = "forces settled";
+        break;
+      }
+    }
+    previous_mesh = std::move(mesh);
+    previous_state = std::move(state);
+  }
+  return result;
+}
+
+}  // namespace hymesh

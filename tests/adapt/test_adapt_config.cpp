@@ -1,0 +1,52 @@
+#include <gtest/gtest.h>
+
+#include "hymesh/adapt_config.hpp"
+#include "hymesh/error.hpp"
+
+using namespace hymesh;
+
+TEST(AdaptConfig, DefaultsWithoutTable) {
+  const AdaptOptions o = parse_adapt_config("[flow]\nmach = 0.8\n", "case.toml");
+  EXPECT_EQ(o.complexities, AdaptOptions{}.complexities);
+  EXPECT_EQ(o.max_cycles, AdaptOptions{}.max_cycles);
+}
+
+TEST(AdaptConfig, ReadsEveryKey) {
+  const AdaptOptions o = parse_adapt_config(R"([adapt]
+complexities = [1000, 2000.5]
+cycles = 3
+force_tolerance = 0
+p = 4
+h_min = 1e-4
+h_max = 5.0
+max_aspect = 50
+gradation = 1.25
+)",
+                                            "case.toml");
+  EXPECT_EQ(o.complexities, (std::vector<double>{1000.0, 2000.5}));
+  EXPECT_EQ(o.max_cycles, 3);
+  EXPECT_EQ(o.force_tolerance, 0.0);
+  EXPECT_EQ(o.metric.p, 4.0);
+  EXPECT_EQ(o.metric.h_min, 1e-4);
+  EXPECT_EQ(o.metric.h_max, 5.0);
+  EXPECT_EQ(o.metric.max_aspect, 50.0);
+  EXPECT_EQ(o.metric.gradation, 1.25);
+}
+
+TEST(AdaptConfig, ErrorsNameFileAndLine) {
+  auto message = [](const std::string& text) {
+    try {
+      parse_adapt_config(text, "c.toml");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message("[adapt]\ncycles = 2\ncomplexity = 5\n").find("c.toml:3"), std::string::npos);
+  EXPECT_NE(message("[adapt]\ncomplexities = [100, -2]\n").find("c.toml:2"), std::string::npos);
+  EXPECT_NE(message("[adapt]\ncycles = 0\n").find("c.toml:2"), std::string::npos);
+  EXPECT_NE(message("[adapt]\ngradation = 0.5\n").find("gradation"), std::string::npos);
+  EXPECT_NE(message("[adapt]\nh_min = 1.0\nh_max = 0.5\n").find("c.toml:3"), std::string::npos);
+  EXPECT_NE(message("[adapt]\np = 0.5\n").find("c.toml:2"), std::string::npos);
+  EXPECT_NE(message("[adapt\n").find("c.toml:1"), std::string::npos);
+}

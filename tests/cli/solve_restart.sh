@@ -1,0 +1,57 @@
+#!/bin/bash
+# hymesh solve on a small generated ramp: outputs, restart from the written solution, and a clear
+# error (exit 1, no report) for a case whose boundary conditions miss a marker.
+set -euo pipefail
+HYMESH="$1"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+cat > "$tmp/case.toml" <<'TOML'
+[flow]
+mach = 3.0
+iterations = 30
+tolerance = 8.0
+cfl_max = 300.0
+[flow.boundary.inflow]
+type = "supersonic_inflow"
+[flow.boundary.outflow]
+type = "supersonic_outflow"
+[flow.boundary.wall]
+type = "slip_wall"
+[flow.boundary.top]
+type = "farfield"
+[flow.mesh]
+generator = "ramp"
+nx = 24
+ny = 16
+TOML
+"$HYMESH" solve "$tmp" -o "$tmp/run1" --threads 1 --no-plots
+for f in solution.h5 solution.xdmf solution.vtu wall_cp.csv residual.csv report.json; do
+  test -s "$tmp/run1/$f" || { echo "missing $f"; exit 1; }
+done
+/usr/bin/python3 - "$tmp/run1/report.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+for k in ["cl", "cd", "cm", "iterations", "residual_drop_orders", "converged", "cells", "time_s"]:
+    assert k in r, k
+assert r["cells"] == 24 * 16 and r["iterations"] == 30 and r["residual_drop_orders"] > 1.0, r
+PY
+# Restart: continuing from run 1 starts where it stopped, so its first residual is run 1's last.
+"$HYMESH" solve "$tmp" -o "$tmp/run2" --threads 1 --no-plots --restart "$tmp/run1/solution.h5" --iterations 3
+/usr/bin/python3 - "$tmp/run1/residual.csv" "$tmp/run2/residual.csv" <<'PY'
+import csv, sys
+a = list(csv.DictReader(open(sys.argv[1])))
+b = list(csv.DictReader(open(sys.argv[2])))
+last, first = float(a[-1]["residual"]), float(b[0]["residual"])
+assert abs(first - last) <= 1e-9 * last, (first, last)
+assert float(a[0]["residual"]) > 10 * first
+PY
+# A marker without a boundary condition: exit 1, message naming it, no outputs.
+sed -i '/flow.boundary.top/,+1d' "$tmp/case.toml"
+set +e
+msg=$("$HYMESH" solve "$tmp" -o "$tmp/run3" --no-plots 2>&1)
+rc=$?
+set -e
+test $rc -eq 1 || { echo "expected exit 1, got $rc: $msg"; exit 1; }
+echo "$msg" | grep -q "top" || { echo "message does not name the marker: $msg"; exit 1; }
+test ! -e "$tmp/run3/report.json"
+echo ok
