@@ -6,6 +6,11 @@
 #  (b) gmsh meshes a square with a circular hole (physical curves wall and farfield, a physical
 #      surface); hymesh reads it, converts it to .su2 and back, and the result passes the validity
 #      checker (hymesh quality --json).
+#  (c) cell fields: hymesh writes a .msh with a 1- and a 2-component field (a NaN cell value, NaN
+#      on the boundary lines, regions interleaved so file order is not tag order); gmsh reads it
+#      without a warning into one view per field, and every element of the views holds the value
+#      of its cell.
+#  (d) hymesh convert reports the clockwise cells it reversed when reading a .msh.
 # Usage: gmsh_client.sh HYMESH_BINARY SOURCE_DIR
 set -u
 hymesh=$1
@@ -99,6 +104,98 @@ done
 # The hole mesh back in gmsh: the same triangles.
 counts=$(gmsh_counts "$tmp/hole_back.msh")
 [ "$counts" = "triangles $ntri quads 0" ] || fail "gmsh counts '$counts' in hole_back.msh, expected $ntri triangles"
+
+# (c) Fields. Cells: quad [0,1]^2 (viscous), triangles (1,0)-(2,0)-(2,1) (background) and
+# (1,0)-(2,1)-(1,1) (stitch).
+"$py" - "$tmp/fields.h5" << 'EOF' || fail "h5py could not write fields.h5"
+import sys, h5py, numpy as np
+with h5py.File(sys.argv[1], "w") as f:
+    f.attrs["hymesh_format_version"] = np.int32(1)
+    m = f.create_group("mesh")
+    m["points"] = np.array([[0, 0], [1, 0], [2, 0], [0, 1], [1, 1], [2, 1]], float)
+    m["cell_offsets"] = np.array([0, 4, 7, 10], np.int32)
+    m["cell_nodes"] = np.array([0, 1, 4, 3, 1, 2, 5, 1, 5, 4], np.int32)
+    m["cell_region"] = np.array([1, 0, 2], np.int32)
+    m["boundary"] = np.array([[0, 1, 0], [1, 2, 0], [2, 5, 1], [5, 4, 1], [4, 3, 1], [3, 0, 1]], np.int32)
+    m["markers"] = np.array(["wall", "farfield"], dtype=h5py.string_dtype())
+    g = f.create_group("fields")
+    g["rho"] = np.array([[1.0 / 3.0], [-2.5e-7], [np.nan]])
+    g["velocity"] = np.array([[1.25, -2.0], [3.0, 0.1], [5.5, 6.0]])
+EOF
+"$hymesh" convert "$tmp/fields.h5" "$tmp/fields.msh" > "$tmp/out" 2>&1 || fail "convert fields.h5 to msh: $(cat "$tmp/out")"
+cat > "$tmp/views.geo" << EOF
+Merge "$tmp/fields.msh";
+Printf("hymesh-views %g", PostProcessing.NbViews);
+Save View[0] "$tmp/view0.pos";
+Save View[1] "$tmp/view1.pos";
+EOF
+if gmsh "$tmp/views.geo" -0 > "$tmp/gmsh.log" 2>&1; then
+  # Saving a view as .pos always warns that it drops interpolation matrices; nothing else may.
+  grep -q "^Error" "$tmp/gmsh.log" && fail "gmsh reported errors on fields.msh: $(grep '^Error' "$tmp/gmsh.log")"
+  grep "^Warning" "$tmp/gmsh.log" | grep -qv "interpolation matrices" && fail "gmsh warned on fields.msh: $(grep '^Warning' "$tmp/gmsh.log")"
+  grep -q "hymesh-views 2$" "$tmp/gmsh.log" || fail "gmsh made '$(grep hymesh-views "$tmp/gmsh.log")' views of fields.msh, expected 2"
+  "$py" - "$tmp/fields.h5" "$tmp/view0.pos" "$tmp/view1.pos" << 'EOF' || fail "gmsh's views of fields.msh are wrong"
+import re, sys, h5py, numpy as np
+with h5py.File(sys.argv[1], "r") as f:
+    pts, off, nodes = f["mesh/points"][()], f["mesh/cell_offsets"][()], f["mesh/cell_nodes"][()]
+    fields = [f["fields/rho"][()], f["fields/velocity"][()]]
+cell_of = {frozenset(tuple(pts[v]) for v in nodes[off[c]:off[c + 1]]): c for c in range(len(off) - 1)}
+bad = []
+for k, (pos, want) in enumerate(zip(sys.argv[2:], fields)):
+    seen = 0
+    for shape, coords, values in re.findall(r"^[SV]([LTQ])\(([^)]*)\)\{([^}]*)\};", open(pos).read(), re.M):
+        seen += 1
+        xyz = [float(t) for t in coords.split(",")]
+        corners = frozenset((xyz[i], xyz[i + 1]) for i in range(0, len(xyz), 3))
+        vals = np.array([float(t) for t in values.split(",")]).reshape(len(corners), -1)
+        if shape == "L":
+            if not np.isnan(vals).all():
+                bad.append(f"view {k}: line {sorted(corners)} has {vals.tolist()}")
+            continue
+        c = cell_of.get(corners)
+        if c is None:
+            bad.append(f"view {k}: element {sorted(corners)} is no cell")
+            continue
+        # Every node of the element holds the cell's components (gmsh 4.8.4 keeps the 2 of
+        # velocity, though its .pos output calls such a view scalar).
+        if not all(np.array_equal(row[:want.shape[1]], want[c], equal_nan=True) for row in vals):
+            bad.append(f"view {k}: cell {c} has {vals.tolist()}, expected {want[c].tolist()}")
+    if seen != 9:
+        bad.append(f"view {k}: {seen} elements, expected 9 (3 cells, 6 lines)")
+if bad:
+    print("\n".join(bad))
+    sys.exit(1)
+EOF
+else
+  fail "gmsh failed on fields.msh: $(tail -5 "$tmp/gmsh.log")"
+fi
+
+# (d) The second triangle of the unit square is clockwise.
+cat > "$tmp/cw.msh" << 'EOF'
+$MeshFormat
+4.1 0 8
+$EndMeshFormat
+$Nodes
+1 4 1 4
+2 1 0 4
+1
+2
+3
+4
+0 0 0
+1 0 0
+1 1 0
+0 1 0
+$EndNodes
+$Elements
+1 2 1 2
+2 1 2 2
+1 1 2 3
+2 1 4 3
+$EndElements
+EOF
+"$hymesh" convert "$tmp/cw.msh" "$tmp/cw.su2" > "$tmp/out" 2>&1 || fail "convert cw.msh: $(cat "$tmp/out")"
+grep -q "; 1 clockwise cells reversed on reading" "$tmp/out" || fail "convert of cw.msh did not report the reversed cell: $(cat "$tmp/out")"
 
 if [ "$failures" -ne 0 ]; then
   echo "$failures failure(s)"

@@ -154,6 +154,44 @@ for ext in ("su2", "msh", "vtu", "xdmf"):
             check(f"triquad.{ext} state shape", data_shape(m, "state"), (56, 4))
             check(f"triquad.{ext} state values", bool(np.array_equal(np.concatenate(m.cell_data["state"]), state)), True)
 
+# .msh fields: meshio drops the element tags of $ElementData and deals the entries out to the
+# element blocks in file order, lines included. Every 2D cell meshio builds must carry exactly the
+# values of the input cell it comes from (the one holding all its nodes: a pentagon's triangles
+# take the pentagon's values), found by its nodes, and every boundary line NaN.
+def check_msh_fields(name, source):
+    with h5py.File(os.path.join(work, source), "r") as f:
+        offsets, nodes = f["mesh/cell_offsets"][()], f["mesh/cell_nodes"][()]
+        fields = {k: f["fields"][k][()] for k in ("density", "state")}
+    cells_of_node = {}
+    for c in range(len(offsets) - 1):
+        for v in nodes[offsets[c]:offsets[c + 1]]:
+            cells_of_node.setdefault(int(v), set()).add(c)
+    m = read(name)
+    if m is None:
+        return
+    wrong = lines_not_nan = unmatched = 0
+    for key, want in fields.items():
+        if key not in m.cell_data:
+            check(f"{name} has field {key}", sorted(m.cell_data), "a list with " + key)
+            continue
+        for block, data in zip(m.cells, m.cell_data[key]):
+            data = np.asarray(data).reshape(len(block.data), -1)
+            if block.type == "line":
+                lines_not_nan += int(np.count_nonzero(~np.isnan(data)))
+                continue
+            for cell, got in zip(block.data, data):
+                owners = set.intersection(*(cells_of_node[int(v)] for v in cell))
+                if len(owners) != 1:
+                    unmatched += 1
+                elif not np.array_equal(got, want[owners.pop()]):
+                    wrong += 1
+    check(f"{name} cells whose field values are not their input cell's", wrong, 0)
+    check(f"{name} cells without one input cell", unmatched, 0)
+    check(f"{name} boundary-line field values that are not NaN", lines_not_nan, 0)
+
+check_msh_fields("triquad_out.msh", "triquad.h5")
+check_msh_fields("mixed_out.msh", "mixed.h5")
+
 # Polygons: 16 triangles, 8 pentagons (quads with a hanging node), 128 fine quads;
 # 2 x 9 + 9 x 17 = 171 points. Formats without polygons: each pentagon becomes 3 triangles and
 # no point is added.
