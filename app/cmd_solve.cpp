@@ -26,6 +26,7 @@
 #include "hymesh/error.hpp"
 #include "hymesh/flow_config.hpp"
 #include "hymesh/io.hpp"
+#include "hymesh/solution_output.hpp"
 #include "hymesh/steady_solver.hpp"
 
 namespace hymesh::app {
@@ -55,25 +56,9 @@ fs::path find_script(const std::string& name) {
   return fs::path("scripts") / name;
 }
 
-MeshData solution_data(const Mesh& mesh, const FvGeometry& g, const std::vector<Conserved>& U,
-                       const FlowConfig& cfg, const SolveResult& r) {
-  MeshData d;
-  d.mesh = mesh;
-  const std::size_t nc = U.size();
-  CellField rho{"rho", 1, std::vector<double>(nc)}, u{"u", 1, std::vector<double>(nc)},
-      v{"v", 1, std::vector<double>(nc)}, p{"p", 1, std::vector<double>(nc)}, mach{"mach", 1, std::vector<double>(nc)},
-      cons{"conserved", 4, std::vector<double>(4 * nc)};
-  for (std::size_t c = 0; c < nc; ++c) {
-    const Primitive w = to_primitive(U[c]);
-    rho.values[c] = w.rho;
-    u.values[c] = w.u;
-    v.values[c] = w.v;
-    p.values[c] = w.p;
-    mach.values[c] = mach_number(w);
-    for (int k = 0; k < 4; ++k) cons.values[4 * c + k] = U[c][k];
-  }
-  (void)g;
-  d.fields = {rho, u, v, p, mach, cons};
+MeshData solution_data(const Mesh& mesh, const std::vector<Conserved>& U, const FlowConfig& cfg,
+                       const SolveResult& r) {
+  MeshData d = solution_mesh_data(mesh, U);
   d.metadata = {{"solver", "hymesh solve"},
                 {"mach", fmt::format("{}", cfg.mach)},
                 {"alpha_deg", fmt::format("{}", cfg.alpha_deg)},
@@ -106,14 +91,10 @@ void run_solve(const SolveArgs& a) {
   std::vector<Conserved> U(g.num_cells(), to_conserved(problem.reference));
   if (!a.restart.empty()) {
     const MeshData rd = read_mesh_file(a.restart);
-    const CellField* f = rd.find_field("conserved");
-    if (!f || f->components != 4)
-      throw InputError(a.restart, "no 'conserved' field with 4 components to restart from");
-    if (rd.mesh.num_cells() != g.num_cells() || f->values.size() != 4 * static_cast<std::size_t>(g.num_cells()))
+    if (rd.mesh.num_cells() != g.num_cells())
       throw InputError(a.restart, fmt::format("the solution has {} cells, the mesh {}", rd.mesh.num_cells(),
                                               g.num_cells()));
-    for (Index c = 0; c < g.num_cells(); ++c)
-      for (int k = 0; k < 4; ++k) U[c][k] = f->values[4 * static_cast<std::size_t>(c) + k];
+    U = state_from_mesh_data(rd, a.restart);
   }
 
   fs::create_directories(a.out);
@@ -132,8 +113,9 @@ void run_solve(const SolveArgs& a) {
                cfg.mach, cfg.alpha_deg, omp_get_max_threads());
   const SolveResult r = solve_steady(problem, so, U);
 
-  write_mesh_file(out / "solution.h5", solution_data(mesh, g, U, cfg, r));
-  write_mesh_file(out / "solution.vtu", solution_data(mesh, g, U, cfg, r));
+  const MeshData solution = solution_data(mesh, U, cfg, r);
+  write_mesh_file(out / "solution.h5", solution);
+  write_mesh_file(out / "solution.vtu", solution);
   write_file_atomically(out / "wall_cp.csv", [&](std::ostream& os) {
     os << "marker,face,x,y,cp\n";
     for (const WallPoint& w : r.wall_cp)

@@ -128,7 +128,10 @@ Case parse_case(std::string_view text, const std::filesystem::path& file) {
   c.file = file;
   c.dir = file.parent_path();
   c.name = file.parent_path().filename().string();
-  r.allow(root, {"name", "chord", "body", "outer", "spacing_box", "spacing_mesh", "mesh", "zoom"},
+  // [flow] and [adapt] belong to the solver's and the adaptation loop's readers, which check
+  // their own keys; one case.toml can then hold a whole case.
+  r.allow(root, {"name", "chord", "body", "outer", "spacing_box", "spacing_mesh", "mesh", "zoom",
+                 "flow", "adapt"},
           "the case file");
   if (auto s = r.string(root, "name")) c.name = *s;
   if (root.get("chord")) c.chord = r.positive(root, "chord", 1.0);

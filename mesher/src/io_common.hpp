@@ -128,8 +128,5 @@ void check_writable(const MeshData& data, const std::filesystem::path& path);
 // formats without polygons keep their quads with max_nodes = 4.
 MeshData split_cells_larger_than(const MeshData& data, int max_nodes);
 
-// The readers' name for kMetaReorientedCells (io.hpp), the key that holds how many clockwise cells
-// they reversed.
-inline constexpr std::string_view kReversedCellsKey = kMetaReorientedCells;
 
 }  // namespace hymesh::io_detail

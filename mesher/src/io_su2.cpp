@@ -223,7 +223,7 @@ struct Su2Reader {
                                      e.a, e.b, npoin, npoin_line));
     }
     const Index reversed = io_detail::orient_cells_counter_clockwise(m);
-    if (reversed > 0) data.metadata.emplace_back(io_detail::kReversedCellsKey, std::to_string(reversed));
+    if (reversed > 0) data.metadata.emplace_back(kMetaReorientedCells, std::to_string(reversed));
     io_detail::orient_boundary_by_cells(m, edge_line, in.file());
     return std::move(data);
   }

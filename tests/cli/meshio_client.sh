@@ -1,8 +1,9 @@
 # An outside client reads what `hymesh convert` writes: Debian's python3-meshio opens our .su2,
 # .msh, .vtu and .xdmf (+ .h5) of SU2's NACA0012 mesh, of a triangle/quad mesh with 1- and
 # 4-component fields, and of a mixed mesh with polygons (voxels with hanging nodes); point and
-# cell counts must match. The two input .h5 files are written here by h5py from the layout in
-# docs/formats.md, so our reader is also checked against an independent writer.
+# cell counts must match, and in the .msh files every cell must carry its input cell's field
+# values and every boundary line NaN. The two input .h5 files are written here by h5py from the
+# layout in docs/formats.md, so our reader is also checked against an independent writer.
 #
 # Known client limit (Debian 12, meshio 5.0.0): meshio's XDMF reader has no entry for the XDMF
 # Polygon code 3 in its Mixed table, so it cannot read the sidecar of a mesh with polygons. For

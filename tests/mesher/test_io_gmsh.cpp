@@ -203,6 +203,35 @@ TEST(IoGmsh, RecordsReversedClockwiseCellsUnderThePublicMetadataKey) {
   EXPECT_GT(cell_area(d.mesh, 1), 0.0);
 }
 
+// triangulate_cells, which write_gmsh applies to polygons, does what io.hpp says it does.
+TEST(IoGmsh, TriangulationFansStrictlyConvexCellsAndEarClipsTheRest) {
+  auto triangles = [](const MeshData& t) {
+    std::vector<std::vector<Index>> out;
+    for (Index c = 0; c < t.mesh.num_cells(); ++c) out.emplace_back(t.mesh.cell(c).begin(), t.mesh.cell(c).end());
+    return out;
+  };
+  auto one_cell = [](std::initializer_list<Vec2> pts) {
+    MeshData d;
+    std::vector<Index> ids;
+    for (Vec2 p : pts) ids.push_back(d.mesh.add_point(p));
+    d.mesh.add_cell(ids, Region::background);
+    return d;
+  };
+  // Strictly convex: the fan from the first node.
+  EXPECT_EQ(triangles(triangulate_cells(one_cell({{0, 0}, {2, 0}, {3, 2}, {0, 1}}))),
+            (std::vector<std::vector<Index>>{{0, 1, 2}, {0, 2, 3}}));
+  // Node 1 hangs straight on the bottom side, so the fan from node 0 would start with the
+  // zero-area (0, 1, 2). Ear clipping: the ears at 3 and 4 have the largest minimum angle (45
+  // degrees, the first wins the tie), then the ear at 0 (26.6) beats (1, 2, 4) (18.4).
+  EXPECT_EQ(triangles(triangulate_cells(one_cell({{0, 0}, {1, 0}, {2, 0}, {2, 2}, {0, 2}}))),
+            (std::vector<std::vector<Index>>{{2, 3, 4}, {4, 0, 1}, {1, 2, 4}}));
+  // Not simple counter-clockwise polygons: clockwise, self-crossing, a side folding back.
+  for (const MeshData& d : {one_cell({{0, 0}, {0, 2}, {1, 2}, {2, 2}, {2, 0}}),
+                            one_cell({{0, 0}, {2, 2}, {2, 0}, {0, 2}, {-1, 1}}),
+                            one_cell({{0, 0}, {2, 0}, {1, 0}, {1, 1}, {0, 1}})})
+    EXPECT_THROW(triangulate_cells(d), InputError);
+}
+
 TEST(IoGmsh, ReadsAFileWrittenByGmsh484) {
   // Point elements, parametric coordinates, no physical surface, an unnamed physical curve.
   const MeshData d = read_gmsh(std::filesystem::path(HYMESH_TEST_DATA) / "gmsh484_hole_quads.msh");

@@ -46,10 +46,10 @@ void write_hdf5(const std::filesystem::path& path, const MeshData& data);
 // A strictly convex cell (orient2d > 0 at every vertex) fans from its first node. Any other cell
 // (a straight-through vertex such as a hanging mid-edge node, where a fan could make zero-area
 // triangles, or a reflex vertex) is ear-clipped: at each step, among the strictly convex corners
-// whose triangle holds no other vertex of the remaining outline, it cuts the one whose triangle
-// has the largest minimum angle. InputError naming the cell for an outline that is not a simple
-// counter-clockwise polygon: clockwise, two non-adjacent sides touching or crossing, or a side
-// folding back onto the next. Boundary edges are unchanged.
+// whose triangle holds no other remaining vertex (not even on its sides), it cuts the one whose
+// triangle has the largest minimum angle. InputError naming the cell for an outline that is not a
+// simple counter-clockwise polygon: clockwise, two non-adjacent sides touching or crossing, or a
+// side folding back onto the next. Boundary edges are unchanged.
 MeshData triangulate_cells(const MeshData& data);
 
 }  // namespace hymesh

@@ -77,7 +77,7 @@ struct PipelineOptions {
   // When the stitch's smallest angle is below retry_below_deg because the fronts are too close
   // (encroachment-limited triangles), the layers are extruded again with 3x + 1 the front
   // clearance, up to clearance_retries times; the better stitch is kept.
-  double retry_below_deg = 5.0;
+  double retry_below_deg = 1.0;
   int clearance_retries = 2;
 };
 
