@@ -7,13 +7,12 @@
 #include <toml++/toml.h>
 
 #include "hymesh/error.hpp"
+#include "hymesh/toml_reader.hpp"
 
 namespace hymesh {
 
 namespace {
-std::string at(const std::string& file, const toml::node& n) {
-  return file_line(file, static_cast<long>(n.source().begin.line));
-}
+std::string at(const std::string& file, const toml::node& n) { return TomlReader{file}.at(n); }
 
 double number(const std::string& file, const toml::table& t, std::string_view key, double fallback,
               double lo, bool lo_inclusive) {
@@ -39,17 +38,10 @@ AdaptOptions parse_adapt_config(const std::string& text, const std::string& file
   AdaptOptions o;
   const toml::table* t = root["adapt"].as_table();
   if (!t) return o;
-  static constexpr std::string_view keys[] = {"complexities", "cycles", "force_tolerance", "p",
-                                              "h_min", "h_max", "max_aspect", "gradation"};
-  for (auto&& [k, v] : *t) {
-    bool known = false;
-    for (auto key : keys) known = known || k.str() == key;
-    if (!known)
-      throw InputError(at(file, v), fmt::format("unknown key '{}' in [adapt] (known: complexities, "
-                                                "cycles, force_tolerance, p, h_min, h_max, "
-                                                "max_aspect, gradation)",
-                                                k.str()));
-  }
+  TomlReader{file}.allow(*t,
+                         {"complexities", "cycles", "force_tolerance", "p", "h_min", "h_max",
+                          "max_aspect", "gradation"},
+                         "[adapt]");
   if (const toml::node* n = t->get("complexities")) {
     const toml::array* a = n->as_array();
     if (!a || a->empty())

@@ -8,50 +8,14 @@
 
 #include "hymesh/error.hpp"
 #include "hymesh/geometry_io.hpp"
+#include "hymesh/toml_reader.hpp"
 
 namespace hymesh {
 
 namespace {
 
-struct Reader {
-  std::string file;
-
-  std::string at(const toml::node& n) const {
-    return file_line(file, static_cast<long>(n.source().begin.line));
-  }
-
-  void allow(const toml::table& t, std::initializer_list<std::string_view> keys,
-             std::string_view section) const {
-    for (auto&& [k, v] : t) {
-      bool known = false;
-      for (const std::string_view a : keys) known = known || k.str() == a;
-      if (!known) {
-        std::string list;
-        for (const std::string_view a : keys) list += fmt::format("{}{}", list.empty() ? "" : ", ", a);
-        throw InputError(at(v), fmt::format("unknown key '{}' in {} (known: {})", k.str(),
-                                            section, list));
-      }
-    }
-  }
-
-  std::optional<double> number(const toml::table& t, std::string_view key) const {
-    const toml::node* n = t.get(key);
-    if (!n) return std::nullopt;
-    if (!n->is_number())
-      throw InputError(at(*n), fmt::format("'{}' must be a number", key));
-    const double v = n->value<double>().value();
-    if (!std::isfinite(v)) throw InputError(at(*n), fmt::format("'{}' must be finite", key));
-    return v;
-  }
-  double number(const toml::table& t, std::string_view key, double fallback) const {
-    return number(t, key).value_or(fallback);
-  }
-  double positive(const toml::table& t, std::string_view key, double fallback) const {
-    const double v = number(t, key, fallback);
-    if (!(v > 0.0))
-      throw InputError(at(*t.get(key)), fmt::format("'{}' must be positive, got {}", key, v));
-    return v;
-  }
+// The shared checks plus what only case files need.
+struct Reader : TomlReader {
   double non_negative(const toml::table& t, std::string_view key, double fallback) const {
     const double v = number(t, key, fallback);
     if (!(v >= 0.0))
@@ -65,12 +29,6 @@ struct Reader {
     std::string s = n->value<std::string>().value();
     if (s.empty()) throw InputError(at(*n), fmt::format("'{}' must not be empty", key));
     return s;
-  }
-  bool boolean(const toml::table& t, std::string_view key, bool fallback) const {
-    const toml::node* n = t.get(key);
-    if (!n) return fallback;
-    if (!n->is_boolean()) throw InputError(at(*n), fmt::format("'{}' must be true or false", key));
-    return n->value<bool>().value();
   }
   std::optional<Vec2> pair(const toml::table& t, std::string_view key) const {
     const toml::node* n = t.get(key);
@@ -116,7 +74,7 @@ struct Reader {
 }  // namespace
 
 Case parse_case(std::string_view text, const std::filesystem::path& file) {
-  Reader r{file.string()};
+  Reader r{{file.string()}};
   toml::table root;
   try {
     root = toml::parse(text, file.string());
