@@ -253,11 +253,15 @@ std::vector<CarveState> CarveSteps::decide(std::span<const std::vector<Vec2>> ba
                                            const CarveOptions& options, Index* num_blocks) const {
   const Mesh& background = background_;
   if (!(options.tolerance >= 0.0) || !std::isfinite(options.tolerance))
-    throw InputError("carve options", fmt::format("tolerance {} must be finite and >= 0",
-                                                  options.tolerance));
+    throw InputError("carve options",
+                     fmt::format("tolerance {} must be finite and >= 0", options.tolerance));
   if (!(options.segment_tolerance >= 0.0) || !std::isfinite(options.segment_tolerance))
     throw InputError("carve options", fmt::format("segment_tolerance {} must be finite and >= 0",
                                                   options.segment_tolerance));
+  if (!(options.outer_segment_tolerance >= 0.0) || !std::isfinite(options.outer_segment_tolerance))
+    throw InputError("carve options",
+                     fmt::format("outer_segment_tolerance {} must be finite and >= 0",
+                                 options.outer_segment_tolerance));
   std::vector<Segment> segments;
   std::vector<double> loop_area(barriers.size(), 0.0);
   for (std::size_t l = 0; l < barriers.size(); ++l) {
@@ -278,12 +282,15 @@ std::vector<CarveState> CarveSteps::decide(std::span<const std::vector<Vec2>> ba
   // exactly that box.
   std::vector<double> clearance(segments.size(), 0.0);
   std::vector<Segment> reach(segments.size());
+  std::vector<char> outer(segments.size(), 0);
   {
     std::size_t k = 0;
     for (std::size_t l = 0; l < barriers.size(); ++l)
       for (std::size_t i = 0; i < barriers[l].size(); ++i, ++k) {
         const Segment& g = segments[k];
-        if (loop_area[l] < 0.0) clearance[k] = options.segment_tolerance * norm(g.b - g.a);
+        outer[k] = loop_area[l] > 0.0;
+        clearance[k] = (outer[k] ? options.outer_segment_tolerance : options.segment_tolerance) *
+                       norm(g.b - g.a);
         const Box b = box_of(g);
         const double d = clearance[k];
         reach[k] = {{b.lo.x - d, b.lo.y - d}, {b.hi.x + d, b.hi.y + d}};
@@ -304,7 +311,10 @@ std::vector<CarveState> CarveSteps::decide(std::span<const std::vector<Vec2>> ba
     bool hit = false;
     tree.visit_overlapping(grown, [&](Index s) {
       const Segment& g = segments[s];
-      const double d = clearance[s];
+      // An outer loop's clearance stops at the cell's own size: an outer loop of a few long
+      // sides (a box) would otherwise cut deep into the domain.
+      const double d = outer[s] ? std::min(clearance[s], std::max(box.width(), box.height()))
+                                : clearance[s];
       if (d > gx || d > gy)
         hit = segment_meets_box(g.a, g.b, box.grown(std::max(gx, d), std::max(gy, d)));
       else

@@ -7,7 +7,9 @@
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <fmt/format.h>
 #include <iterator>
 #include <numbers>
@@ -15,6 +17,7 @@
 #include <utility>
 
 #include "hymesh/error.hpp"
+#include "hymesh/predicates.hpp"
 
 namespace hymesh::detail {
 
@@ -27,6 +30,7 @@ struct VertexInfo {
 };
 struct FaceInfo {
   signed char side = 0;  // +1 in the gap, -1 outside, 0 not yet known
+  bool kept = false;     // a front corner's own triangle, which refinement leaves alone
 };
 using Vb = CGAL::Triangulation_vertex_base_with_info_2<VertexInfo, K>;
 using Fbi = CGAL::Triangulation_face_base_with_info_2<FaceInfo, K>;
@@ -72,16 +76,95 @@ double min_angle(Vec2 a, Vec2 b, Vec2 c) {
   return std::min({angle(a, b, c), angle(b, c, a), angle(c, a, b)});
 }
 
+double apex_angle(Vec2 x, Vec2 a, Vec2 b) {
+  return std::atan2(std::abs(cross(a - x, b - x)), dot(a - x, b - x));
+}
+
 struct Item {
   double key;  // smaller is worse: processed first
   VH v[3];
   bool operator>(const Item& o) const { return key > o.key; }
 };
 
+// Delaunay refinement that never splits a front edge (see stitch.hpp). A front edge a-b keeps its
+// own triangle a-b-p until a point is inserted inside that triangle's circumcircle; the triangle is
+// bad for good once p sees a-b under more than 180 - 2 target degrees (the edge's lens), since a
+// later apex can only see it under a larger angle. So where Ruppert's algorithm splits a segment
+// that a circumcentre encroaches:
+//  1. a point that would see a front edge of its cavity under more than `accept_apex_` (a
+//     diametral lens, Shewchuk 2002, section 3.3, wider than the forced one so the triangles left
+//     on the edge keep some margin) is not inserted, unless the edge's new triangle still meets
+//     the target with a degree to spare and the angle is short of the forced lens;
+//  2. when that, or a front edge between the bad face and its circumcentre, blocks the
+//     circumcentre (or Ungor's off-centre), the candidates are the blocking edge's own apexes
+//     (points seeing it under max(60 degrees, its current apex angle + 5) and more, base angles
+//     split evenly or not: the "split" of an edge that may not be split), the apexes of the bad
+//     face's own front edges, nearer points of its bisector and points inside it; the one whose
+//     new faces have the largest smallest angle goes in, if that beats the face it replaces;
+//  3. faces the fronts force below the target (CdtRefinement::forced) are left alone, and so are
+//     the corner triangles of narrow front wedges (keep_corner_triangles);
+//  4. before all that, fans of points grade the corners between front edges of very unequal
+//     lengths (seed_corner_fans).
 class Refiner {
-public:
+ public:
   Refiner(Cdt& cdt, const CdtRefinement& r, Index first_id)
-      : cdt_(cdt), r_(r), target_(r.min_angle_deg * std::numbers::pi / 180.0), next_id_(first_id) {}
+      : cdt_(cdt), r_(r), target_(r.min_angle_deg * kDeg), next_id_(first_id) {
+    forced_apex_ = std::numbers::pi - 2.0 * target_;
+    accept_apex_ = std::min(120.0 * kDeg, forced_apex_);
+  }
+
+  // Front corners u -> v -> w whose front edges differ much in length need a fan of triangles
+  // at v growing from the short edge to the long one (a wedge alpha filled by k triangles with
+  // length ratio rho^(1/k) each); local refinement tends to split the wedge unevenly instead
+  // and leaves a sliver at v. Seeds the fan's k - 1 points, each where it fits.
+  void seed_corner_fans(std::span<const Vec2> points, std::span<const std::vector<Index>> loops,
+                        const std::vector<VH>& handle, CdtOutput& out) {
+    const double margin = target_ + 2.0 * kDeg;
+    for (const auto& loop : loops) {
+      const std::size_t n = loop.size();
+      for (std::size_t i = 0; i < n; ++i) {
+        const Index u = loop[(i + n - 1) % n], v = loop[i], w = loop[(i + 1) % n];
+        const Vec2 o = points[v], out_dir = points[w] - o, in_dir = points[u] - o;
+        double alpha = std::atan2(cross(out_dir, in_dir), dot(out_dir, in_dir));
+        if (alpha < 0.0) alpha += 2.0 * std::numbers::pi;
+        if (alpha < 2.0 * margin || alpha >= std::numbers::pi) continue;
+        const double lo = norm(out_dir), li = norm(in_dir);
+        const double rho = std::max(lo, li) / std::min(lo, li);
+        if (rho < 2.0 && min_angle(points[u], o, points[w]) >= target_) continue;
+        // The fan with the best smallest angle (sides 1 and r at angle phi in each triangle).
+        int best_k = 0;
+        double best = target_;
+        for (int k = 2; k <= static_cast<int>(alpha / margin); ++k) {
+          const double phi = alpha / k, r = std::pow(rho, 1.0 / k);
+          const double c = std::sqrt(1.0 + r * r - 2.0 * r * std::cos(phi));
+          const double smallest = std::min(phi, std::asin(std::min(1.0, std::sin(phi) / c)));
+          if (smallest > best) {
+            best = smallest;
+            best_k = k;
+          }
+        }
+        if (best_k == 0) continue;
+        // From the short edge towards the long one, counter-clockwise from out_dir or clockwise
+        // from in_dir.
+        const bool from_out = lo <= li;
+        const Vec2 start = from_out ? out_dir : in_dir;
+        const double turn = from_out ? alpha / best_k : -alpha / best_k;
+        for (int j = 1; j < best_k; ++j) {
+          const double len = std::min(lo, li) * std::pow(rho, static_cast<double>(j) / best_k);
+          const double t = j * turn, cs = std::cos(t), sn = std::sin(t);
+          const Vec2 d{(start.x * cs - start.y * sn) / norm(start),
+                       (start.x * sn + start.y * cs) / norm(start)};
+          const Vec2 x = o + len * d;
+          const FH f = corner_face(handle[v], 0.5 * len * d);
+          if (f == FH()) break;
+          const Vec2 from = (vec(f->vertex(0)) + vec(f->vertex(1)) + vec(f->vertex(2))) / 3.0;
+          const Evaluation e = evaluate({x, len, f, from, {}}, FH(), true);
+          if (e.outcome != Outcome::fits) break;
+          insert(x, e.loc, out);
+        }
+      }
+    }
+  }
 
   void run(CdtOutput& out) {
     for (auto f = cdt_.finite_faces_begin(); f != cdt_.finite_faces_end(); ++f)
@@ -99,18 +182,27 @@ public:
     }
   }
 
-private:
+ private:
+  static constexpr double kDeg = std::numbers::pi / 180.0;
+  static constexpr double kNearest = 0.5;
+
   // Badness key of a gap face, or no value when it is good.
   bool badness(FH f, double& key) const {
+    if (f->info().kept) return false;
     const Vec2 a = vec(f->vertex(0)), b = vec(f->vertex(1)), c = vec(f->vertex(2));
     const double angle = min_angle(a, b, c);
     if (angle < target_) {
+      if (r_.forced &&
+          r_.forced({f->vertex(0)->info().id, f->vertex(1)->info().id, f->vertex(2)->info().id},
+                    {a, b, c}))
+        return false;
       key = angle;
       return true;
     }
     if (r_.size_ratio > 0.0) {
       const double longest = std::max({norm(b - a), norm(c - b), norm(a - c)});
-      const double h = (f->vertex(0)->info().h + f->vertex(1)->info().h + f->vertex(2)->info().h) / 3.0;
+      const double h =
+          (f->vertex(0)->info().h + f->vertex(1)->info().h + f->vertex(2)->info().h) / 3.0;
       if (longest > r_.size_ratio * h) {
         key = 10.0 + h / longest;  // after every angle-bad face; the most oversized first
         return true;
@@ -124,43 +216,150 @@ private:
     if (badness(f, key)) queue_.push({key, {f->vertex(0), f->vertex(1), f->vertex(2)}});
   }
 
-  static bool encroaches(Vec2 c, FH f, int i) {
-    const Vec2 a = vec(f->vertex(Cdt::cw(i))), b = vec(f->vertex(Cdt::ccw(i)));
-    return dot(a - c, b - c) <= 0.0;  // inside the closed diametral circle of a-b
+  // The gap face at vertex v whose corner holds direction d.
+  FH corner_face(VH v, Vec2 d) const {
+    auto fc = cdt_.incident_faces(v);
+    const auto done = fc;
+    do {
+      if (!cdt_.is_infinite(fc) && fc->info().side == 1 && !fc->info().kept) {
+        const int i = fc->index(v);
+        const Vec2 p = vec(fc->vertex(Cdt::ccw(i))) - vec(v),
+                   q = vec(fc->vertex(Cdt::cw(i))) - vec(v);
+        if (cross(p, d) >= 0.0 && cross(d, q) >= 0.0) return fc;
+      }
+    } while (++fc != done);
+    return FH();
   }
 
-  // True when c may be inserted: strictly inside a gap face or a free edge between gap faces, and
-  // within no front edge's diametral circle near its cavity.
-  bool acceptable(Vec2 c, FH hint, FH& loc) {
-    if (!std::isfinite(c.x) || !std::isfinite(c.y)) return false;
-    const Point p(c.x, c.y);
+  // A front edge as the gap face on it and the edge's index in that face.
+  struct FrontEdge {
+    FH face;
+    int i = -1;
+  };
+  enum class Outcome { fits, rejected, blocked };
+  // A point to try: `spacing` is its distance to the vertices it was placed for; the walk to it
+  // starts at `from`, inside the gap face `start`; `own` is the front edge whose apex it is.
+  struct Candidate {
+    Vec2 x;
+    double spacing = 0.0;
+    FH start;
+    Vec2 from;
+    FrontEdge own;
+  };
+  struct Evaluation {
+    Outcome outcome = Outcome::rejected;
+    FrontEdge edge;        // blocked: the front edge in the way
+    FH loc;                // fits: the face holding x
+    double fan_min = 0.0;  // fits: the smallest angle of the faces x would make
+  };
+
+  // Walks the straight segment from s (inside gap face f) to x across free edges: the gap face
+  // holding x (closed), or the first front edge the segment crosses (blocked).
+  Evaluation walk(FH f, const Point& s, const Point& x) const {
+    FH cur = f;
+    for (int step = 0; step < 1 << 16; ++step) {
+      int exit = -1;
+      for (int i = 0; i < 3 && exit < 0; ++i) {
+        const Point& a = cur->vertex(Cdt::ccw(i))->point();
+        const Point& b = cur->vertex(Cdt::cw(i))->point();
+        if (CGAL::orientation(a, b, x) != CGAL::RIGHT_TURN) continue;  // x not beyond a-b
+        const auto oa = CGAL::orientation(s, x, a), ob = CGAL::orientation(s, x, b);
+        if (oa == ob && oa != CGAL::COLLINEAR) continue;  // the segment passes a-b by
+        exit = i;
+      }
+      if (exit < 0) return {Outcome::fits, {}, cur, 0.0};
+      if (cur->is_constrained(exit)) return {Outcome::blocked, {cur, exit}, FH(), 0.0};
+      cur = cur->neighbor(exit);
+    }
+    return {};
+  }
+
+  // Whether c may be inserted: in the gap, visible from the candidate's walk start, its cavity
+  // holding `must_go` (so the bad face goes) and the own edge's face, seeing no other front edge
+  // of its cavity under more than accept_apex_, and no nearer than kNearest * spacing to a vertex
+  // it would join when `near_check`. Leaves the cavity's boundary in edges_.
+  Evaluation evaluate(const Candidate& c, FH must_go, bool near_check) {
+    if (!std::isfinite(c.x.x) || !std::isfinite(c.x.y)) return {};
+    const Point x(c.x.x, c.x.y);
+    Evaluation e = walk(c.start, Point(c.from.x, c.from.y), x);
+    if (e.outcome != Outcome::fits) return e;
     Cdt::Locate_type lt;
     int li;
-    loc = cdt_.locate(p, lt, li, hint);
-    if (lt != Cdt::FACE && lt != Cdt::EDGE) return false;
-    if (loc->info().side != 1) return false;
-    if (lt == Cdt::EDGE && (loc->is_constrained(li) || loc->neighbor(li)->info().side != 1))
-      return false;
+    const FH loc = cdt_.locate(x, lt, li, e.loc);
+    if (lt != Cdt::FACE && lt != Cdt::EDGE) return {};
+    if (loc->info().side != 1 || loc->info().kept) return {};
+    if (lt == Cdt::EDGE && loc->is_constrained(li)) return {Outcome::blocked, {loc, li}, FH(), 0.0};
     faces_.clear();
     edges_.clear();
-    cdt_.get_conflicts_and_boundary(p, std::back_inserter(faces_), std::back_inserter(edges_), loc);
-    for (const auto& [f, i] : edges_) {
-      if (f->is_constrained(i)) {
-        if (encroaches(c, f, i)) return false;
+    cdt_.get_conflicts_and_boundary(x, std::back_inserter(faces_), std::back_inserter(edges_), loc);
+    if (must_go != FH() && std::find(faces_.begin(), faces_.end(), must_go) == faces_.end())
+      return {};
+    if (c.own.face != FH() && std::find(faces_.begin(), faces_.end(), c.own.face) == faces_.end())
+      return {};
+    const VH own_a = c.own.face != FH() ? c.own.face->vertex(Cdt::ccw(c.own.i)) : VH();
+    const VH own_b = c.own.face != FH() ? c.own.face->vertex(Cdt::cw(c.own.i)) : VH();
+    const double near = kNearest * c.spacing;
+    double worst = accept_apex_;
+    double fan_min = std::numbers::pi;
+    Evaluation blocked;
+    for (const auto& [g, i] : edges_) {
+      const VH a = g->vertex(Cdt::cw(i)), b = g->vertex(Cdt::ccw(i));
+      // x joins every vertex of its cavity's boundary: none may be much nearer than the vertices
+      // x was placed for (a circumcentre's are the nearest of all; an off-centre can land next
+      // to a vertex of a narrow place, which would start a cascade of ever smaller faces).
+      if (near_check && norm(vec(a) - c.x) < near) return {};
+      fan_min = std::min(fan_min, min_angle(vec(a), vec(b), c.x));
+      if (!g->is_constrained(i) || (a == own_a && b == own_b) || (a == own_b && b == own_a))
         continue;
+      // Inside the lens but short of the forced angle, x may still give the edge a good
+      // triangle (an apex off to one side of a long edge).
+      const double angle = apex_angle(c.x, vec(a), vec(b));
+      if (angle > worst && (angle > forced_apex_ - 1.0 * kDeg ||
+                            min_angle(vec(a), vec(b), c.x) < target_ + 1.0 * kDeg)) {
+        worst = angle;
+        const FH inside = g->neighbor(i);  // the cavity face on the edge, in the gap
+        blocked = {Outcome::blocked, {inside, inside->index(g)}, FH(), 0.0};
       }
-      // A front edge just beyond the cavity can be encroached too when its own triangle is
-      // obtuse; look one face further.
-      const FH n = f->neighbor(i);
-      if (cdt_.is_infinite(n)) continue;
-      for (int j = 0; j < 3; ++j)
-        if (n->is_constrained(j) && encroaches(c, n, j)) return false;
     }
-    return true;
+    if (blocked.outcome == Outcome::blocked) return blocked;
+    return {Outcome::fits, {}, loc, fan_min};
+  }
+
+  // Apexes of front edge e (see the class comment): on its gap side, inside the circumcircle of
+  // its face (the current apex sees it under phi), seeing it under psi with base angles split
+  // evenly, or unevenly to keep clear of a vertex near one end.
+  void add_edge_apexes(FrontEdge e, std::vector<Candidate>& out) const {
+    const Vec2 a = vec(e.face->vertex(Cdt::ccw(e.i))), b = vec(e.face->vertex(Cdt::cw(e.i)));
+    const Vec2 p = vec(e.face->vertex(e.i));
+    const double phi = apex_angle(p, a, b);
+    const double limit = forced_apex_ - 1.0 * kDeg;
+    if (!(phi < limit)) return;  // already inside the lens: forced by the fronts
+    const Vec2 ab = b - a;
+    const double len = norm(ab);
+    const Vec2 from = (a + b + p) / 3.0;
+    double tried = 0.0;
+    for (const double deg : {60.0, 90.0, 115.0, 135.0}) {
+      double psi = std::max(deg * kDeg, phi + 5.0 * kDeg);
+      if (psi > limit) psi = 0.5 * (phi + limit);
+      if (psi <= tried) continue;
+      tried = psi;
+      const double even = 0.5 * (std::numbers::pi - psi);
+      const double low = std::max(target_ + 3.0 * kDeg, (std::numbers::pi - psi) / 3.0);
+      for (const double at_a : {even, std::numbers::pi - psi - low, low}) {
+        if (at_a < target_) continue;
+        const double at_b = std::numbers::pi - psi - at_a;
+        // Law of sines: |a x| / sin(at_b) = |a b| / sin(psi); x is at_a counter-clockwise of a->b.
+        const double r = len * std::sin(at_b) / std::sin(psi);
+        const double cs = std::cos(at_a), sn = std::sin(at_a);
+        const Vec2 dir{(ab.x * cs - ab.y * sn) / len, (ab.x * sn + ab.y * cs) / len};
+        const Vec2 x = a + r * dir;
+        out.push_back({x, std::min(r, norm(x - b)), e.face, from, e});
+      }
+    }
   }
 
   void refine(FH f, CdtOutput& out) {
-    // Shortest edge p-q, opposite vertex r.
+    // Shortest edge p-q, opposite vertex r: the new point goes on the bisector of p-q, on r's side.
     int k = 0;
     double shortest = std::numeric_limits<double>::infinity();
     for (int i = 0; i < 3; ++i) {
@@ -172,24 +371,61 @@ private:
     }
     const Vec2 p = vec(f->vertex(Cdt::ccw(k))), q = vec(f->vertex(Cdt::cw(k))),
                r = vec(f->vertex(k));
+    const Vec2 from = (p + q + r) / 3.0;
     const Vec2 cc = circumcentre(p, q, r);
     const Vec2 m = 0.5 * (p + q);
-    // Ungor's off-centre: on the bisector of p-q, where triangle p q c' would just meet the angle
-    // bound (apex angle = target); used when the circumcentre lies farther out.
-    const double h_off = 0.5 * shortest / std::tan(0.5 * target_);
     const double d_cc = norm(cc - m);
-    Vec2 candidates[2] = {cc, cc};
-    int count = 1;
-    if (d_cc > h_off) {
-      candidates[0] = m + (h_off / d_cc) * (cc - m);
-      count = 2;
-    }
-    for (int i = 0; i < count; ++i) {
-      FH loc;
-      if (!acceptable(candidates[i], f, loc)) continue;
-      insert(candidates[i], loc, out);
+    if (!(d_cc > 0.0) || !std::isfinite(d_cc)) return;
+    const Vec2 dir = (1.0 / d_cc) * (cc - m);
+    // The circumcentre, or Ungor's off-centre when it is nearer (p-q-c' meets the target at c',
+    // with a degree of margin).
+    const double d_off = 0.5 * shortest / std::tan(0.5 * (target_ + 1.0 * kDeg));
+    const Vec2 first = d_cc <= d_off ? cc : m + d_off * dir;
+    const Evaluation e = evaluate({first, norm(first - p), f, from, {}}, f, true);
+    if (e.outcome == Outcome::fits) {
+      insert(first, e.loc, out);
       return;
     }
+    // Blocked or rejected: the best of the blocking edge's apexes, the apexes of the face's own
+    // front edges, and the points of the bisector that see p-q under 60 and 90 degrees (inside
+    // the circumcircle: they destroy f), by the smallest angle of the faces each would make. It
+    // goes in only when that beats the face it destroys (or the target, for a face too large):
+    // each such insertion improves the faces it touches, so narrow places cannot cascade.
+    candidates_.clear();
+    if (e.outcome == Outcome::blocked) add_edge_apexes(e.edge, candidates_);
+    for (int i = 0; i < 3; ++i)
+      if (f->is_constrained(i) &&
+          !(e.outcome == Outcome::blocked && e.edge.face == f && e.edge.i == i))
+        add_edge_apexes({f, i}, candidates_);
+    for (const double d : {0.5 * shortest / std::tan(30.0 * kDeg), 0.5 * shortest})
+      if (d < d_cc) candidates_.push_back({m + d * dir, norm(m + d * dir - p), f, from, {}});
+    // Inside f itself, where nothing else fits: its incentre, and the points that see each of
+    // its other edges under 90 degrees when they lie inside f.
+    {
+      const double la = norm(q - r), lb = norm(r - p), lc = shortest;
+      const Vec2 in = (la * p + lb * q + lc * r) / (la + lb + lc);
+      candidates_.push_back(
+          {in, std::min({norm(in - p), norm(in - q), norm(in - r)}), f, from, {}});
+      for (const auto& [u, v] : {std::pair{q, r}, std::pair{r, p}}) {
+        const Vec2 uv = v - u;
+        const Vec2 x = 0.5 * (u + v) + 0.5 * Vec2{-uv.y, uv.x};  // f is counter-clockwise
+        if (orient2d(p, q, x) > 0 && orient2d(q, r, x) > 0 && orient2d(r, p, x) > 0)
+          candidates_.push_back({x, 0.5 * norm(uv), f, from, {}});
+      }
+    }
+    const double bar = std::min(target_, min_angle(p, q, r) + 1.0 * kDeg);
+    double best = bar;
+    Candidate chosen;
+    FH loc;
+    for (const Candidate& c : candidates_) {
+      const Evaluation ev = evaluate(c, f, false);
+      if (ev.outcome == Outcome::fits && ev.fan_min > best) {
+        best = ev.fan_min;
+        chosen = c;
+        loc = ev.loc;
+      }
+    }
+    if (loc != FH()) insert(chosen.x, loc, out);
   }
 
   static Vec2 circumcentre(Vec2 a, Vec2 b, Vec2 c) {
@@ -223,11 +459,44 @@ private:
   Cdt& cdt_;
   CdtRefinement r_;
   double target_;
+  double forced_apex_ = 0.0;  // an apex seeing its front edge under more: bad for good
+  double accept_apex_ = 0.0;  // a new point may see the front edges of its cavity under this
   Index next_id_;
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue_;
   std::vector<FH> faces_;
   std::vector<Cdt::Edge> edges_;
+  std::vector<Candidate> candidates_;
 };
+
+// A front corner u -> v -> w whose gap wedge is narrower than 60 degrees holds at most two
+// triangles with angles of at least the target (three would need 60), and none once a Steiner
+// point lands in the wedge near v and splits its angle. Where the plain triangulation already
+// has the corner's own triangle u-v-w and it meets the target, the edge u-w becomes a constraint
+// (an internal one: it bounds no gap) and the triangle is kept as it is; the refinement treats
+// u-w like a front edge it must not split (corner lopping, in the spirit of Shewchuk's handling
+// of small input angles, "Delaunay refinement algorithms for triangular mesh generation",
+// section 3.4).
+void keep_corner_triangles(Cdt& cdt, std::span<const Vec2> points,
+                           std::span<const std::vector<Index>> loops, const std::vector<VH>& handle,
+                           double min_angle_deg) {
+  const double target = min_angle_deg * std::numbers::pi / 180.0;
+  for (const auto& loop : loops) {
+    const std::size_t n = loop.size();
+    if (n < 4) continue;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Index u = loop[(i + n - 1) % n], v = loop[i], w = loop[(i + 1) % n];
+      const Vec2 out = points[w] - points[v], in = points[u] - points[v];
+      double wedge = std::atan2(cross(out, in), dot(out, in));
+      if (wedge < 0.0) wedge += 2.0 * std::numbers::pi;
+      if (wedge >= std::numbers::pi / 3.0) continue;
+      if (min_angle(points[u], points[v], points[w]) < target) continue;
+      FH f;
+      if (!cdt.is_face(handle[u], handle[v], handle[w], f) || f->info().side != 1) continue;
+      cdt.insert_constraint(handle[u], handle[w]);
+      f->info().kept = true;
+    }
+  }
+}
 
 }  // namespace
 
@@ -326,7 +595,9 @@ CdtOutput triangulate_gap(std::span<const Vec2> points, std::span<const std::vec
 
   CdtOutput out;
   if (refinement.steiner) {
+    keep_corner_triangles(cdt, points, loops, handle, refinement.min_angle_deg);
     Refiner refiner(cdt, refinement, static_cast<Index>(n));
+    refiner.seed_corner_fans(points, loops, handle, out);
     refiner.run(out);
   }
   for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f)

@@ -2,6 +2,7 @@
 // Internal interface between stitch.cpp and stitch_cdt.cpp, the one translation unit that
 // includes CGAL. Plain arrays only.
 #include <array>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -14,6 +15,9 @@ struct CdtRefinement {
   double min_angle_deg = 20.0;
   double size_ratio = 1.5;
   Index max_steiner = 0;
+  // Whether a triangle below the target (CCW ids, ids from the input's size on are Steiner
+  // points, and positions) is forced there by the fronts: it is not refined.
+  std::function<bool(const std::array<Index, 3>&, const std::array<Vec2, 3>&)> forced;
 };
 
 struct CdtOutput {

@@ -4,6 +4,7 @@
 
 #include <set>
 
+#include "hymesh/box.hpp"
 #include "hymesh/error.hpp"
 #include "hymesh/predicates.hpp"
 #include "stitch_fixture.hpp"
@@ -159,10 +160,11 @@ TEST(Carve, SegmentToleranceClearsCellsWithinAFractionOfTheSegmentLength) {
     }
   }
   EXPECT_GT(extra, 10);  // the square's long sides reach beyond the voxels they touch
-  // Counter-clockwise barriers (an outer loop) get no segment clearance: a big square around
-  // everything cuts only the cells it touches.
+  // Counter-clockwise barriers (an outer loop) get no segment clearance by default: a big square
+  // around everything cuts only the cells it touches.
+  const std::vector<Vec2> square{{-1.95, -1.95}, {1.95, -1.95}, {1.95, 1.95}, {-1.95, 1.95}};
   std::vector<std::vector<Vec2>> with_outer = s.bodies;
-  with_outer.push_back({{-1.95, -1.95}, {1.95, -1.95}, {1.95, 1.95}, {-1.95, 1.95}});
+  with_outer.push_back(square);
   const CarveResult outer = carve_background(s.background, with_outer, options);
   const CarveResult outer_plain = carve_background(s.background, with_outer, {0.0});
   Index outer_extra = 0;
@@ -170,6 +172,28 @@ TEST(Carve, SegmentToleranceClearsCellsWithinAFractionOfTheSegmentLength) {
     outer_extra += outer.state[c] != CarveState::kept && outer_plain.state[c] == CarveState::kept &&
                    r.state[c] == CarveState::kept;
   EXPECT_EQ(outer_extra, 0);
+  // With outer_segment_tolerance they get it only up to each cell's own size: the square (sides
+  // of 3.9, clearance 0.6 x 3.9) cuts the cells whose box comes within one cell size of it, and
+  // no deeper.
+  CarveOptions with_clearance = options;
+  with_clearance.outer_segment_tolerance = 0.6;
+  const CarveResult outer_cut = carve_background(s.background, with_outer, with_clearance);
+  outer_extra = 0;
+  for (Index c = 0; c < s.background.num_cells(); ++c) {
+    if (outer_cut.state[c] != CarveState::cut || r.state[c] != CarveState::kept) continue;
+    ++outer_extra;
+    Box box;
+    for (Index v : s.background.cell(c)) box.include(s.background.points[v]);
+    const double size = std::max(box.width(), box.height());
+    double nearest = 1e300;
+    for (Index v : s.background.cell(c))
+      for (std::size_t i = 0; i < square.size(); ++i)
+        nearest = std::min(nearest, max_norm_distance(s.background.points[v], square[i],
+                                                      square[(i + 1) % square.size()]));
+    EXPECT_LE(nearest, 2.0 * size * (1 + 1e-9)) << "cell " << c;  // a node within a cell of it
+  }
+  EXPECT_GT(outer_extra, 0);
+  EXPECT_THROW(carve_background(s.background, s.bodies, {0.5, 0.5, -1.0}), InputError);
   EXPECT_THROW(carve_background(s.background, s.bodies, {0.5, -1.0}), InputError);
 }
 

@@ -4,6 +4,8 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <random>
@@ -162,7 +164,8 @@ TEST(Stitch, CarvedStaircaseFrontAroundACircle) {
   expect_conforming(r, gap.loops(), area);
   EXPECT_EQ(plain.num_steiner, 0);
   EXPECT_GE(r.min_angle_deg, plain.min_angle_deg);
-  EXPECT_EQ(r.below_target, r.front_angle_limited + r.encroach_limited);
+  EXPECT_EQ(r.below_target, r.front_angle_limited + r.encroach_limited + r.unforced);
+  EXPECT_EQ(r.unforced, 0);
   std::printf("carved staircase/circle: min angle %.2f deg (%d below 20) without Steiner; %.2f deg "
               "(%d below 20: %d front angles, %d encroaching) with %d Steiner points\n",
               plain.min_angle_deg, plain.below_target, r.min_angle_deg, r.below_target,
@@ -191,7 +194,8 @@ TEST(Stitch, AirfoilFrontFinerThanTheVoxels) {
   expect_conforming(r, gap.loops(), area);
   EXPECT_LT(plain.min_angle_deg, 5.0);
   EXPECT_FALSE(r.hit_cap);
-  EXPECT_EQ(r.below_target, r.front_angle_limited + r.encroach_limited);
+  EXPECT_EQ(r.below_target, r.front_angle_limited + r.encroach_limited + r.unforced);
+  EXPECT_EQ(r.unforced, 0);
   // The only angles left below the target are forced by the fronts.
   EXPECT_GE(r.min_angle_deg, 20.0) << r.below_target << " below target";
   std::printf("airfoil gap: min angle %.2f deg (%d below 20) without Steiner; %.2f deg (%d below "
@@ -224,7 +228,7 @@ TEST(Stitch, RandomWavyBodiesInCarvedVoxels) {
   // to loose: every stitch conforms, every angle left below the target is accounted for, and
   // widening the gap removes the triangles the fronts forced.
   double worst_plain = 180.0, worst_steiner = 180.0, worst_widened = 180.0;
-  Index limited_steiner = 0, limited_widened = 0, released = 0;
+  Index limited_steiner = 0, limited_widened = 0, released = 0, unforced_steiner = 0;
   for (unsigned seed = 1; seed <= 12; ++seed) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     std::mt19937 rng(seed);
@@ -258,9 +262,12 @@ TEST(Stitch, RandomWavyBodiesInCarvedVoxels) {
       expect_conforming(r->stitch, gap.loops(), area);
       EXPECT_FALSE(r->stitch.hit_cap);
       EXPECT_EQ(r->stitch.below_target, r->stitch.front_angle_limited +
-                                            (r == &plain ? 0 : r->stitch.encroach_limited) +
-                                            (r == &plain ? static_cast<Index>(r->stitch.limited_cells.size()) : 0));
+                                            r->stitch.encroach_limited + r->stitch.unforced);
     }
+    // Voxel corners almost touching the body (the tightest tolerances) can leave unforced
+    // triangles before widening; widening removes them.
+    EXPECT_EQ(widened.stitch.unforced, 0);
+    unforced_steiner += steiner.stitch.unforced;
     EXPECT_EQ(steiner.released, 0);
     EXPECT_LE(widened.stitch.limited_cells.size(), steiner.stitch.limited_cells.size());
     worst_plain = std::min(worst_plain, plain.stitch.min_angle_deg);
@@ -287,18 +294,21 @@ TEST(Stitch, RandomWavyBodiesInCarvedVoxels) {
       }
     }
     if (std::getenv("HYMESH_STITCH_VERBOSE"))
-      std::printf("seed %u tol %.2f: plain %.2f, steiner %.2f (%d below), widened %.2f (%d below, %d "
-                  "rounds, %d cells released)\n",
+      std::printf("seed %u tol %.2f: plain %.2f, steiner %.2f (%d below: %d angle, %d edge, %d "
+                  "unforced), widened %.2f (%d below, %d rounds, %d cells released)\n",
                   seed, carve.tolerance, plain.stitch.min_angle_deg, steiner.stitch.min_angle_deg,
-                  steiner.stitch.below_target, widened.stitch.min_angle_deg,
+                  steiner.stitch.below_target, steiner.stitch.front_angle_limited,
+                  steiner.stitch.encroach_limited, steiner.stitch.unforced,
+                  widened.stitch.min_angle_deg,
                   widened.stitch.below_target, widened.rounds, widened.released);
   }
   EXPECT_EQ(limited_widened, 0);
   EXPECT_GE(worst_widened, 20.0);
   std::printf("12 wavy bodies, worst min angle: %.2f deg without Steiner, %.2f deg with Steiner (%d "
-              "triangles below 20, all front-limited), %.2f deg with Steiner and widening (%d below, "
-              "%d voxels released)\n",
-              worst_plain, worst_steiner, limited_steiner, worst_widened, limited_widened, released);
+              "triangles below 20, %d unforced), %.2f deg with Steiner and widening (%d below, %d "
+              "voxels released)\n",
+              worst_plain, worst_steiner, limited_steiner, unforced_steiner, worst_widened,
+              limited_widened, released);
 }
 
 TEST(Stitch, SharpFrontAnglesAreReportedNotHidden) {
@@ -317,8 +327,102 @@ TEST(Stitch, SharpFrontAnglesAreReportedNotHidden) {
   expect_conforming(r, loops, area);
   EXPECT_LT(r.min_angle_deg, 20.0);
   EXPECT_GE(r.front_angle_limited, 1);
-  EXPECT_EQ(r.below_target, r.front_angle_limited + r.encroach_limited);
+  EXPECT_EQ(r.below_target, r.front_angle_limited + r.encroach_limited + r.unforced);
+  std::printf("10-degree slot: %d below 20 (%d input angle, %d front edge, %d unforced)\n",
+              r.below_target, r.front_angle_limited, r.encroach_limited, r.unforced);
   EXPECT_FALSE(r.hit_cap);
+}
+
+// The smallest angle of each triangle, in degrees, computed here rather than by the stitch.
+std::vector<double> triangle_min_angles(const Mesh& m) {
+  std::vector<double> out;
+  for (Index c = 0; c < m.num_cells(); ++c) {
+    const auto t = m.cell(c);
+    double smallest = 180.0;
+    for (int i = 0; i < 3; ++i) {
+      const Vec2 o = m.points[t[i]], p = m.points[t[(i + 1) % 3]], q = m.points[t[(i + 2) % 3]];
+      smallest = std::min(smallest, std::atan2(std::abs(cross(p - o, q - o)), dot(p - o, q - o)) *
+                                        180.0 / std::numbers::pi);
+    }
+    out.push_back(smallest);
+  }
+  return out;
+}
+
+TEST(Stitch, EveryUnforcedTriangleMeetsTheTarget) {
+  // Carved voxel fronts around a fine airfoil, a coarse circle and viscous-like rings, stitched
+  // with Steiner points: every triangle below 20 degrees (measured here) is one the fronts force,
+  // and the stitch counts the same triangles.
+  struct Scene {
+    std::vector<Vec2> body;
+    double tolerance;
+  };
+  const std::vector<Scene> scenes{{test::naca0012_cw(-0.5, 80), 1.0},
+                                  {test::naca0012_cw(-0.5, 40), 0.5},
+                                  {test::circle_cw({0.03, -0.05}, 0.6, 64), 0.5},
+                                  {test::circle_cw({0.03, -0.05}, 0.9, 200), 0.3}};
+  for (std::size_t k = 0; k < scenes.size(); ++k) {
+    SCOPED_TRACE("scene " + std::to_string(k));
+    auto refine = [](const test::Leaf& b, int level) {
+      const double cx = 0.5 * (b.x0 + b.x1), cy = 0.5 * (b.y0 + b.y1);
+      return level < 3 && std::abs(cx) < 1.0 + 2.0 * (b.x1 - b.x0) &&
+             std::abs(cy) < 1.0 + 2.0 * (b.x1 - b.x0);
+    };
+    const Mesh bg = test::voxel_mesh(test::quadtree_leaves(-2.0, 2.0, 16, refine));
+    const std::vector<std::vector<Vec2>> barriers{scenes[k].body};
+    GapFronts fronts;
+    fronts.exposed_loops = barriers;
+    const CarvedStitch cs = carve_and_stitch(bg, barriers, fronts, {scenes[k].tolerance, 0.5});
+    const StitchResult& r = cs.stitch;
+    EXPECT_FALSE(r.hit_cap);
+    const std::vector<double> angles = triangle_min_angles(r.mesh);
+    const Index below = static_cast<Index>(
+        std::count_if(angles.begin(), angles.end(), [](double a) { return a < 20.0; }));
+    EXPECT_EQ(below, r.below_target);
+    EXPECT_EQ(r.unforced, 0);
+    EXPECT_EQ(below, r.front_angle_limited + r.encroach_limited);
+    const StitchResult plain = [&] {
+      GapBuilder gap;
+      gap.add(cs.carved.kept, cs.carved.fronts);
+      gap.add(barriers);
+      return gap.stitch({.steiner = false});
+    }();
+    std::printf("scene %zu: %d triangles, min angle %.2f deg (%.2f without Steiner points), %d "
+                "below 20 (%d input angle, %d front edge)\n",
+                k, r.mesh.num_cells(), r.min_angle_deg, plain.min_angle_deg, r.below_target,
+                r.front_angle_limited, r.encroach_limited);
+  }
+}
+
+TEST(Stitch, ForcedTrianglesAreClassifiedByCause) {
+  // A body tip 0.1 from the middle of a 4-long front edge: every triangle on that edge has an
+  // angle below 20 degrees (it would need an apex 0.73 away), a front edge that cannot be split.
+  {
+    std::vector<Vec2> pts;
+    Loops loops;
+    loops.push_back(add_polygon(pts, {{-2, -2}, {2, -2}, {2, 2}, {-2, 2}}));
+    loops.push_back(add_polygon(pts, {{0, -1.9}, {-0.5, 0.5}, {0.5, 0.5}}));
+    const double area = loop_area(pts, loops[0]) + loop_area(pts, loops[1]);
+    const StitchResult r = stitch_gap(pts, loops);
+    expect_conforming(r, loops, area);
+    EXPECT_GE(r.encroach_limited, 1);
+    EXPECT_EQ(r.below_target, r.front_angle_limited + r.encroach_limited + r.unforced);
+    std::printf("tip near an edge: %d below 20 (%d input angle, %d front edge, %d unforced)\n",
+                r.below_target, r.front_angle_limited, r.encroach_limited, r.unforced);
+  }
+  // A 30-degree corner between front edges of lengths 1 and 0.1: its wedge holds one triangle
+  // (two would need 40 degrees), and that one has an angle of about 3 degrees.
+  {
+    std::vector<Vec2> pts;
+    Loops loops;
+    const double t = 30.0 * std::numbers::pi / 180.0;
+    loops.push_back(
+        add_polygon(pts, {{0, 0}, {1, 0}, {1.5, 1.5}, {0.1 * std::cos(t), 0.1 * std::sin(t)}}));
+    const StitchResult r = stitch_gap(pts, loops);
+    expect_conforming(r, loops, loop_area(pts, loops[0]));
+    EXPECT_GE(r.front_angle_limited, 1);
+    EXPECT_LT(r.min_angle_deg, 5.0);
+  }
 }
 
 TEST(Stitch, SeveralBodiesInOneGap) {

@@ -27,12 +27,18 @@ struct CarveOptions {
   // clearance). 0 removes only the cells a segment actually touches (closed cells, exact test).
   double tolerance = 0.5;
   // Beyond the thesis: a cell is also cut when a segment of a clockwise barrier (a body loop or
-  // a viscous front, not the outer loop) comes within `segment_tolerance` times the segment's
-  // length of the cell's box. Voxels much finer than the front beside them (refined by a short
-  // front edge, e.g. where a trailing-edge fan meets the surface stacks) then leave the gap
-  // instead of standing in it as islands that only slivers can bridge; the gap is at least
-  // about this fraction of a front edge wide. 0: the voxel-relative tolerance alone.
+  // a viscous front) comes within `segment_tolerance` times the segment's length of the cell's
+  // box. Voxels much finer than the front beside them (refined by a short front edge, e.g. where
+  // a trailing-edge fan meets the surface stacks) then leave the gap instead of standing in it as
+  // islands that only slivers can bridge, and the gap is at least about this fraction of a front
+  // edge wide, which leaves room for a triangle with angles of 20 degrees on every front edge (its
+  // apex stands at least a fifth of the edge away). 0: the voxel-relative tolerance alone.
   double segment_tolerance = 0.0;
+  // The same for the segments of a counter-clockwise barrier (an outer loop, e.g. a far-field
+  // circle of long segments beside finer voxels), but capped at the cell's own larger side, so
+  // an outer loop of a few long sides (a box) cuts no deeper than about one cell. 0.5 gives the
+  // far field's stitch room for 20-degree triangles without widening rounds.
+  double outer_segment_tolerance = 0.0;
 };
 
 // Per input cell, what carving decided.

@@ -7,18 +7,36 @@
 // quality of the stitching layer), `StitchOptions::steiner` (on by default) refines the gap with
 // interior Steiner points by Delaunay refinement (Ruppert's circumcentre insertion with Ungor's
 // off-centres, "Off-centers: a new type of Steiner points for computing size-optimal
-// quality-guaranteed Delaunay triangulations", LATIN 2004) under one extra rule: a candidate point
-// that encroaches a front edge (lies inside its diametral circle) or falls outside the gap is
-// rejected instead of splitting the edge, so no front edge is ever split and the stitch stays
-// conforming with the voxels and the viscous layers. A size field interpolated linearly from the
-// front spacing (each front node's mean adjacent front-edge length) also splits triangles much
-// larger than the local spacing, which grades sizes smoothly from the fine viscous front to the
-// coarser voxels across a wide gap.
+// quality-guaranteed Delaunay triangulations", LATIN 2004) under the rule that no front edge is
+// ever split, so the stitch stays conforming with the voxels and the viscous layers:
+//  - a candidate point that would see a front edge of its cavity under more than 120 degrees (a
+//    diametral lens, after Shewchuk, "Delaunay refinement algorithms for triangular mesh
+//    generation", 2002) or that lies beyond a front edge is not inserted;
+//  - instead, where Ruppert would split that edge, the edge's own apex is inserted: the point on
+//    its bisector that sees it under max(60 degrees, current apex angle + 5), giving the edge an
+//    isosceles triangle with base angles above the target;
+//  - no point goes nearer than half its intended spacing to a vertex it would join (which keeps
+//    narrow places from cascading into ever smaller triangles).
+// A size field interpolated linearly from the front spacing (each front node's mean adjacent
+// front-edge length) also splits triangles much larger than the local spacing, which grades
+// sizes smoothly from the fine viscous front to the coarser voxels across a wide gap.
 //
-// Triangles below the target angle remain only where the fronts forbid better: an angle formed
-// by two front edges, or a triangle whose refinement point would encroach a front edge (a gap
-// narrower than the front spacing). StitchResult counts them. carve_and_stitch removes the second
-// kind by widening the gap: it releases the voxels at such triangles and stitches again.
+// What "the fronts allow": since no front edge may be split, StitchResult sorts every triangle
+// left below the target by cause:
+//  - forced by an input angle (front_angle_limited): it has a corner at a front node inside a
+//    wedge (between the two front edges there) that no fan of triangles with all angles >= target
+//    can fill: narrower than the target, or with its two front edges' lengths s <= l so unequal
+//    that l / s > max over k of (sin(alpha / k + target) / sin(target))^k (alpha the wedge angle,
+//    k the number of triangles of the fan; the law of sines bounds each one's ratio);
+//  - forced by a front edge that cannot be split (encroach_limited): it has a front edge a-b
+//    whose apex is a front node seeing a-b under more than 180 - 2 target degrees (in any
+//    constrained Delaunay triangulation that node, visible from a-b, is the apex or nearer), or
+//    another front edge reaches into the isosceles triangle on a-b with base angles equal to the
+//    target, which every triangle on a-b with all angles >= target contains (a gap narrower than
+//    about a fifth of the edge);
+//  - anything else (unforced): the refinement's own shortfall.
+// carve_and_stitch removes the second kind where voxels cause it, by widening the gap: it
+// releases the voxels at such triangles and stitches again.
 //
 // Pipeline use: carve_background (or carve_and_stitch) with barriers = the viscous fronts'
 // coordinates, the body loops without layers, and the outer loop when the background box extends
@@ -58,11 +76,13 @@ struct StitchResult {
   Index num_steiner = 0;
   double min_angle_deg = 0.0;       // over the stitch triangles
   Index below_target = 0;           // triangles with an angle below options.min_angle_deg
-  Index front_angle_limited = 0;    // of those: the small angle lies between two front edges
-  Index encroach_limited = 0;       // of those: every refinement point would encroach a front
-                                    // edge or leave the gap
+  // Of those (see the top of this file): forced by an input angle between front edges, forced
+  // by a front edge that cannot be split, and not forced by the fronts.
+  Index front_angle_limited = 0;
+  Index encroach_limited = 0;
+  Index unforced = 0;
   bool hit_cap = false;             // refinement stopped at max_steiner
-  std::vector<Index> limited_cells; // the triangles below target not at a front-edge angle
+  std::vector<Index> limited_cells; // the triangles below target not forced by an input angle
 };
 
 // Triangulates the region between the closed `loops` (node ids into `points`; the closing edge is
