@@ -109,6 +109,7 @@ nlohmann::json stitch_json(const CarvedStitch& cs) {
 }
 
 void run_mesh(const MeshCommandOptions& opt) {
+  keep_freed_memory_for_reuse();
   Case c = read_case(opt.case_path);
   if (!opt.form.empty()) c.mesh.output = output_form_from_name(opt.form).value();
   const auto stage = stage_from_name(opt.stage);
@@ -156,7 +157,7 @@ void run_mesh(const MeshCommandOptions& opt) {
   nlohmann::json timings = nlohmann::json::array();
   double total = 0.0;
   for (const StageTiming& t : r.timings) {
-    timings.push_back({{"stage", t.stage}, {"seconds", t.seconds}});
+    timings.push_back({{"stage", t.stage}, {"seconds", t.seconds}, {"cpu_seconds", t.cpu_seconds}});
     total += t.seconds;
   }
   nlohmann::json report = {

@@ -10,6 +10,7 @@
 #include "hymesh/atomic_file.hpp"
 #include "hymesh/error.hpp"
 #include "hymesh/io.hpp"
+#include "hymesh/pipeline.hpp"
 #include "hymesh/quality_report.hpp"
 
 namespace hymesh::app {
@@ -28,6 +29,7 @@ struct QualityArgs {
 void run_quality(const QualityArgs& a) {
   if (!(a.area_tol >= 0.0))
     throw InputError("--area-tol", fmt::format("must be a non-negative number, got {}", a.area_tol));
+  keep_freed_memory_for_reuse();
   const MeshData data = read_mesh_file(a.input);
   const Mesh& mesh = data.mesh;
   const QualitySummary summary = summarize_quality(mesh);

@@ -3,13 +3,47 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <ctime>
 
 #include "hymesh/assemble.hpp"
 #include "hymesh/background_mesh.hpp"
 #include "hymesh/carve.hpp"
 #include "hymesh/io.hpp"
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+#if defined(__linux__)
+#include <sys/mman.h>
+#include <unistd.h>
+#endif
+
 namespace hymesh {
+
+void keep_freed_memory_for_reuse() {
+#if defined(__GLIBC__)
+  // 1 GiB: arrays below it come from the heap and are reused; the heap is not trimmed below it.
+  constexpr std::size_t kLarge = std::size_t{1} << 30;
+  mallopt(M_MMAP_THRESHOLD, static_cast<int>(kLarge));
+  mallopt(M_TRIM_THRESHOLD, static_cast<int>(kLarge));
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  // The heap grows by kLarge at once (address space only: pages are touched as used), and the
+  // growth is marked for transparent huge pages: one fault per 2 MiB instead of 512. Where the
+  // kernel refuses, the pages are ordinary ones.
+  mallopt(M_TOP_PAD, static_cast<int>(kLarge));
+  const auto before = reinterpret_cast<std::uintptr_t>(sbrk(0));
+  // Larger than what is left at the top of the heap, so that the heap grows now.
+  void* probe = std::malloc(std::size_t{8} << 20);
+  const auto after = reinterpret_cast<std::uintptr_t>(sbrk(0));
+  constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
+  const std::uintptr_t lo = (before + kHuge - 1) / kHuge * kHuge;
+  if (after > lo + kHuge) madvise(reinterpret_cast<void*>(lo), after - lo, MADV_HUGEPAGE);
+  std::free(probe);
+#endif
+#endif
+}
 
 std::string_view stage_name(Stage s) {
   switch (s) {
@@ -93,6 +127,12 @@ std::vector<MetricSource> outer_sources(const Geometry& geometry, const Box& roo
 
 namespace {
 
+double process_cpu_seconds() {
+  timespec t{};
+  if (clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t) != 0) return 0.0;
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 // The barriers of carving: the viscous fronts, the bodies without layers and the outer loop
 // (the root box always extends beyond it: root_margin > 0 or a circle inside the square).
 struct Barriers {
@@ -138,8 +178,10 @@ PipelineResult run_pipeline(const Case& c, Stage last, const PipelineOptions& op
   PipelineResult r;
   auto timed = [&](const char* name, auto&& f) {
     const auto t0 = Clock::now();
+    const double c0 = process_cpu_seconds();
     f();
-    r.timings.push_back({name, std::chrono::duration<double>(Clock::now() - t0).count()});
+    r.timings.push_back({name, std::chrono::duration<double>(Clock::now() - t0).count(),
+                         process_cpu_seconds() - c0});
   };
   timed("geometry", [&] {
     r.geometry = build_geometry(c);
@@ -199,9 +241,12 @@ PipelineResult run_pipeline(const Case& c, Stage last, const PipelineOptions& op
     more.viscous->front_clearance = 3.0 * viscous.front_clearance + 1.0;
     PipelineResult again = run_pipeline(c, last, more);
     if (again.carved.stitch.min_angle_deg > r.carved.stitch.min_angle_deg) {
-      double spent = 0.0;
-      for (const StageTiming& t : r.timings) spent += t.seconds;
-      again.timings.insert(again.timings.begin(), {"clearance_retry", spent});
+      double spent = 0.0, spent_cpu = 0.0;
+      for (const StageTiming& t : r.timings) {
+        spent += t.seconds;
+        spent_cpu += t.cpu_seconds;
+      }
+      again.timings.insert(again.timings.begin(), {"clearance_retry", spent, spent_cpu});
       again.clearance_retries += 1;
       return again;
     }

@@ -7,6 +7,8 @@
 #include <limits>
 #include <cstring>
 #include <memory>
+#include <span>
+#include <vector>
 
 #include "hymesh/atomic_file.hpp"
 #include "hymesh/error.hpp"
@@ -61,6 +63,81 @@ struct Transform {
   double scale, ox, oy, xmin, ymax;
   double px(double x) const { return ox + (x - xmin) * scale; }
   double py(double y) const { return oy + (ymax - y) * scale; }
+};
+
+// Cells under two pixels across, painted by their area instead of by cairo: each adds its area
+// (in pixels) to the pixels its box covers, in proportion to the overlap, and a pixel then takes
+// the colour by its covered fraction (at most 1), as an antialiased fill of cells that tile the
+// plane would. cairo's scan conversion of the 10^6 tiny polygons of a whole view took seconds.
+class DenseCoverage {
+public:
+  DenseCoverage(int x0, int y0, int x1, int y1)
+      : x0_(x0), y0_(y0), w_(x1 - x0), h_(y1 - y0),
+        cover_(static_cast<std::size_t>(std::max(0, w_)) * static_cast<std::size_t>(std::max(0, h_)), 0.0f) {}
+
+  // The cell's outline in device pixels.
+  void add(std::span<const double> px, std::span<const double> py) {
+    const std::size_t n = px.size();
+    double area2 = 0.0;
+    double bx0 = px[0], bx1 = px[0], by0 = py[0], by1 = py[0];
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t j = (i + 1) % n;
+      area2 += px[i] * py[j] - px[j] * py[i];
+      bx0 = std::min(bx0, px[i]);
+      bx1 = std::max(bx1, px[i]);
+      by0 = std::min(by0, py[i]);
+      by1 = std::max(by1, py[i]);
+    }
+    const double box = (bx1 - bx0) * (by1 - by0);
+    if (!(box > 0.0) || !std::isfinite(box)) return;  // no area to paint
+    const double density = 0.5 * std::abs(area2) / box;
+    const int i0 = std::max(x0_, static_cast<int>(std::floor(bx0)));
+    const int i1 = std::min(x0_ + w_ - 1, static_cast<int>(std::floor(bx1)));
+    const int j0 = std::max(y0_, static_cast<int>(std::floor(by0)));
+    const int j1 = std::min(y0_ + h_ - 1, static_cast<int>(std::floor(by1)));
+    for (int j = j0; j <= j1; ++j) {
+      const double oy = std::min(by1, j + 1.0) - std::max(by0, static_cast<double>(j));
+      for (int i = i0; i <= i1; ++i) {
+        const double ox = std::min(bx1, i + 1.0) - std::max(bx0, static_cast<double>(i));
+        cover_[static_cast<std::size_t>(j - y0_) * static_cast<std::size_t>(w_) +
+               static_cast<std::size_t>(i - x0_)] += static_cast<float>(density * ox * oy);
+      }
+    }
+    any_ = true;
+  }
+
+  // Blends `colour` over the image surface by the covered fraction of each pixel.
+  void paint(cairo_surface_t* surface, Rgb colour) const {
+    if (!any_) return;
+    cairo_surface_flush(surface);
+    unsigned char* data = cairo_image_surface_get_data(surface);
+    const int stride = cairo_image_surface_get_stride(surface);
+    const double c[3] = {255.0 * colour.r, 255.0 * colour.g, 255.0 * colour.b};
+    for (int j = 0; j < h_; ++j) {
+      auto* row = reinterpret_cast<std::uint32_t*>(data + static_cast<std::ptrdiff_t>(j + y0_) * stride);
+      for (int i = 0; i < w_; ++i) {
+        const float f = cover_[static_cast<std::size_t>(j) * static_cast<std::size_t>(w_) +
+                               static_cast<std::size_t>(i)];
+        if (!(f > 0.0f)) continue;
+        const double a = std::min(1.0, static_cast<double>(f));
+        std::uint32_t& pixel = row[i + x0_];
+        std::uint32_t out = 0;
+        for (int k = 0; k < 3; ++k) {
+          const int shift = 16 - 8 * k;  // RGB24: 0x00RRGGBB
+          const double old = static_cast<double>((pixel >> shift) & 0xffu);
+          const auto v = static_cast<std::uint32_t>(std::lround(old + a * (c[k] - old)));
+          out |= std::min<std::uint32_t>(v, 255u) << shift;
+        }
+        pixel = out;
+      }
+    }
+    cairo_surface_mark_dirty(surface);
+  }
+
+private:
+  int x0_, y0_, w_, h_;
+  std::vector<float> cover_;
+  bool any_ = false;
 };
 
 bool window_ok(const PlotWindow& w) {
@@ -262,19 +339,32 @@ void write_mesh_png(const std::filesystem::path& path, const Mesh& mesh, const P
       const auto region = static_cast<Region>(r);
       const Rgb fill = coloured ? to_unit(region_fill_rgb(region)) : Rgb{1.0, 1.0, 1.0};
       const Rgb edge = coloured ? to_unit(region_edge_rgb(region)) : Rgb{0.2, 0.2, 0.2};
-      for (int pass = 0; pass < 2; ++pass) {
-        const bool dense_pass = pass == 1;
-        cairo_new_path(cr);
-        bool any = false;
-        for (std::size_t i = 0; i < visible.size(); ++i)
-          if (region_of(visible[i]) == region && (dense[i] != 0) == dense_pass) {
-            add_cell_path(visible[i]);
-            any = true;
-          }
-        if (!any) continue;
-        set_colour(cr, dense_pass && opt.edges ? edge : fill);
+      cairo_new_path(cr);
+      bool any = false;
+      for (std::size_t i = 0; i < visible.size(); ++i)
+        if (region_of(visible[i]) == region && dense[i] == 0) {
+          add_cell_path(visible[i]);
+          any = true;
+        }
+      if (any) {
+        set_colour(cr, fill);
         cairo_fill(cr);
       }
+      cairo_new_path(cr);
+      DenseCoverage cover(0, title_h, plot_w, height);
+      std::vector<double> dpx, dpy;
+      for (std::size_t i = 0; i < visible.size(); ++i) {
+        if (region_of(visible[i]) != region || dense[i] == 0) continue;
+        const auto nodes = mesh.cell(visible[i]);
+        dpx.resize(nodes.size());
+        dpy.resize(nodes.size());
+        for (std::size_t k = 0; k < nodes.size(); ++k) {
+          dpx[k] = tf.px(mesh.points[nodes[k]].x);
+          dpy[k] = tf.py(mesh.points[nodes[k]].y);
+        }
+        cover.add(dpx, dpy);
+      }
+      cover.paint(surface.get(), opt.edges ? edge : fill);
       if (opt.edges) stroke_cells(edge, 1.0, [&](Index c) { return region_of(c) == region; });
     }
   }

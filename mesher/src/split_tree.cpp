@@ -393,6 +393,16 @@ public:
         flags_[n] |= kStale;
         push(n);
       }
+    // The first check of every leaf, on the threads (the tree is only read): a leaf that passes
+    // in the tree as it is now is not stale, and stays so until a split that may upset it marks
+    // it again, exactly as if the work loop had checked it first. Most leaves pass, so the loop
+    // below only visits them.
+    const Index first_leaves = tree_.num_nodes();
+#pragma omp parallel for schedule(dynamic, 4096)
+    for (Index n = 0; n < first_leaves; ++n)
+      if (tree_.is_leaf(n) &&
+          constraint_split(tree_, n, tree_.neighbours(n), options_, D_) == SplitCode::none)
+        flags_[n] &= static_cast<std::uint8_t>(~kStale);
     Index splits = 0;
     int round = 0;
     for (;;) {
@@ -642,33 +652,103 @@ std::string TreeViolation::describe() const {
 
 namespace {
 
-Index locate_from_root(const SplitTree& tree, std::int64_t X, std::int64_t Y) {
-  const std::int64_t side = std::int64_t{1} << kTreeBits;
-  if (X < 0 || Y < 0 || X >= side || Y >= side) return kNoNode;
-  Index n = 0;
-  for (;;) {
-    const Index next = step_down(tree.nodes(), n, X, Y);
-    if (next == n || next == kNoNode) return next;
-    n = next;
+// Where the checker's searches start. On a tree whose links are verified (below), a search
+// from the smallest ancestor of the leaf whose open box strictly holds the query finds exactly
+// what the descent from the root finds: every leaf meeting the closed query lies in that
+// ancestor (leaves outside it cannot reach its interior), and the root's path to any point of it
+// passes through it. That cuts the ~40-level descents of a 10^6-leaf tree to a few steps. On a
+// tree whose links fail the verification, every search starts at the root.
+class CheckSearch {
+public:
+  CheckSearch(const SplitTree& tree, bool links_verified)
+      : tree_(tree), from_ancestor_(links_verified) {}
+
+  // The leaf holding the unit point (X, Y); kNoNode outside the root or in a removed part.
+  Index locate(Index near, std::int64_t X, std::int64_t Y) const {
+    const std::int64_t side = std::int64_t{1} << kTreeBits;
+    if (X < 0 || Y < 0 || X >= side || Y >= side) return kNoNode;
+    Index n = start(near, X, Y, X, Y);
+    for (;;) {
+      const Index next = step_down(tree_.nodes(), n, X, Y);
+      if (next == n || next == kNoNode) return next;
+      n = next;
+    }
   }
+
+  // Leaves whose closed box meets the closed box [x0, x1] x [y0, y1] (tree units).
+  void leaves_meeting(Index near, std::int64_t x0, std::int64_t y0, std::int64_t x1,
+                      std::int64_t y1, std::vector<Index>& out) const {
+    // Depth-first: at most one pending sibling per level, well inside the stack.
+    Index stack[2 * (2 * kMaxTreeLevel + 2)];
+    int top = 0;
+    stack[top++] = start(near, x0 - 1, y0 - 1, x1 + 1, y1 + 1);
+    while (top > 0) {
+      const Index n = stack[--top];
+      const SplitNode& s = tree_.node(n);
+      if (s.x0 > x1 || s.x0 + w_of(s) < x0 || s.y0 > y1 || s.y0 + h_of(s) < y0) continue;
+      // Children pushed second-first, so leaves come out in the order of a recursive descent.
+      switch (s.split) {
+        case SplitCode::none: out.push_back(n); break;
+        case SplitCode::x:
+        case SplitCode::y:
+          stack[top++] = s.child + 1;
+          stack[top++] = s.child;
+          break;
+        case SplitCode::left_only: stack[top++] = s.child; break;
+        case SplitCode::right_only: stack[top++] = s.child + 1; break;
+        case SplitCode::childless: break;
+      }
+    }
+  }
+
+private:
+  // The smallest ancestor of `near` whose half-open box holds the unit points (ax0, ay0) and
+  // (ax1, ay1) (for a closed query widened by one unit: its open box holds the query), or the
+  // root.
+  Index start(Index near, std::int64_t ax0, std::int64_t ay0, std::int64_t ax1,
+              std::int64_t ay1) const {
+    if (!from_ancestor_) return 0;
+    Index n = near;
+    while (n != 0 && !(contains_units(tree_.node(n), ax0, ay0) &&
+                       contains_units(tree_.node(n), ax1, ay1)))
+      n = tree_.node(n).parent;
+    return n;
+  }
+
+  const SplitTree& tree_;
+  const bool from_ancestor_;
+};
+
+// Every node but the root is a child of its parent, which was made before it and split in two
+// (x or y), and the structure check found nothing: then parent links and boxes nest exactly.
+bool links_verified(const SplitTree& tree, bool structure_ok) {
+  if (!structure_ok || tree.node(0).parent != kNoNode) return false;
+  for (Index c = 1; c < tree.num_nodes(); ++c) {
+    const Index p = tree.node(c).parent;
+    if (p < 0 || p >= c) return false;
+    const SplitNode& s = tree.node(p);
+    if ((s.split != SplitCode::x && s.split != SplitCode::y) || (c != s.child && c != s.child + 1))
+      return false;
+  }
+  return true;
 }
 
-// Leaves whose closed box meets the closed box [x0, x1] x [y0, y1] (tree units).
-void leaves_meeting(const SplitTree& tree, Index n, std::int64_t x0, std::int64_t y0,
-                    std::int64_t x1, std::int64_t y1, std::vector<Index>& out) {
-  const SplitNode& s = tree.node(n);
-  if (s.x0 > x1 || s.x0 + w_of(s) < x0 || s.y0 > y1 || s.y0 + h_of(s) < y0) return;
-  switch (s.split) {
-    case SplitCode::none: out.push_back(n); return;
-    case SplitCode::x:
-    case SplitCode::y:
-      leaves_meeting(tree, s.child, x0, y0, x1, y1, out);
-      leaves_meeting(tree, s.child + 1, x0, y0, x1, y1, out);
-      return;
-    case SplitCode::left_only: leaves_meeting(tree, s.child, x0, y0, x1, y1, out); return;
-    case SplitCode::right_only: leaves_meeting(tree, s.child + 1, x0, y0, x1, y1, out); return;
-    case SplitCode::childless: return;
-  }
+// Runs check(n, out) for n in [0, count) on the OpenMP threads and returns the findings in the
+// order of a serial loop: each block of nodes collects its own list and the lists are joined
+// in block order, so the result is the same for any thread count (and the blocks are taken
+// dynamically, so a thread that loses its core on a shared machine holds up nobody).
+template <class Check>
+std::vector<TreeViolation> collect_in_order(Index count, Check&& check) {
+  constexpr Index kBlock = 8192;
+  const Index blocks = (count + kBlock - 1) / kBlock;
+  std::vector<std::vector<TreeViolation>> parts(static_cast<std::size_t>(blocks));
+#pragma omp parallel for schedule(dynamic, 1)
+  for (Index b = 0; b < blocks; ++b)
+    for (Index n = b * kBlock; n < std::min(count, (b + 1) * kBlock); ++n)
+      check(n, parts[static_cast<std::size_t>(b)]);
+  std::vector<TreeViolation> out;
+  for (std::vector<TreeViolation>& p : parts) out.insert(out.end(), p.begin(), p.end());
+  return out;
 }
 
 }  // namespace
@@ -676,17 +756,14 @@ void leaves_meeting(const SplitTree& tree, Index n, std::int64_t x0, std::int64_
 std::vector<TreeViolation> check_split_tree(const SplitTree& tree,
                                             const SplitTreeOptions& options) {
   const int D = max_level_difference(options);
-  std::vector<TreeViolation> out;
-  auto add = [&](TreeViolationKind k, Index leaf, Index other, double value) {
-    out.push_back({k, leaf, other, value});
-  };
   // Structure: each split node's children are its two halves and point back to it.
-  for (Index n = 0; n < tree.num_nodes(); ++n) {
+  std::vector<TreeViolation> out = collect_in_order(tree.num_nodes(), [&](Index n,
+                                                                          std::vector<TreeViolation>& o) {
     const SplitNode& s = tree.node(n);
-    if (s.split != SplitCode::x && s.split != SplitCode::y) continue;
+    if (s.split != SplitCode::x && s.split != SplitCode::y) return;
     if (s.child <= n || s.child + 1 >= tree.num_nodes()) {
-      add(TreeViolationKind::structure, n, s.child, 0.0);
-      continue;
+      o.push_back({TreeViolationKind::structure, n, s.child, 0.0});
+      return;
     }
     const SplitNode& a = tree.node(s.child);
     const SplitNode& b = tree.node(s.child + 1);
@@ -696,12 +773,19 @@ std::vector<TreeViolation> check_split_tree(const SplitTree& tree,
                     b.ly == a.ly &&
                     (x ? (b.x0 == s.x0 + w_of(a) && b.y0 == s.y0)
                        : (b.y0 == s.y0 + h_of(a) && b.x0 == s.x0));
-    if (!ok) add(TreeViolationKind::structure, n, s.child, 0.0);
-  }
-  std::vector<Index> found;
+    if (!ok) o.push_back({TreeViolationKind::structure, n, s.child, 0.0});
+  });
+  const bool verified = links_verified(tree, out.empty());
   const double half_min = 0.5 * options.min_spacing * (1.0 - 1e-12);
-  for (Index n = 0; n < tree.num_nodes(); ++n) {
-    if (!tree.is_leaf(n)) continue;
+  std::vector<TreeViolation> leaves = collect_in_order(tree.num_nodes(), [&](Index n,
+                                                                             std::vector<TreeViolation>& o) {
+    if (!tree.is_leaf(n)) return;
+    // One search object and list per call: cheap next to the searches, and thread-local.
+    thread_local std::vector<Index> found;
+    const CheckSearch search(tree, verified);
+    auto add = [&](TreeViolationKind k, Index leaf, Index other, double value) {
+      o.push_back({k, leaf, other, value});
+    };
     const SplitNode& s = tree.node(n);
     const std::int64_t w = w_of(s), h = h_of(s);
     const std::int64_t x0 = s.x0, y0 = s.y0, x1 = x0 + w, y1 = y0 + h;
@@ -710,15 +794,20 @@ std::vector<TreeViolation> check_split_tree(const SplitTree& tree,
     if (std::min(tree.width(n), tree.height(n)) < half_min)
       add(TreeViolationKind::min_spacing, n, kNoNode, std::min(tree.width(n), tree.height(n)));
     // Faces: right, top, left, bottom. Count leaves sharing a piece of positive length, and
-    // check their size across the face.
+    // check their size across the face. The leaves across a face also hold its two quarter-point
+    // places of Figure 4.8 (a leaf holding such a point cannot reach into this one), so only the
+    // four diagonal places need a point location.
+    static constexpr int face_places[4][2] = {{0, 11}, {2, 3}, {5, 6}, {8, 9}};
+    std::array<Index, 12> nb;
+    nb.fill(kNoNode);
     for (int f = 0; f < 4; ++f) {
       found.clear();
       const bool vertical = f == 0 || f == 2;
       const std::int64_t fx = f == 0 ? x1 : x0, fy = f == 1 ? y1 : y0;
       if (vertical)
-        leaves_meeting(tree, 0, fx, y0, fx, y1, found);
+        search.leaves_meeting(n, fx, y0, fx, y1, found);
       else
-        leaves_meeting(tree, 0, x0, fy, x1, fy, found);
+        search.leaves_meeting(n, x0, fy, x1, fy, found);
       Index count = 0;
       for (const Index m : found) {
         if (m == n) continue;
@@ -728,6 +817,11 @@ std::vector<TreeViolation> check_split_tree(const SplitTree& tree,
                                      : (f == 1 ? ty0 == y1 : ty1 == y0) && tx0 < x1 && tx1 > x0;
         if (!across) continue;
         ++count;
+        for (const int k : face_places[f]) {
+          const auto p = neighbour_point(s, k);
+          const bool holds = vertical ? ty0 <= p[1] && p[1] < ty1 : tx0 <= p[0] && p[0] < tx1;
+          if (holds) nb[k] = m;
+        }
         if (options.anisotropic_gradation) {
           const std::int64_t mine = vertical ? w : h, theirs = vertical ? w_of(t) : h_of(t);
           if (4 * theirs <= mine)
@@ -737,10 +831,9 @@ std::vector<TreeViolation> check_split_tree(const SplitTree& tree,
       }
       if (count > 2) add(TreeViolationKind::face_neighbours, n, kNoNode, static_cast<double>(count));
     }
-    std::array<Index, 12> nb;
-    for (int k = 0; k < 12; ++k) {
+    for (const int k : {1, 4, 7, 10}) {
       const auto p = neighbour_point(s, k);
-      nb[k] = locate_from_root(tree, p[0], p[1]);
+      nb[k] = search.locate(n, p[0], p[1]);
     }
     if (options.corner_gradation) {
       for (int k : {1, 4, 7, 10}) {
@@ -766,7 +859,8 @@ std::vector<TreeViolation> check_split_tree(const SplitTree& tree,
                        static_cast<double>(hmax) / static_cast<double>(hmin)));
       }
     }
-  }
+  });
+  out.insert(out.end(), leaves.begin(), leaves.end());
   return out;
 }
 
@@ -779,9 +873,8 @@ std::vector<TreeViolation> check_metric_conformity(const SplitTree& tree,
   boxes.reserve(sources.size());
   for (const MetricSource& s : sources) boxes.push_back({tree.to_units(s.extent.lo), tree.to_units(s.extent.hi)});
   const BoxTree index(boxes);
-  std::vector<TreeViolation> out;
-  for (Index n = 0; n < tree.num_nodes(); ++n) {
-    if (!tree.is_leaf(n)) continue;
+  return collect_in_order(tree.num_nodes(), [&](Index n, std::vector<TreeViolation>& out) {
+    if (!tree.is_leaf(n)) return;
     const SplitNode& s = tree.node(n);
     const Box cell{{static_cast<double>(s.x0), static_cast<double>(s.y0)},
                    {static_cast<double>(s.x0 + w_of(s)), static_cast<double>(s.y0 + h_of(s))}};
@@ -794,8 +887,7 @@ std::vector<TreeViolation> check_metric_conformity(const SplitTree& tree,
       if (!x_exempt && dx > 1.0 + tol) out.push_back({TreeViolationKind::metric, n, k, dx});
       if (!y_exempt && dy > 1.0 + tol) out.push_back({TreeViolationKind::metric, n, k, dy});
     });
-  }
-  return out;
+  });
 }
 
 }  // namespace hymesh

@@ -8,6 +8,8 @@
 #include <limits>
 #include <unordered_map>
 
+#include <omp.h>
+
 #include "hymesh/predicates.hpp"
 
 namespace hymesh {
@@ -103,6 +105,34 @@ struct CompensatedSum {
   }
   double value() const { return sum + comp; }
 };
+
+int bits_for(std::uint64_t max_value) {
+  int b = 0;
+  while (b < 64 && (max_value >> b) != 0) ++b;
+  return b;
+}
+
+// Stable sort of items by key(item), whose set bits all lie below bit `bits`:
+// least-significant-digit radix sort, 11 bits per pass (a comparison sort of the 4e6 edges of a
+// 10^6-cell mesh costs several times more).
+template <class T, class Key>
+void radix_sort(std::vector<T>& items, int bits, Key&& key) {
+  constexpr int kDigit = 11;
+  constexpr std::size_t kBuckets = std::size_t{1} << kDigit;
+  std::vector<T> tmp(items.size());
+  std::vector<std::size_t> start(kBuckets + 1);
+  for (int shift = 0; shift < bits; shift += kDigit) {
+    std::fill(start.begin(), start.end(), 0);
+    for (const T& t : items) ++start[((key(t) >> shift) & (kBuckets - 1)) + 1];
+    for (std::size_t d = 0; d < kBuckets; ++d) start[d + 1] += start[d];
+    for (const T& t : items) tmp[start[(key(t) >> shift) & (kBuckets - 1)]++] = t;
+    items.swap(tmp);
+  }
+}
+
+void radix_sort(std::vector<std::uint64_t>& keys, int bits) {
+  radix_sort(keys, bits, [](std::uint64_t k) { return k; });
+}
 
 void check_structure(const Mesh& mesh, ValidityReport& r, ProblemList& problems, bool& usable) {
   usable = true;
@@ -246,8 +276,11 @@ void check_edges(const Mesh& mesh, ValidityReport& r, ProblemList& problems,
       continue;
     marked.push_back({edge_key(e.a, e.b), static_cast<Index>(k), e.a});
   }
-  std::sort(half.begin(), half.end());
-  std::sort(marked.begin(), marked.end());
+  // By key, then cell (both lists are in cell / edge order, and the sort is stable).
+  const int node_bits = bits_for(static_cast<std::uint64_t>(std::max<Index>(mesh.num_points(), 1) - 1));
+  const auto packed = [node_bits](const Half& h) { return (h.key >> 32 << node_bits) | (h.key & 0xffffffffu); };
+  radix_sort(half, 2 * node_bits, packed);
+  radix_sort(marked, 2 * node_bits, packed);
 
   const auto marker_name = [&](Index k) -> std::string {
     const int m = mesh.boundary[k].marker;
@@ -447,10 +480,15 @@ ValidityReport check_mesh(const Mesh& mesh) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Crossing edges: a bounding-volume hierarchy over the edges' boxes (median splits of the edge
-// centres along the longer side of each node's box). Unlike a grid it adapts to both grading and
-// anisotropy: the thin, long edges of a viscous stack fall into thin nodes, so an edge is compared
-// only with the few edges whose boxes actually overlap its own.
+// Crossing edges: a bounding-volume hierarchy over the edges' boxes and a self-join of it.
+//
+// The edges are ordered along a Morton (Z-order) curve of their box centres and the hierarchy
+// halves that order: a node's edges are contiguous in memory and its box is the union of its
+// children's, so the build is two radix sorts and one linear pass. The thin, long edges of a
+// viscous stack still fall into thin nodes. Instead of one query from the root per edge, the
+// tree is joined with itself: a pair of nodes whose boxes overlap descends into its children,
+// so every pair of leaves is met once and every edge pair is tested once. The join's top pairs
+// are handed to the OpenMP threads; the count does not depend on their number.
 
 namespace {
 
@@ -468,85 +506,136 @@ struct Box {
 };
 
 struct EdgeRef {
-  Index a, b;
+  Index a, b;  // a < b
   Box box;
 };
 
-struct BvhNode {
-  Box box;
-  Index first, count;  // leaf: edges order[first .. first + count); inner: count == 0
-  Index left, right;   // children (inner nodes)
-};
+// Spreads the low 32 bits of v to the even bits of the result.
+std::uint64_t spread_bits(std::uint64_t v) {
+  v &= 0xffffffffULL;
+  v = (v | (v << 16)) & 0x0000ffff0000ffffULL;
+  v = (v | (v << 8)) & 0x00ff00ff00ff00ffULL;
+  v = (v | (v << 4)) & 0x0f0f0f0f0f0f0f0fULL;
+  v = (v | (v << 2)) & 0x3333333333333333ULL;
+  v = (v | (v << 1)) & 0x5555555555555555ULL;
+  return v;
+}
 
 constexpr Index kLeafSize = 8;
 
-class EdgeBvh {
+class EdgeHierarchy {
 public:
-  explicit EdgeBvh(const std::vector<EdgeRef>& edges) : edges_(edges) {
-    order_.resize(edges.size());
-    for (std::size_t k = 0; k < edges.size(); ++k) order_[k] = static_cast<Index>(k);
-    nodes_.reserve(2 * edges.size() / kLeafSize + 2);
-    build(0, static_cast<Index>(edges.size()));
+  // Reorders `edges` along the Morton curve and builds the hierarchy over them.
+  explicit EdgeHierarchy(std::vector<EdgeRef>& edges) : edges_(edges) {
+    const std::size_t n = edges.size();
+    Box all = edges[0].box;
+    for (const EdgeRef& e : edges) all.grow(e.box);
+    // Morton code in the high bits, the edge's position in the low bits (ties by position).
+    const int index_bits = bits_for(n - 1);
+    const int axis_bits = std::min(31, (64 - index_bits) / 2);
+    const double cells = std::ldexp(1.0, axis_bits) - 1.0;
+    const double sx = all.xmax > all.xmin ? cells / (all.xmax - all.xmin) : 0.0;
+    const double sy = all.ymax > all.ymin ? cells / (all.ymax - all.ymin) : 0.0;
+    std::vector<std::uint64_t> keys(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const Box& b = edges[k].box;
+      const auto qx = static_cast<std::uint64_t>((0.5 * (b.xmin + b.xmax) - all.xmin) * sx);
+      const auto qy = static_cast<std::uint64_t>((0.5 * (b.ymin + b.ymax) - all.ymin) * sy);
+      keys[k] = ((spread_bits(qx) | (spread_bits(qy) << 1)) << index_bits) | k;
+    }
+    radix_sort(keys, 2 * axis_bits + index_bits);
+    std::vector<EdgeRef> sorted(n);
+    const std::uint64_t mask = (std::uint64_t{1} << index_bits) - 1;
+    for (std::size_t k = 0; k < n; ++k) sorted[k] = edges[keys[k] & mask];
+    edges.swap(sorted);
+    nodes_.reserve(4 * n / kLeafSize + 2);
+    nodes_.push_back({});
+    build(0, 0, static_cast<Index>(n));
   }
 
-  // Calls visit(f) for every edge f whose box overlaps `box`.
-  template <typename Visit>
-  void query(const Box& box, Visit&& visit) const {
-    Index stack[128];
-    int top = 0;
-    stack[top++] = 0;
-    while (top > 0) {
-      const BvhNode& n = nodes_[static_cast<std::size_t>(stack[--top])];
-      if (!n.box.overlaps(box)) continue;
-      if (n.count > 0) {
-        for (Index i = n.first; i < n.first + n.count; ++i) {
-          const Index f = order_[static_cast<std::size_t>(i)];
-          if (edges_[static_cast<std::size_t>(f)].box.overlaps(box)) visit(f);
-        }
-      } else {
-        stack[top++] = n.left;
-        stack[top++] = n.right;
-      }
-    }
+  // Calls leaves(A, B) for every pair of leaf nodes (A == B included) whose boxes overlap, each
+  // unordered pair once, spread over the OpenMP threads; leaves(A, B) returns a count, summed.
+  template <class LeafPair>
+  Index self_join(LeafPair&& leaves) const {
+    // Pairs of nodes of at most `small` edges each become the threads' work items.
+    const Index small = std::max<Index>(4 * kLeafSize, num_edges() / 256);
+    std::vector<std::array<Index, 2>> work;
+    split_join(0, 0, small, work);
+    const auto nw = static_cast<std::int64_t>(work.size());
+    Index total = 0;
+#pragma omp parallel for schedule(dynamic, 1) reduction(+ : total)
+    for (std::int64_t w = 0; w < nw; ++w)
+      total += join(work[static_cast<std::size_t>(w)][0], work[static_cast<std::size_t>(w)][1], leaves);
+    return total;
   }
+
+  struct Node {
+    Box box;
+    Index first, count;  // edges [first, first + count)
+    Index left;          // children left and left + 1; -1 for a leaf
+  };
+  const Node& node(Index k) const { return nodes_[static_cast<std::size_t>(k)]; }
 
 private:
-  Index build(Index first, Index last) {
-    const auto id = static_cast<Index>(nodes_.size());
+  Index num_edges() const { return static_cast<Index>(edges_.size()); }
+
+  void build(Index id, Index first, Index last) {
+    if (last - first <= kLeafSize) {
+      Box box = edges_[static_cast<std::size_t>(first)].box;
+      for (Index i = first + 1; i < last; ++i) box.grow(edges_[static_cast<std::size_t>(i)].box);
+      nodes_[static_cast<std::size_t>(id)] = {box, first, last - first, -1};
+      return;
+    }
+    const auto left = static_cast<Index>(nodes_.size());
     nodes_.push_back({});
-    Box box = edges_[static_cast<std::size_t>(order_[static_cast<std::size_t>(first)])].box;
-    Box centres{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
-                std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
-    for (Index i = first; i < last; ++i) {
-      const Box& b = edges_[static_cast<std::size_t>(order_[static_cast<std::size_t>(i)])].box;
-      box.grow(b);
-      const double cx = 0.5 * (b.xmin + b.xmax), cy = 0.5 * (b.ymin + b.ymax);
-      centres.grow({cx, cx, cy, cy});
-    }
-    if (last - first <= kLeafSize ||
-        (centres.xmax == centres.xmin && centres.ymax == centres.ymin)) {
-      nodes_[static_cast<std::size_t>(id)] = {box, first, last - first, -1, -1};
-      return id;
-    }
-    // Depth stays logarithmic (median splits), well inside the query stack.
-    const bool split_x = centres.xmax - centres.xmin >= centres.ymax - centres.ymin;
+    nodes_.push_back({});
     const Index mid = first + (last - first) / 2;
-    std::nth_element(order_.begin() + first, order_.begin() + mid, order_.begin() + last,
-                     [&](Index u, Index v) {
-                       const Box& bu = edges_[static_cast<std::size_t>(u)].box;
-                       const Box& bv = edges_[static_cast<std::size_t>(v)].box;
-                       return split_x ? bu.xmin + bu.xmax < bv.xmin + bv.xmax
-                                      : bu.ymin + bu.ymax < bv.ymin + bv.ymax;
-                     });
-    const Index left = build(first, mid);
-    const Index right = build(mid, last);
-    nodes_[static_cast<std::size_t>(id)] = {box, first, 0, left, right};
-    return id;
+    build(left, first, mid);
+    build(left + 1, mid, last);
+    Box box = nodes_[static_cast<std::size_t>(left)].box;
+    box.grow(nodes_[static_cast<std::size_t>(left) + 1].box);
+    nodes_[static_cast<std::size_t>(id)] = {box, first, last - first, left};
+  }
+
+  // The join of a with b (a == b: a with itself) down to pairs of nodes of at most `small`
+  // edges, which are listed instead of joined.
+  void split_join(Index a, Index b, Index small, std::vector<std::array<Index, 2>>& out) const {
+    const Node& A = node(a);
+    const Node& B = node(b);
+    if (!A.box.overlaps(B.box)) return;
+    if ((A.count <= small && B.count <= small) || (A.left < 0 && B.left < 0)) {
+      out.push_back({a, b});
+      return;
+    }
+    if (a == b) {
+      split_join(A.left, A.left, small, out);
+      split_join(A.left, A.left + 1, small, out);
+      split_join(A.left + 1, A.left + 1, small, out);
+    } else if (B.left < 0 || (A.left >= 0 && A.count >= B.count)) {
+      split_join(A.left, b, small, out);
+      split_join(A.left + 1, b, small, out);
+    } else {
+      split_join(a, B.left, small, out);
+      split_join(a, B.left + 1, small, out);
+    }
+  }
+
+  template <class LeafPair>
+  Index join(Index a, Index b, LeafPair& leaves) const {
+    const Node& A = node(a);
+    const Node& B = node(b);
+    if (!A.box.overlaps(B.box)) return 0;
+    if (A.left < 0 && B.left < 0) return leaves(A, B, a == b);
+    if (a == b)
+      return join(A.left, A.left, leaves) + join(A.left, A.left + 1, leaves) +
+             join(A.left + 1, A.left + 1, leaves);
+    if (B.left < 0 || (A.left >= 0 && A.count >= B.count))
+      return join(A.left, b, leaves) + join(A.left + 1, b, leaves);
+    return join(a, B.left, leaves) + join(a, B.left + 1, leaves);
   }
 
   const std::vector<EdgeRef>& edges_;
-  std::vector<Index> order_;
-  std::vector<BvhNode> nodes_;
+  std::vector<Node> nodes_;
 };
 
 bool edges_meet(const Mesh& mesh, const EdgeRef& e, const EdgeRef& f) {
@@ -558,10 +647,40 @@ bool edges_meet(const Mesh& mesh, const EdgeRef& e, const EdgeRef& f) {
   else if (e.b == f.b) { shared = e.b; e_other = e.a; f_other = f.a; }
   if (shared >= 0) {
     const Vec2 s = mesh.points[shared], u = mesh.points[e_other], v = mesh.points[f_other];
-    return orient2d(s, u, v) == 0 && dot(u - s, v - s) > 0.0;
+    // The cheap half of the test first: most edges at a node turn away from each other.
+    return dot(u - s, v - s) > 0.0 && orient2d(s, u, v) == 0;
   }
   return segments_intersect(mesh.points[e.a], mesh.points[e.b], mesh.points[f.a], mesh.points[f.b]);
 }
+
+bool lower_edge(const EdgeRef& e, const EdgeRef& f) { return e.a < f.a || (e.a == f.a && e.b < f.b); }
+
+// The `limit` smallest pairs seen, in order: the same list for any split of the work.
+class SmallestPairs {
+public:
+  explicit SmallestPairs(std::size_t limit) : limit_(limit) {}
+  void add(const std::array<Index, 4>& p) {
+    if (limit_ == 0) return;
+    pairs_.push_back(p);
+    if (pairs_.size() >= 4 * limit_) trim();
+  }
+  void merge(const SmallestPairs& o) {
+    pairs_.insert(pairs_.end(), o.pairs_.begin(), o.pairs_.end());
+    trim();
+  }
+  std::vector<std::array<Index, 4>> take() {
+    trim();
+    return std::move(pairs_);
+  }
+
+private:
+  void trim() {
+    std::sort(pairs_.begin(), pairs_.end());
+    if (pairs_.size() > limit_) pairs_.resize(limit_);
+  }
+  std::size_t limit_;
+  std::vector<std::array<Index, 4>> pairs_;
+};
 
 }  // namespace
 
@@ -583,7 +702,7 @@ CrossingReport find_crossing_edges(const Mesh& mesh, std::size_t max_listed) {
   }
   for (const auto& e : mesh.boundary)
     if (e.a != e.b && valid(e.a) && valid(e.b)) keys.push_back(edge_key(e.a, e.b));
-  std::sort(keys.begin(), keys.end());
+  radix_sort(keys, 32 + bits_for(static_cast<std::uint64_t>(std::max<Index>(np, 1) - 1)));
   keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
   if (keys.size() < 2) return report;
 
@@ -595,30 +714,54 @@ CrossingReport find_crossing_edges(const Mesh& mesh, std::size_t max_listed) {
     const Vec2 p = mesh.points[e.a], q = mesh.points[e.b];
     e.box = {std::min(p.x, q.x), std::max(p.x, q.x), std::min(p.y, q.y), std::max(p.y, q.y)};
   }
-  const EdgeBvh bvh(edges);
+  std::vector<std::uint64_t>().swap(keys);
+  const EdgeHierarchy tree(edges);
 
-  const auto ne = static_cast<std::int64_t>(edges.size());
-  Index count = 0;
-  std::vector<std::array<Index, 4>> listed;
-#pragma omp parallel for schedule(dynamic, 4096) reduction(+ : count)
-  for (std::int64_t k = 0; k < ne; ++k) {
-    const EdgeRef& e = edges[static_cast<std::size_t>(k)];
-    Index found = 0;
-    bvh.query(e.box, [&](Index f) {
-      if (f <= k) return;  // each pair once
-      const EdgeRef& g = edges[static_cast<std::size_t>(f)];
-      if (!edges_meet(mesh, e, g)) return;
-      ++found;
-      if (max_listed > 0) {
-#pragma omp critical(hymesh_crossing_list)
-        if (listed.size() < max_listed) listed.push_back({e.a, e.b, g.a, g.b});
-      }
-    });
-    count += found;
+  std::vector<SmallestPairs> listed;
+#pragma omp parallel
+  {
+#pragma omp single
+    listed.assign(static_cast<std::size_t>(omp_get_num_threads()), SmallestPairs(max_listed));
   }
-  report.count = count;
-  std::sort(listed.begin(), listed.end());
-  report.pairs = std::move(listed);
+  const auto test = [&](const EdgeRef& e, const EdgeRef& f) -> Index {
+    if (!e.box.overlaps(f.box)) return 0;
+    // The lower edge (by node ids) first, as one query per edge in id order would see them.
+    const bool ef = lower_edge(e, f);
+    const EdgeRef& lo = ef ? e : f;
+    const EdgeRef& hi = ef ? f : e;
+    if (!edges_meet(mesh, lo, hi)) return 0;
+    if (max_listed > 0)
+      listed[static_cast<std::size_t>(omp_get_thread_num())].add({lo.a, lo.b, hi.a, hi.b});
+    return 1;
+  };
+  report.count = tree.self_join([&](const EdgeHierarchy::Node& A, const EdgeHierarchy::Node& B,
+                                    bool same) -> Index {
+    Index found = 0;
+    if (same) {
+      for (Index i = A.first; i < A.first + A.count; ++i) {
+        const EdgeRef& e = edges[static_cast<std::size_t>(i)];
+        for (Index j = i + 1; j < A.first + A.count; ++j)
+          found += test(e, edges[static_cast<std::size_t>(j)]);
+      }
+      return found;
+    }
+    // Only the edges of each leaf that reach the other leaf's box can meet its edges.
+    Index near_a[kLeafSize], near_b[kLeafSize];
+    int na = 0, nb = 0;
+    for (Index i = A.first; i < A.first + A.count; ++i)
+      if (edges[static_cast<std::size_t>(i)].box.overlaps(B.box)) near_a[na++] = i;
+    if (na == 0) return 0;
+    for (Index j = B.first; j < B.first + B.count; ++j)
+      if (edges[static_cast<std::size_t>(j)].box.overlaps(A.box)) near_b[nb++] = j;
+    for (int i = 0; i < na; ++i) {
+      const EdgeRef& e = edges[static_cast<std::size_t>(near_a[i])];
+      for (int j = 0; j < nb; ++j) found += test(e, edges[static_cast<std::size_t>(near_b[j])]);
+    }
+    return found;
+  });
+  SmallestPairs all(max_listed);
+  for (const SmallestPairs& p : listed) all.merge(p);
+  report.pairs = all.take();
   return report;
 }
 

@@ -5,6 +5,8 @@
 #include "hymesh/background_mesh.hpp"
 #include "hymesh/validity.hpp"
 
+#include <omp.h>
+
 using namespace hymesh;
 
 namespace {
@@ -91,4 +93,29 @@ TEST(BackgroundMesh, HangingNodesAtMidEdges) {
   const Mesh mx = background_mesh(t, {OutputForm::mixed, "box"});
   EXPECT_EQ(mx.num_cells(), 5 + 1 + 1);
   for (const Mesh* m : {&p, &tr, &mx}) EXPECT_TRUE(check_mesh(*m).ok()) << check_mesh(*m).summary();
+}
+
+TEST(BackgroundMesh, SameMeshForAnyThreadCount) {
+  // The outlines are found on the OpenMP threads in blocks of leaves; node numbering and cells
+  // must be those of one thread (several blocks: tens of thousands of leaves).
+  SplitTreeOptions o;
+  const std::vector<MetricSource> s = {
+      source_from_spacing_box({{{0.2, 0.3}, {0.8, 0.7}}, 0.004, 0.002, 30.0})};
+  const SplitTree t = build_split_tree({{0, 0}, {1, 1}}, s, o);
+  ASSERT_GT(t.num_leaves(), 3 * 4096);
+  const int threads = omp_get_max_threads();
+  for (OutputForm form : {OutputForm::polygon, OutputForm::mixed, OutputForm::triangles}) {
+    omp_set_num_threads(1);
+    const Mesh one = background_mesh(t, {.form = form});
+    omp_set_num_threads(2);
+    const Mesh two = background_mesh(t, {.form = form});
+    omp_set_num_threads(threads);
+    EXPECT_EQ(one.points, two.points);
+    EXPECT_EQ(one.cell_nodes, two.cell_nodes);
+    EXPECT_EQ(one.cell_offsets, two.cell_offsets);
+    ASSERT_EQ(one.boundary.size(), two.boundary.size());
+    for (std::size_t k = 0; k < one.boundary.size(); ++k)
+      EXPECT_TRUE(one.boundary[k].a == two.boundary[k].a && one.boundary[k].b == two.boundary[k].b);
+    EXPECT_TRUE(check_mesh(one).ok());
+  }
 }

@@ -7,6 +7,8 @@
 #include "hymesh/error.hpp"
 #include "hymesh/split_tree.hpp"
 
+#include <omp.h>
+
 using namespace hymesh;
 
 namespace {
@@ -313,4 +315,42 @@ TEST(SplitTree, BadInput) {
   EXPECT_THROW(refine_to_metric(t, {}, o), InputError);
   std::vector<MetricSource> bad{{{1.0, 2.0, 1.0}, kUnit}};  // not positive definite
   EXPECT_THROW(refine_to_metric(t, bad, SplitTreeOptions{}), InputError);
+}
+
+TEST(SplitTree, SameTreeAndFindingsForAnyThreadCount) {
+  // The constraint pass checks every leaf first on the OpenMP threads, and the checker spreads
+  // its leaves over them: the tree, and the checker's list in order, must not depend on how
+  // many threads there are. A tree with violations (refined without the constraint pass) gives
+  // the checker something to list.
+  std::vector<MetricSource> s = circle_sources(400, 0.3);
+  const std::vector<MetricSource> b = band(0.05, 0.002);
+  s.insert(s.end(), b.begin(), b.end());
+  SplitTreeOptions o;
+  const int threads = omp_get_max_threads();
+  auto build = [&](int n) {
+    omp_set_num_threads(n);
+    SplitTree t = build_split_tree(kUnit, s, o);
+    SplitTree raw(kUnit);
+    refine_to_metric(raw, s, o);
+    std::vector<TreeViolation> v = check_split_tree(raw, o);
+    omp_set_num_threads(threads);
+    return std::pair{std::move(t), std::move(v)};
+  };
+  const auto [one, one_v] = build(1);
+  const auto [two, two_v] = build(2);
+  ASSERT_GT(one.num_leaves(), 10000);
+  ASSERT_EQ(one.num_nodes(), two.num_nodes());
+  for (Index n = 0; n < one.num_nodes(); ++n) {
+    const SplitNode& a = one.node(n);
+    const SplitNode& c = two.node(n);
+    ASSERT_TRUE(a.parent == c.parent && a.child == c.child && a.split == c.split && a.x0 == c.x0 &&
+                a.y0 == c.y0)
+        << "node " << n;
+  }
+  ASSERT_GT(one_v.size(), 100u);
+  ASSERT_EQ(one_v.size(), two_v.size());
+  for (std::size_t k = 0; k < one_v.size(); ++k)
+    ASSERT_TRUE(one_v[k].kind == two_v[k].kind && one_v[k].leaf == two_v[k].leaf &&
+                one_v[k].other == two_v[k].other)
+        << "finding " << k;
 }

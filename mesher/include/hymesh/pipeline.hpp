@@ -43,7 +43,9 @@ std::optional<Stage> stage_from_name(std::string_view name);
 
 struct StageTiming {
   std::string stage;
-  double seconds = 0.0;
+  double seconds = 0.0;      // wall
+  double cpu_seconds = 0.0;  // CPU of all the process's threads (on a shared machine the work
+                             // done, where the wall time also counts waiting for a core)
 };
 
 struct PipelineResult {
@@ -98,6 +100,14 @@ std::vector<MetricSource> outer_sources(const Geometry& geometry, const Box& roo
 
 // Sources along the viscous fronts (see the top of this file).
 std::vector<MetricSource> front_sources(const ViscousResult& v, double reach);
+
+// For programs that mesh or check large meshes (call once, first): freed memory stays in the
+// process's heap for the next stage instead of going back to the system. Each stage allocates
+// and frees arrays of tens of megabytes; with glibc's defaults each of them is a fresh mapping
+// whose first touch page-faults every page again (on a virtual machine about a third of the
+// checks' time at 10^6 cells). On Linux the heap's next 1 GiB is also marked for transparent
+// huge pages (a hint). Does nothing where the C library has no such settings.
+void keep_freed_memory_for_reuse();
 
 PipelineResult run_pipeline(const Case& c, Stage last = Stage::full,
                             const PipelineOptions& options = {});

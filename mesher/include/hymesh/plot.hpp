@@ -3,7 +3,9 @@
 // background red, stitch blue, light fills with dark edges) or by a per-cell scalar with a colour
 // bar, boundary edges drawn thicker in a colour per marker, optional title and overlay polylines.
 // Cells whose bounding box misses the window are culled, so zoomed views of 10^6-cell meshes are
-// fast. The file is written atomically.
+// fast; cells under two pixels across are painted by their area coverage of each pixel (in the
+// region's edge colour) instead of through cairo, so whole views of them are too. The file is
+// written atomically.
 #include <array>
 #include <cstdint>
 #include <filesystem>

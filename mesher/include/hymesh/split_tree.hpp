@@ -202,8 +202,11 @@ struct TreeViolation {
 
 // The invariant checker tests call on a finished tree: structure, the required constraints and
 // the desired ones selected in options, and that no leaf is smaller than min_spacing / 2. It
-// finds neighbours with its own descent from the root and counts face neighbours by a range
-// search, independently of the builder's search. Returns every violation found.
+// counts face neighbours by a range search (which also gives the face places of Figure 4.8) and
+// finds the diagonal places by its own descent, independently of the builder's search; the
+// descents start at the smallest ancestor holding the query once the parent links are verified
+// (the same leaves as from the root), else at the root. Leaves are checked on the OpenMP
+// threads; the list is in leaf order for any thread count. Returns every violation found.
 std::vector<TreeViolation> check_split_tree(const SplitTree& tree, const SplitTreeOptions& options);
 
 // Metric conformity: every leaf's x-edge (w, 0) and y-edge (0, h) has metric length <= 1 + tol in

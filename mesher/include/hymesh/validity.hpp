@@ -62,7 +62,9 @@ struct CrossingReport {
 // anywhere except at a node they share: proper crossings, T-junctions (a node on another edge),
 // collinear overlaps, and distinct nodes at the same place. Edges sharing a node meet only if they
 // overlap along a line. Exact predicates throughout. A bounding-volume hierarchy over the edges'
-// boxes keeps graded and strongly anisotropic meshes (viscous stacks) near n log n.
+// boxes (in Morton order), joined with itself on the OpenMP threads, keeps graded and strongly
+// anisotropic meshes (viscous stacks) near n log n. `pairs` lists the max_listed smallest pairs
+// ({a, b} < {c, d}, each edge a < b): the same for any thread count.
 CrossingReport find_crossing_edges(const Mesh& mesh, std::size_t max_listed = 20);
 
 // Number of pairs of mesh edges that meet, as find_crossing_edges counts them; 0 for a valid mesh.
