@@ -28,6 +28,7 @@
 #include "hymesh/io.hpp"
 #include "hymesh/solution_output.hpp"
 #include "hymesh/steady_solver.hpp"
+#include "hymesh/xy_plot.hpp"
 
 namespace hymesh::app {
 
@@ -45,16 +46,6 @@ struct SolveArgs {
   std::optional<int> iterations;
   bool plots = true;
 };
-
-fs::path find_script(const std::string& name) {
-  if (const char* env = std::getenv("HYMESH_SCRIPTS")) return fs::path(env) / name;
-  std::error_code ec;
-  const fs::path exe = fs::canonical("/proc/self/exe", ec);
-  if (!ec)
-    for (fs::path dir = exe.parent_path(); !dir.empty() && dir != dir.root_path(); dir = dir.parent_path())
-      if (fs::exists(dir / "scripts" / name)) return dir / "scripts" / name;
-  return fs::path("scripts") / name;
-}
 
 MeshData solution_data(const Mesh& mesh, const std::vector<Conserved>& U, const FlowConfig& cfg,
                        const SolveResult& r) {
@@ -122,10 +113,10 @@ void run_solve(const SolveArgs& a) {
       os << fmt::format("{},{},{:.10g},{:.10g},{:.10g}\n", g.markers[w.marker], w.face, w.x.x, w.x.y, w.cp);
   });
   write_file_atomically(out / "residual.csv", [&](std::ostream& os) {
-    os << "iteration,residual,cl,cd,cm,cfl,linear_iterations,time_s\n";
+    os << "iteration,residual,cl,cd,cm,cfl,linear_iterations,time_s,linear_residual\n";
     for (const IterationRecord& h : r.history)
-      os << fmt::format("{},{:.10g},{:.10g},{:.10g},{:.10g},{:.6g},{},{:.6g}\n", h.iteration, h.residual, h.cl, h.cd,
-                        h.cm, h.cfl, h.linear_iterations, h.time_s);
+      os << fmt::format("{},{:.10g},{:.10g},{:.10g},{:.10g},{:.6g},{},{:.6g},{:.3g}\n", h.iteration, h.residual, h.cl,
+                        h.cd, h.cm, h.cfl, h.linear_iterations, h.time_s, h.linear_residual);
   });
   nlohmann::json j;
   j["case"] = cfg.file.string();
@@ -152,13 +143,35 @@ void run_solve(const SolveArgs& a) {
   j["restart"] = a.restart;
   write_file_atomically(out / "report.json", [&](std::ostream& os) { os << j.dump(2) << "\n"; });
 
-  if (a.plots && fs::exists("/usr/bin/python3")) {
-    for (const char* s : {"plot_cp.py", "plot_residual.py"}) {
-      const fs::path script = find_script(s);
-      if (!fs::exists(script)) continue;
-      const std::string cmd = fmt::format("/usr/bin/python3 '{}' '{}' > /dev/null 2>&1", script.string(), out.string());
-      if (std::system(cmd.c_str()) != 0) fmt::print(stderr, "hymesh solve: warning: {} failed\n", script.string());
+  if (a.plots) {
+    // In-process charts (xy_plot.hpp): a Python start-up per picture cost more than a whole
+    // solve's output on SU2's mesh.
+    XyPanel cp{"wall pressure coefficient", "x", "Cp (negative up)", false, true, {}};
+    for (std::size_t m = 0; m < g.markers.size(); ++m) {
+      XySeries s{g.markers[m], {}, {}, true};
+      for (const WallPoint& w : r.wall_cp)
+        if (w.marker == static_cast<int>(m)) {
+          s.x.push_back(w.x.x);
+          s.y.push_back(w.cp);
+        }
+      if (!s.x.empty()) cp.series.push_back(std::move(s));
     }
+    write_xy_png(out / "wall_cp.png", {cp}, 840, 540);
+    XyPanel res{"convergence", "iteration", "RMS density residual", true, false, {}};
+    XyPanel forces{"forces", "iteration", "", false, false, {}};
+    XySeries rs{"", {}, {}, false}, cl{"CL", {}, {}, false}, cd{"CD", {}, {}, false};
+    for (const IterationRecord& h : r.history) {
+      rs.x.push_back(h.iteration);
+      rs.y.push_back(h.residual);
+      cl.x.push_back(h.iteration);
+      cl.y.push_back(h.cl);
+      cd.x.push_back(h.iteration);
+      cd.y.push_back(h.cd);
+    }
+    res.series.push_back(std::move(rs));
+    forces.series.push_back(std::move(cl));
+    forces.series.push_back(std::move(cd));
+    write_xy_png(out / "residual.png", {res, forces}, 600, 480);
   }
   if (tty || r.diverged)
     fmt::print("{}: {}; CL {:.6f} CD {:.6f} CM {:.6f}; {:.2f} s\n", r.diverged ? "diverged" : "done", r.message,

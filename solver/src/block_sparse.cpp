@@ -142,15 +142,16 @@ void factorize_ilu0(const BlockCsr& A, BlockIlu0& ilu) {
       std::sort(P.cols.begin() + P.row_offsets[i], P.cols.begin() + P.row_offsets[i + 1]);
       P.diag[i] = P.find(i, i);
     }
+    ilu.source.resize(P.cols.size());
+    for (Index i = 0; i < n; ++i)
+      for (Index p = P.row_offsets[i]; p < P.row_offsets[i + 1]; ++p)
+        ilu.source[p] = A.find(ilu.order[i], ilu.order[P.cols[p]]);
   }
   BlockCsr& M = ilu.lu;
   // Copy A's blocks into the permuted pattern.
 #pragma omp parallel for schedule(static) if (n > kMinParallelLoop)
-  for (Index i = 0; i < n; ++i) {
-    const Index o = ilu.order[i];
-    for (Index p = M.row_offsets[i]; p < M.row_offsets[i + 1]; ++p)
-      M.blocks[p] = A.blocks[A.find(o, ilu.order[M.cols[p]])];
-  }
+  for (Index i = 0; i < n; ++i)
+    for (Index p = M.row_offsets[i]; p < M.row_offsets[i + 1]; ++p) M.blocks[p] = A.blocks[ilu.source[p]];
   ilu.inv_diag.resize(n);
   // IKJ variant of ILU(0) (Saad alg. 10.4) on blocks: row i is eliminated by the earlier rows
   // k < i it touches, keeping only fill that lands on the existing pattern.
@@ -176,31 +177,52 @@ void factorize_ilu0(const BlockCsr& A, BlockIlu0& ilu) {
         }
       }
     }
-    Eigen::FullPivLU<Block4> lu(M.blocks[M.diag[i]]);
-    if (!lu.isInvertible())
+    // Eigen's closed-form 4x4 inverse (cofactors); a pivot is singular when the inverse is not
+    // finite or its condition number (infinity norm) passes 1e14.
+    const Block4& D = M.blocks[M.diag[i]];
+    ilu.inv_diag[i] = D.inverse();
+    const double cond = D.cwiseAbs().rowwise().sum().maxCoeff() * ilu.inv_diag[i].cwiseAbs().rowwise().sum().maxCoeff();
+    if (!std::isfinite(cond) || cond > 1e14)
       throw std::runtime_error(fmt::format("ILU(0): singular pivot block in row (cell) {}", ilu.order[i]));
-    ilu.inv_diag[i] = lu.inverse();
+  }
+  // The sweeps of apply_ilu0 multiply the blocks column by column (SIMD along the column, no
+  // horizontal sums): store every factor block transposed, i.e. in column-major order.
+#pragma omp parallel for schedule(static) if (n > kMinParallelLoop)
+  for (Index i = 0; i < n; ++i) {
+    for (Index p = M.row_offsets[i]; p < M.row_offsets[i + 1]; ++p) M.blocks[p].transposeInPlace();
+    ilu.inv_diag[i].transposeInPlace();
   }
 }
 
-void apply_ilu0(const BlockIlu0& ilu, std::span<const double> b, std::span<double> x) {
-  // Solved in the new order; entries are read and written at their original positions
-  // (order[]), so no permuted copies of b and x are needed.
+void apply_ilu0(const BlockIlu0& ilu, std::span<const double> b, std::span<double> x, std::vector<double>& scratch) {
+  // Solved on a copy of b gathered into the new order: the triangular sweeps then read their
+  // neighbours from a banded window of one contiguous array instead of scattered positions.
   const BlockCsr& M = ilu.lu;
   const Index n = M.rows();
-  const auto at = [&](Index i) { return 4 * static_cast<std::size_t>(ilu.order[i]); };
+  scratch.resize(4 * static_cast<std::size_t>(n));
+  double* t = scratch.data();
+  const auto at = [](Index i) { return 4 * static_cast<std::size_t>(i); };
+  using ColBlock = Eigen::Map<const Eigen::Matrix4d>;  // a factor block, stored column-major
+  const auto block = [&](Index p) { return ColBlock(M.blocks[p].data()); };
+  for (Index i = 0; i < n; ++i) Eigen::Map<Vec4>(t + at(i)) = Eigen::Map<const Vec4>(b.data() + at(ilu.order[i]));
   for (Index i = 0; i < n; ++i) {
-    Vec4 acc = Eigen::Map<const Vec4>(b.data() + at(i));
+    Vec4 acc = Eigen::Map<const Vec4>(t + at(i));
     for (Index p = M.row_offsets[i]; p < M.diag[i]; ++p)
-      acc.noalias() -= M.blocks[p] * Eigen::Map<const Vec4>(x.data() + at(M.cols[p]));
-    Eigen::Map<Vec4>(x.data() + at(i)) = acc;
+      acc.noalias() -= block(p) * Eigen::Map<const Vec4>(t + at(M.cols[p]));
+    Eigen::Map<Vec4>(t + at(i)) = acc;
   }
   for (Index i = n - 1; i >= 0; --i) {
-    Vec4 acc = Eigen::Map<const Vec4>(x.data() + at(i));
+    Vec4 acc = Eigen::Map<const Vec4>(t + at(i));
     for (Index p = M.diag[i] + 1; p < M.row_offsets[i + 1]; ++p)
-      acc.noalias() -= M.blocks[p] * Eigen::Map<const Vec4>(x.data() + at(M.cols[p]));
-    Eigen::Map<Vec4>(x.data() + at(i)) = ilu.inv_diag[i] * acc;
+      acc.noalias() -= block(p) * Eigen::Map<const Vec4>(t + at(M.cols[p]));
+    Eigen::Map<Vec4>(t + at(i)) = ColBlock(ilu.inv_diag[i].data()) * acc;
   }
+  for (Index i = 0; i < n; ++i) Eigen::Map<Vec4>(x.data() + at(ilu.order[i])) = Eigen::Map<const Vec4>(t + at(i));
+}
+
+void apply_ilu0(const BlockIlu0& ilu, std::span<const double> b, std::span<double> x) {
+  std::vector<double> scratch;
+  apply_ilu0(ilu, b, x, scratch);
 }
 
 GmresResult gmres(const BlockCsr& A, const BlockIlu0& ilu, std::span<const double> b, std::span<double> x,
@@ -245,7 +267,7 @@ GmresResult gmres(const LinearOperator& A, const BlockIlu0& ilu, std::span<const
     int j = 0;
     for (; j < m && res.iterations < opt.max_iterations; ++j) {
       ++res.iterations;
-      apply_ilu0(ilu, ws.basis[j], ws.z);
+      apply_ilu0(ilu, ws.basis[j], ws.z, ws.ilu_scratch);
       A(ws.z, ws.w);
       // Modified Gram-Schmidt.
       for (int i = 0; i <= j; ++i) {
@@ -276,7 +298,7 @@ GmresResult gmres(const LinearOperator& A, const BlockIlu0& ilu, std::span<const
     const Vector y = H.topLeftCorner(j, j).triangularView<Eigen::Upper>().solve(gvec.head(j));
     w.setZero();
     for (int i = 0; i < j; ++i) w += y[i] * basis(i);
-    apply_ilu0(ilu, ws.w, ws.z);
+    apply_ilu0(ilu, ws.w, ws.z, ws.ilu_scratch);
     xv += z;
     if (res.relative_residual <= opt.relative_tolerance || res.iterations >= opt.max_iterations) break;
     A(x, ws.w);

@@ -42,9 +42,24 @@ Block4 boundary_flux_jacobian(const EulerProblem& problem, Index f, const Conser
 }  // namespace
 
 void assemble_jacobian(const EulerProblem& problem, std::span<const Conserved> U,
-                       std::span<const double> diagonal, BlockCsr& J) {
+                       std::span<const double> diagonal, BlockCsr& J, JacobianWorkspace& ws) {
   const FvGeometry& g = *problem.geometry;
-  const Index nc = g.num_cells();
+  const Index nc = g.num_cells(), nf = g.num_faces(), ni = g.faces.num_interior;
+  ws.dleft.resize(nf);
+  ws.dright.resize(static_cast<std::size_t>(ni));
+  // Each face's two blocks once (times the face length), then every row gathers its own.
+#pragma omp parallel for schedule(static) if (nf > kMinParallelLoop)
+  for (Index f = 0; f < nf; ++f) {
+    const double len = g.length[f];
+    if (f >= ni) {
+      ws.dleft[f] = len * boundary_flux_jacobian(problem, f, U[g.faces.left[f]]);
+      continue;
+    }
+    Block4 JL, JR;
+    numerical_flux_jacobian(problem.disc.flux, U[g.faces.left[f]], U[g.faces.right[f]], g.normal[f], JL, JR);
+    ws.dleft[f] = len * JL;
+    ws.dright[f] = len * JR;
+  }
 #pragma omp parallel for schedule(static) if (nc > kMinParallelLoop)
   for (Index c = 0; c < nc; ++c) {
     const Index rb = J.row_offsets[c], re = J.row_offsets[c + 1];
@@ -52,28 +67,31 @@ void assemble_jacobian(const EulerProblem& problem, std::span<const Conserved> U
     Block4& D = J.blocks[J.diag[c]];
     for (Index k = g.cell_face_offsets[c]; k < g.cell_face_offsets[c + 1]; ++k) {
       const Index f = g.cell_faces[k];
-      const double len = g.length[f];
       const Index l = g.faces.left[f], r = g.faces.right[f];
       if (r == kNoCell) {
-        D += len * boundary_flux_jacobian(problem, f, U[c]);
+        D += ws.dleft[f];
         continue;
       }
-      Block4 JL, JR;
-      numerical_flux_jacobian(problem.disc.flux, U[l], U[r], g.normal[f], JL, JR);
       // R_l gets +F len, R_r gets -F len.
       const Index other = l == c ? r : l;
       const Index p = static_cast<Index>(std::lower_bound(J.cols.begin() + rb, J.cols.begin() + re, other) -
                                          J.cols.begin());
       if (l == c) {
-        D += len * JL;
-        J.blocks[p] += len * JR;
+        D += ws.dleft[f];
+        J.blocks[p] += ws.dright[f];
       } else {
-        D -= len * JR;
-        J.blocks[p] -= len * JL;
+        D -= ws.dright[f];
+        J.blocks[p] -= ws.dleft[f];
       }
     }
     if (!diagonal.empty()) D.diagonal().array() += diagonal[c];
   }
+}
+
+void assemble_jacobian(const EulerProblem& problem, std::span<const Conserved> U,
+                       std::span<const double> diagonal, BlockCsr& J) {
+  JacobianWorkspace ws;
+  assemble_jacobian(problem, U, diagonal, J, ws);
 }
 
 }  // namespace hymesh

@@ -1,6 +1,7 @@
 #include "hymesh/steady_solver.hpp"
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 
@@ -34,6 +35,9 @@ std::string describe_bad_cell(const FvGeometry& g, std::span<const Conserved> U,
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// End game: iterations without a new residual minimum before its CFL ceiling is halved.
+constexpr int kEndGameStall = 10;
 
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
@@ -80,10 +84,17 @@ SolveResult solve_steady(const EulerProblem& problem_in, const SolverOptions& op
   std::vector<double> diag(nc), rhs(4 * static_cast<std::size_t>(nc)), dU(rhs.size());
   BlockCsr J;
   BlockIlu0 ilu;
+  JacobianWorkspace jac_ws;
   GmresWorkspace gmres_ws;
   if (opt.scheme == TimeScheme::implicit_euler) J = cell_graph_pattern(g);
   double cfl = opt.cfl;
   bool newton = false;
+  // The end game (steady_solver.hpp): the discretization is fixed and the transient is over.
+  bool end_game = false;
+  double end_game_cap = opt.cfl_max_end_game, end_game_best = 0.0;
+  int end_game_stall = 0;
+  double cfl_assembled = -1.0;  // CFL number of the Jacobian and ILU(0) in J / ilu (-1: none)
+  int since_assembly = 0;
   ResidualWorkspace ws_nk;  // matrix-free products: frozen limiter copied at the switch
   std::vector<Conserved> U_nk(nc), R_nk(nc);
   double res0 = 0.0, res_prev = 0.0, res_best = 0.0;
@@ -97,6 +108,7 @@ SolveResult solve_steady(const EulerProblem& problem_in, const SolverOptions& op
     // of the (second-order) residual supports: back off, then ramp again.
     if (opt.scheme == TimeScheme::implicit_euler && it > 0 && res > opt.cfl_backoff_ratio * res_prev)
       cfl = std::max(opt.cfl, 0.25 * cfl);
+    const double res_before = it > 0 ? res_prev : res;
     res_prev = res;
     const double drop = res0 > 0.0 && res > 0.0 ? std::log10(res0 / res) : (res == 0.0 ? 16.0 : 0.0);
     const Forces forces = compute_forces(problem, ws, opt.forces);
@@ -183,11 +195,35 @@ SolveResult solve_steady(const EulerProblem& problem_in, const SolverOptions& op
         ws_nk.freeze_limiter = true;
       }
       rec.newton_krylov = newton;
-      const double cfl_cap = newton ? std::max(opt.cfl_max, opt.cfl_max_newton) : opt.cfl_max;
+      double cfl_cap = newton ? std::max(opt.cfl_max, opt.cfl_max_newton) : opt.cfl_max;
+      if (!end_game && smooth && drop >= opt.end_game_orders) {
+        end_game = true;
+        end_game_best = res;
+      }
+      GmresOptions gopt = opt.gmres;
+      if (end_game && !newton) {
+        // A ceiling the defect correction does not support shows as a residual that stops
+        // reaching new minima (on our hybrid NACA 0012 meshes above CFL ~1000): halve it then.
+        if (res < end_game_best) {
+          end_game_best = res;
+          end_game_stall = 0;
+        } else if (++end_game_stall >= kEndGameStall) {
+          end_game_cap = std::max(opt.cfl_max, 0.5 * std::min(end_game_cap, cfl));
+          end_game_stall = 0;
+        }
+        cfl_cap = std::max(cfl_cap, end_game_cap);
+        cfl = std::min(cfl, cfl_cap);
+        rec.cfl = cfl;
+        if (opt.linear_tolerance_end_game > 0.0) gopt.relative_tolerance = opt.linear_tolerance_end_game;
+      }
+      // A lagged Jacobian is only kept while the residual falls.
+      const int reuse = end_game && !newton && res <= res_before ? opt.jacobian_reuse : 0;
       double u_rms = 0.0;
-      for (Index c = 0; c < nc; ++c)
-        for (int k = 0; k < 4; ++k) u_rms += U[c][k] * U[c][k];
-      u_rms = std::sqrt(u_rms / (4.0 * nc));
+      if (newton) {
+        for (Index c = 0; c < nc; ++c)
+          for (int k = 0; k < 4; ++k) u_rms += U[c][k] * U[c][k];
+        u_rms = std::sqrt(u_rms / (4.0 * nc));
+      }
       const LinearOperator exact_jacobian = [&](std::span<const double> v, std::span<double> out) {
         double v_rms = 0.0;
         for (double x : v) v_rms += x * x;
@@ -212,13 +248,20 @@ SolveResult solve_steady(const EulerProblem& problem_in, const SolverOptions& op
       bool accepted = false;
       Index bad = kNoCell;
       for (int attempt = 0; attempt < 10 && !accepted; ++attempt) {
+        if (attempt > 0 || cfl != cfl_assembled || since_assembly >= reuse) {
 #pragma omp parallel for schedule(static) if (nc > kMinParallelLoop)
-        for (Index c = 0; c < nc; ++c) diag[c] = ws.spectral[c] / cfl;
-        assemble_jacobian(problem, U, diag, J);
-        factorize_ilu0(J, ilu);
-        const GmresResult lin = newton ? gmres(exact_jacobian, ilu, rhs, dU, opt.gmres, gmres_ws)
-                                       : gmres(J, ilu, rhs, dU, opt.gmres, gmres_ws);
+          for (Index c = 0; c < nc; ++c) diag[c] = ws.spectral[c] / cfl;
+          assemble_jacobian(problem, U, diag, J, jac_ws);
+          factorize_ilu0(J, ilu);
+          cfl_assembled = cfl;
+          since_assembly = 0;
+        } else {
+          ++since_assembly;  // the end game's operator changes little: keep J and its ILU(0)
+        }
+        const GmresResult lin = newton ? gmres(exact_jacobian, ilu, rhs, dU, gopt, gmres_ws)
+                                       : gmres(J, ilu, rhs, dU, gopt, gmres_ws);
         rec.linear_iterations += lin.iterations;
+        rec.linear_residual = lin.relative_residual;
 #pragma omp parallel for schedule(static) if (nc > kMinParallelLoop)
         for (Index c = 0; c < nc; ++c)
           for (int k = 0; k < 4; ++k) U1[c][k] = U[c][k] + dU[4 * static_cast<std::size_t>(c) + k];

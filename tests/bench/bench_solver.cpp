@@ -154,6 +154,7 @@ void run(benchmark::State& st, TimeScheme scheme, long key) {
   std::vector<Conserved> R(nc);
   BlockCsr J;
   BlockIlu0 ilu;
+  JacobianWorkspace jws;
   GmresWorkspace gws;
   const GmresOptions go;
   std::vector<double> diag, rhs, dU, dt_over_area;
@@ -194,7 +195,7 @@ void run(benchmark::State& st, TimeScheme scheme, long key) {
         for (int k = 0; k < 4; ++k) rhs[4 * static_cast<std::size_t>(c) + k] = -R[c][k];
       }
       const auto t1 = Clock::now();
-      assemble_jacobian(p, s.state, diag, J);
+      assemble_jacobian(p, s.state, diag, J, jws);
       const auto t2 = Clock::now();
       factorize_ilu0(J, ilu);
       const auto t3 = Clock::now();

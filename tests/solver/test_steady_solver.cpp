@@ -70,6 +70,43 @@ TEST(SteadySolver, ImplicitConvergesTheRampAndFindsTheShock) {
   EXPECT_NEAR(p_ratio, 6.356, 0.1 * 6.356);
 }
 
+TEST(SteadySolver, EndGameReachesTheSameSolution) {
+  // The end game only changes how the frozen-limiter system is solved (CFL ceiling, linear
+  // tolerance, Jacobian reuse), never the system: every variant must end on the same state.
+  // Measured here (36 x 24 ramp, 9 orders): plain 132 iterations; Jacobian reuse alone 132
+  // (fewer assemblies); ceiling 3000 197; tolerance 0.1 206; all three 265. Which parts pay depends on the case
+  // (SU2's NACA 0012 mesh gains from all three), hence off by default.
+  auto rc = ramp_case(36, 24, 2);
+  std::vector<Conserved> plain(rc->geometry.num_cells(), to_conserved(rc->problem.reference)), fast = plain;
+  SolverOptions so;
+  so.residual_drop_orders = 9.0;
+  so.max_iterations = 400;
+  so.cfl = 5.0;
+  so.cfl_max = 300.0;
+  const SolveResult a = solve_steady(rc->problem, so, plain);
+  so.cfl_max_end_game = 3000.0;
+  so.linear_tolerance_end_game = 0.1;
+  so.jacobian_reuse = 1000;
+  const SolveResult b = solve_steady(rc->problem, so, fast);
+  so.cfl_max_end_game = 0.0;
+  so.linear_tolerance_end_game = 0.0;
+  std::vector<Conserved> reuse = plain;
+  std::fill(reuse.begin(), reuse.end(), to_conserved(rc->problem.reference));
+  const SolveResult c = solve_steady(rc->problem, so, reuse);
+  ASSERT_TRUE(a.converged) << a.message;
+  ASSERT_TRUE(b.converged) << b.message;
+  ASSERT_TRUE(c.converged) << c.message;
+  EXPECT_LE(c.iterations, a.iterations);  // reusing the Jacobian does not slow this case down
+  for (const auto* other : {&fast, &reuse}) {
+    double diff = 0.0;
+    for (std::size_t i = 0; i < plain.size(); ++i)
+      for (int k = 0; k < 4; ++k) diff = std::max(diff, std::abs(plain[i][k] - (*other)[i][k]));
+    EXPECT_LT(diff, 1e-6);
+  }
+  EXPECT_NEAR(a.forces.cd, b.forces.cd, 1e-8);
+  EXPECT_NEAR(a.forces.cd, c.forces.cd, 1e-8);
+}
+
 TEST(SteadySolver, ExplicitRungeKuttaReducesTheResidual) {
   auto rc = ramp_case(24, 16, 1);
   std::vector<Conserved> U(rc->geometry.num_cells(), to_conserved(rc->problem.reference));

@@ -34,18 +34,22 @@ void multiply(const BlockCsr& A, std::span<const double> x, std::span<double> y)
 // ILU(0) drops fill, and how much it drops depends on the ordering. In the order cells come in
 // from a mesh file or our mesher (neighbours far apart in index), the dropped fill makes the
 // preconditioner too weak for GMRES at large CFL numbers; a banded ordering keeps it strong.
+// After factorize_ilu0 every block of lu and inv_diag holds its factor block TRANSPOSED (so its
+// storage reads as the column-major block): apply_ilu0 multiplies column by column.
 struct BlockIlu0 {
-  BlockCsr lu;                   // P A P^T: row and column indices in the new order
+  BlockCsr lu;                   // factors of P A P^T: row and column indices in the new order
   std::vector<Block4> inv_diag;  // per new row
   std::vector<Index> order;      // new row -> row of A (computed once per pattern)
+  std::vector<Index> source;     // block of lu -> position of that block in A (once per pattern)
 };
 // Reverse Cuthill-McKee ordering of A's graph (every connected component, each started from a
 // pseudo-peripheral row): order[new] = old.
 std::vector<Index> reverse_cuthill_mckee(const BlockCsr& A);
 // Throws std::runtime_error naming the row when a pivot block is singular.
 void factorize_ilu0(const BlockCsr& A, BlockIlu0& ilu);
-// x = (LU)^-1 b.
+// x = (LU)^-1 b. The second form takes a scratch vector (resized to b's size) kept by the caller.
 void apply_ilu0(const BlockIlu0& ilu, std::span<const double> b, std::span<double> x);
+void apply_ilu0(const BlockIlu0& ilu, std::span<const double> b, std::span<double> x, std::vector<double>& scratch);
 
 struct GmresOptions {
   int restart = 40;
@@ -61,6 +65,7 @@ struct GmresResult {
 struct GmresWorkspace {
   std::vector<std::vector<double>> basis;
   std::vector<double> w, z, r;
+  std::vector<double> ilu_scratch;  // apply_ilu0's vector in the factor's order
 };
 // Solves A x = b with right preconditioning by ilu, starting from x = 0.
 GmresResult gmres(const BlockCsr& A, const BlockIlu0& ilu, std::span<const double> b, std::span<double> x,

@@ -7,15 +7,25 @@
 // flux Jacobian with d(ghost)/d(inside), the latter by one-sided differences of the ghost state
 // (4 extra ghost evaluations per boundary face).
 #include <span>
+#include <vector>
 
 #include "hymesh/block_sparse.hpp"
 #include "hymesh/residual.hpp"
 
 namespace hymesh {
 
+// The two flux-Jacobian blocks of every face (times its length), kept between assemblies.
+struct JacobianWorkspace {
+  std::vector<Block4> dleft;   // d(F len)/dU_left, per face (boundary faces: the whole chain)
+  std::vector<Block4> dright;  // d(F len)/dU_right, per interior face
+};
+
 // J must have the cell_graph_pattern of the problem's geometry. diagonal[c] (may be empty) is
-// added to each diagonal block times the identity. OpenMP over rows; each row recomputes the
-// face Jacobians it needs, so no two threads write the same block.
+// added to each diagonal block times the identity. OpenMP over faces (each face's blocks once),
+// then over rows (each row gathers its faces in a fixed order: the same result on any number of
+// threads).
+void assemble_jacobian(const EulerProblem& problem, std::span<const Conserved> U,
+                       std::span<const double> diagonal, BlockCsr& J, JacobianWorkspace& ws);
 void assemble_jacobian(const EulerProblem& problem, std::span<const Conserved> U,
                        std::span<const double> diagonal, BlockCsr& J);
 

@@ -48,6 +48,21 @@ struct SolverOptions {
   // Newton-Krylov, with the CFL number then allowed up to cfl_max_newton (<= 0: never).
   double newton_krylov_orders = 0.0;
   double cfl_max_newton = 1e6;
+  // Implicit only, the "end game": once the discretization is fixed (limiter frozen, off, or
+  // first order) and the residual has dropped end_game_orders, the iteration is a defect
+  // correction of a fixed residual whose rate the first-order Jacobian limits, not the CFL number
+  // or the linear tolerance (on SU2's NACA 0012 mesh about 0.04 orders per iteration at CFL 300
+  // to 10^4, with linear tolerances 1e-2 or 1e-1 alike). So the CFL number may ramp on to
+  // cfl_max_end_game (<= cfl_max: no change), GMRES stops at linear_tolerance_end_game (<= 0:
+  // gmres.relative_tolerance), and the Jacobian with its ILU(0) is kept for up to jacobian_reuse
+  // iterations while the CFL number is unchanged and the residual falls (0: rebuilt every
+  // iteration). None of this changes the converged solution. What pays depends on the case (on a
+  // coarse M 3 ramp the higher ceiling and the looser tolerance slow convergence), so all of it
+  // is off by default; cases/naca0012's flow tables turn it on.
+  double end_game_orders = 3.0;
+  double cfl_max_end_game = 0.0;
+  double linear_tolerance_end_game = 0.0;
+  int jacobian_reuse = 0;
   ForceReference forces;   // for the far-field vortex correction and the history
   // Called after every iteration (progress lines, logging); may be empty.
   std::function<void(int iteration, double residual, double drop_orders, double cfl, const Forces&)> on_iteration;
@@ -59,6 +74,7 @@ struct IterationRecord {
   double cl = 0.0, cd = 0.0, cm = 0.0;
   double cfl = 0.0;
   int linear_iterations = 0;
+  double linear_residual = 0.0;  // GMRES relative residual reached (last attempt)
   bool newton_krylov = false;
   double time_s = 0.0;
 };
