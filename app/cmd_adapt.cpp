@@ -4,15 +4,25 @@
 //
 // The case folder's case.toml gives the geometry and mesh settings, its [flow] table the flow
 // (or --flow FILE), its [adapt] table the schedule. Each cycle K writes DIR/cycle-K/:
-//   mesh.h5 (+ .xdmf)      the cycle's hybrid mesh with the solution and the metric that the
-//                          solution asks for (fields rho, u, v, p, mach, conserved, metric_h1,
-//                          metric_h2, metric_angle_deg)
-//   solution.vtu           the same fields for VTK readers (scripts/ramp_shock.py reads it)
+//   mesh.h5 (+ .xdmf)      the cycle's hybrid mesh (as `hymesh mesh` writes it)
+//   solution.h5 (+ .xdmf), solution.vtu   the solution as `hymesh solve` writes it (fields rho,
+//                          u, v, p, mach, conserved), a restart for `hymesh solve --restart`
+//   metric.h5 (+ .xdmf)    the metric field the solution asks for: tensor components metric_m11,
+//                          metric_m12, metric_m22 and spacings metric_h1 <= metric_h2 with the
+//                          direction of h1, metric_angle_deg
 //   wall_cp.csv, residual.csv   Cp at the slip-wall faces; residual and forces per iteration
 //   mesh.png, mesh_<zoom>.png, mach_<zoom>.png, metric_<zoom>.png   pictures by region, of the
 //                          Mach number and of the spacing h1 the solution asks for (log scale)
 //   report.json            the cycle's record
 // and DIR/report.json lists every cycle (cells, cl, cd, cm, time_s and each stage's time).
+//
+// --uniform 1,2,3 replaces the adaptation by the reference sequence of uniformly refined meshes
+// of the same kind (adapt/uniform_refinement.hpp): cycle K is the case with every spacing divided
+// by the K-th level, started from the previous level's transferred solution; everything else
+// (solves, outputs, report) is the same, so both sequences compare one to one.
+// --surface-level M (adapted loops) meshes every cycle with the geometry's segments and the
+// viscous layers of uniform level M: the layers and the wall spacing follow the geometry, not the
+// metric, so without it the adapted sequence never refines the wall (docs/adapt/README.md).
 //
 // Convergence of adapted cycles: the solver stops after a residual drop relative to its first
 // iteration, and a transferred state starts far below a free-stream start. Each adapted cycle
@@ -45,6 +55,7 @@
 #include "hymesh/quality_report.hpp"
 #include "hymesh/solution_output.hpp"
 #include "hymesh/steady_solver.hpp"
+#include "hymesh/uniform_refinement.hpp"
 #include "hymesh/validity.hpp"
 
 namespace hymesh::app {
@@ -65,6 +76,8 @@ struct AdaptArgs {
   std::optional<int> iterations;
   std::optional<double> aspect_ratio_limit;
   std::string output_form;
+  std::vector<int> uniform_levels;
+  int surface_level = 1;
   bool pictures = true;
 };
 
@@ -125,16 +138,47 @@ void run_adapt(const AdaptArgs& a) {
   const double asked_aspect = options.metric.max_aspect;
   options.metric.max_aspect = std::min(options.metric.max_aspect, tree_aspect);
 
+  const bool uniform = !a.uniform_levels.empty();
+  if (a.surface_level < 1 || (a.surface_level & (a.surface_level - 1)) != 0)
+    throw InputError("--surface-level", fmt::format("level {} must be a power of two", a.surface_level));
+  if (uniform && a.surface_level != 1)
+    throw InputError("--surface-level", "is for adapted loops, not with --uniform");
+  if (uniform) {
+    for (int m : a.uniform_levels)
+      if (m < 1 || (m & (m - 1)) != 0)
+        throw InputError("--uniform", fmt::format("level {} must be a power of two (the split-tree "
+                                                  "only halves)", m));
+    // One cycle per level and no early stop; the schedule only sizes the metric field that each
+    // cycle still writes (what the solution would ask for).
+    options.max_cycles = static_cast<int>(a.uniform_levels.size());
+    options.complexities.resize(a.uniform_levels.size() > 1 ? a.uniform_levels.size() - 1 : 1,
+                                options.complexities.back());
+    options.force_tolerance = 0.0;
+  }
+
   const fs::path out(a.out);
   fs::create_directories(out);
   const bool tty = isatty(fileno(stdout)) != 0;
 
   std::map<int, nlohmann::json> cycle_extra;  // per-cycle figures only the callbacks know
   AdaptCallbacks cb;
-  cb.make_mesh = [&](int, std::span<const MetricSource> sources) {
+  // Uniform mode: the base (level 1) mesh whose cells' spacing every level divides.
+  Mesh uniform_base;
+  if (uniform) uniform_base = std::move(run_pipeline(c, Stage::full).mesh);
+  cb.make_mesh = [&](int cycle, std::span<const MetricSource> sources) {
     PipelineOptions po;
-    po.extra_sources.assign(sources.begin(), sources.end());
-    PipelineResult pr = run_pipeline(c, Stage::full, po);
+    Case cycle_case = c;
+    if (uniform) {
+      const int m = a.uniform_levels[static_cast<std::size_t>(cycle)];
+      cycle_case = uniformly_refined_case(c, m, out / "geometry");
+      po.extra_sources = scaled_mesh_sources(uniform_base, 1.0 / m);
+    } else {
+      // The viscous layers and the wall spacing follow the geometry, not the metric: a surface
+      // level divides them (segments split, layer heights and growth) on every cycle.
+      if (a.surface_level > 1) cycle_case = uniformly_refined_case(c, a.surface_level, out / "geometry");
+      po.extra_sources.assign(sources.begin(), sources.end());
+    }
+    PipelineResult pr = run_pipeline(cycle_case, Stage::full, po);
     const ValidityReport v = check_mesh(pr.mesh);
     if (!v.ok())
       throw std::runtime_error(fmt::format("the mesher made an invalid mesh ({} problems, first: {})",
@@ -226,22 +270,40 @@ void run_adapt(const AdaptArgs& a) {
                        std::span<const Metric> metric) {
     const fs::path dir = out / fmt::format("cycle-{}", r.cycle);
     fs::create_directories(dir);
+    MeshData mesh_only;
+    mesh_only.mesh = mesh;
+    mesh_only.metadata = {{"program", "hymesh adapt"}, {"cycle", std::to_string(r.cycle)}};
+    write_mesh_file(dir / "mesh.h5", mesh_only);
     MeshData data = solution_mesh_data(mesh, state);
+    data.metadata = {{"solver", "hymesh adapt"},
+                     {"cycle", std::to_string(r.cycle)},
+                     {"mach", fmt::format("{}", flow.mach)},
+                     {"alpha_deg", fmt::format("{}", flow.alpha_deg)},
+                     {"iterations", fmt::format("{}", r.iterations)},
+                     {"cl", fmt::format("{:.10g}", r.cl)},
+                     {"cd", fmt::format("{:.10g}", r.cd)}};
+    write_mesh_file(dir / "solution.h5", data);
+    write_mesh_file(dir / "solution.vtu", data);
     if (!metric.empty()) {
+      MeshData md;
+      md.mesh = std::move(mesh_only.mesh);
+      CellField m11{"metric_m11", 1, {}}, m12{"metric_m12", 1, {}}, m22{"metric_m22", 1, {}};
       CellField h1{"metric_h1", 1, {}}, h2{"metric_h2", 1, {}}, angle{"metric_angle_deg", 1, {}};
       for (const Metric& m : metric) {
+        m11.values.push_back(m.a);
+        m12.values.push_back(m.b);
+        m22.values.push_back(m.c);
         const MetricEigen e = eigen(m);
         h1.values.push_back(1.0 / std::sqrt(e.l1));
         h2.values.push_back(1.0 / std::sqrt(e.l2));
         angle.values.push_back(std::atan2(e.e1.y, e.e1.x) * 180.0 / std::numbers::pi);
       }
-      data.fields.push_back(std::move(h1));
-      data.fields.push_back(std::move(h2));
-      data.fields.push_back(std::move(angle));
+      for (CellField* f : {&m11, &m12, &m22, &h1, &h2, &angle}) md.fields.push_back(std::move(*f));
+      md.metadata = {{"program", "hymesh adapt"},
+                     {"cycle", std::to_string(r.cycle)},
+                     {"complexity", fmt::format("{}", r.metric_stats.complexity)}};
+      write_mesh_file(dir / "metric.h5", md);
     }
-    data.metadata = {{"program", "hymesh adapt"}, {"cycle", std::to_string(r.cycle)}};
-    write_mesh_file(dir / "mesh.h5", data);
-    write_mesh_file(dir / "solution.vtu", data);
     write_file_atomically(dir / "wall_cp.csv", [&](std::ostream& os) {
       os << "marker,face,x,y,cp\n";
       for (const WallPoint& w : last_solve.wall_cp)
@@ -302,7 +364,9 @@ void run_adapt(const AdaptArgs& a) {
   report["output_form"] = std::string(output_form_name(c.mesh.output));
   report["metric_max_aspect"] = options.metric.max_aspect;
   report["metric_max_aspect_asked"] = asked_aspect;
-  report["complexities"] = options.complexities;
+  report["mode"] = uniform ? "uniform" : "adapt";
+  if (uniform) report["uniform_levels"] = a.uniform_levels;
+  else report["complexities"] = options.complexities;
   report["flow"] = flow_file.string();
   report["mach"] = flow.mach;
   report["alpha_deg"] = flow.alpha_deg;
@@ -355,6 +419,13 @@ void register_adapt(CLI::App& app) {
                   "override the case's split-tree aspect-ratio limit (1: quad-tree)");
   cmd->add_option("--output-form", a->output_form,
                   "override the case's mesh output form: polygon, mixed or triangles");
+  cmd->add_option("--uniform", a->uniform_levels,
+                  "instead of adapting: uniformly refined meshes of the same kind, every spacing "
+                  "divided by each level (e.g. 1,2,3,4)")
+      ->delimiter(',');
+  cmd->add_option("--surface-level", a->surface_level,
+                  "adapted loops: the geometry's segments and the viscous layers refined as at this "
+                  "uniform level (a power of two) on every cycle");
   cmd->add_flag("!--no-pictures", a->pictures, "skip the PNG pictures");
   cmd->callback([a] { run_adapt(*a); });
 }

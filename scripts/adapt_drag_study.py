@@ -1,28 +1,39 @@
 #!/usr/bin/python3
-"""NACA 0012 at M 0.8: drag of an adaptation loop against uniformly refined O-grids (issue 8).
+"""NACA 0012 at M 0.8, alpha 1.25: drag of the adapted sequence against uniformly refined hybrid
+meshes of the same kind (issue 8).
 
 Usage:
-  /usr/bin/python3 scripts/adapt_drag_study.py OUT [--hymesh build-adapt/app/hymesh]
-      [--adapt-dir DIR] [--levels 32,64,128] [--threads 1] [--iterations N]
+  /usr/bin/python3 scripts/adapt_drag_study.py OUT [--hymesh build/app/hymesh]
+      [--levels 1,2,4] [--complexity 4000,8000,16000,32000,64000] [--iterations 3000]
+      [--tolerance 8] [--no-run]
 
-1. The adapted sequence: DIR/report.json of `hymesh adapt cases/naca0012 -o DIR` (run first, or
-   pass --run-adapt to have this script run it into OUT/adapt with the case's [adapt] table).
-2. The uniform family: O-grids of the same blunt-trailing-edge NACA 0012 (the solver's
-   [flow.mesh] generator), points_per_side = radial_cells = each level, far field at 100 chords,
-   solved with the case's [flow] settings (`hymesh solve`). Each level doubles the cells in both
-   directions, so the refinement ratio is 2.
-3. Richardson: from the three finest O-grids, the observed order p = log2((CD1 - CD2)/(CD2 - CD3))
-   and the estimate CD* = CD3 + (CD3 - CD2)/(2^p - 1). If the three do not converge
-   monotonically the estimate is reported as unavailable (no number is made up).
-4. Errors |CD - CD*| against cells for both sequences (log-log), and the cells each sequence
-   needs for a one-count (1e-4) error, interpolated in log-log between the bracketing meshes; the
-   ratio is the saving of adaptation. Writes OUT/drag_study.json, OUT/drag_study.png and prints
-   a table.
+Runs (each skipped when its report.json exists; one solve at a time, one thread, nice):
+  OUT/naca0012_converged.toml   cases/naca0012/case.toml with the solver's iteration limit and
+                                tolerance raised so that every solve converges (the case's own
+                                300 iterations stop the hybrid meshes' solves at 4-9 orders)
+  OUT/uniform    hymesh adapt cases/naca0012 --flow OUT/naca0012_converged.toml --uniform LEVELS
+                 every spacing of the case divided by each level (adapt/uniform_refinement.hpp):
+                 segments split, layers' first height and growth divided, the base mesh's cell
+                 spacings divided as sources; the same mesher, solver and geometry polygon
+  OUT/adapted    hymesh adapt cases/naca0012 --flow OUT/naca0012_converged.toml --complexity ...
+
+Then:
+  Richardson   from the three finest uniform levels with h ~ cells^(-1/2): the observed order p
+               solving (f1 - f2)/(f2 - f3) = (h1^p - h2^p)/(h2^p - h3^p), f* = f3 - C h3^p
+               (for CD and CL). With levels 1, 2, 4 the spacing ratio is 2 exactly; the cell
+               ratio is measured. Unavailable (reported, never made up) when the three are not
+               monotone.
+  one count    cells each sequence needs for |CD - CD*| = 1e-4: the uniform sequence on its
+               Richardson model |C| h^p (the measured points lie on it by construction), the
+               adapted one by log-log interpolation between the cycles that bracket 1e-4 (none
+               when it never reaches it). Their ratio is the saving of adaptation.
+Writes OUT/drag_study.json, OUT/drag_study.md (tables), OUT/drag_study.png.
 """
 import argparse
 import json
 import math
 import os
+import re
 import subprocess
 
 import matplotlib
@@ -30,134 +41,190 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
-FLOW = """[flow]
-mach = 0.8
-alpha_deg = 1.25
-scheme = "implicit"
-flux = "roe"
-order = 2
-limiter = "venkatakrishnan"
-cfl = 5.0
-cfl_max = 300.0
-iterations = {iterations}
-tolerance = 10.0
-
-[flow.boundary.airfoil]
-type = "slip_wall"
-[flow.boundary.farfield]
-type = "farfield"
-
-[flow.mesh]
-generator = "ogrid"
-airfoil = "naca0012_blunt"
-points_per_side = {n}
-radial_cells = {n}
-farfield_radius = 100.0
-"""
+ONE_COUNT = 1e-4
 
 
 def run(cmd):
     print("+", " ".join(cmd), flush=True)
-    subprocess.run(cmd, check=True)
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    subprocess.run(["nice"] + cmd, check=True, env=env)
 
 
-def cells_at_error(cells, errors, target):
-    """Cells at which the log-log polyline of (cells, error) reaches `target`, or None."""
+def converged_case(out, iterations, tolerance):
+    text = open("cases/naca0012/case.toml").read()
+    text, n1 = re.subn(r"(?m)^iterations = \d+", f"iterations = {iterations}", text)
+    text, n2 = re.subn(r"(?m)^tolerance = [0-9.]+", f"tolerance = {tolerance}", text)
+    if n1 != 1 or n2 != 1:
+        raise SystemExit("cases/naca0012/case.toml: expected one [flow] iterations and tolerance")
+    path = os.path.join(out, "naca0012_converged.toml")
+    with open(path, "w") as f:
+        f.write("# cases/naca0012/case.toml with the solver converged (scripts/adapt_drag_study.py)\n")
+        f.write(text)
+    return path
+
+
+def cycles_of(d):
+    """The cycles of a finished loop (report.json), else the cycle folders finished so far."""
+    if os.path.exists(os.path.join(d, "report.json")):
+        return json.load(open(os.path.join(d, "report.json")))["cycles"]
+    if not os.path.isdir(d):
+        return []
+    found = [json.load(open(os.path.join(d, n, "report.json"))) for n in os.listdir(d)
+             if n.startswith("cycle-") and os.path.exists(os.path.join(d, n, "report.json"))]
+    return sorted(found, key=lambda c: c["cycle"])
+
+
+def richardson(cells, values):
+    """Order and limit from the three finest (cells, value) points, h = cells^-1/2."""
+    if len(cells) < 3:
+        return None
+    (n1, f1), (n2, f2), (n3, f3) = sorted(zip(cells, values))[-3:]
+    h1, h2, h3 = (n ** -0.5 for n in (n1, n2, n3))
+    d12, d23 = f1 - f2, f2 - f3
+    if d12 * d23 <= 0 or d23 == 0:
+        return None
+    ratio = d12 / d23
+
+    def g(p):
+        return (h1**p - h2**p) / (h2**p - h3**p) - ratio
+
+    lo, hi = 0.05, 8.0
+    if g(lo) * g(hi) > 0:
+        return None
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if g(lo) * g(mid) <= 0:
+            hi = mid
+        else:
+            lo = mid
+    p = 0.5 * (lo + hi)
+    c = d23 / (h2**p - h3**p)
+    return {"order": p, "limit": f3 - c * h3**p, "coefficient": c,
+            "from_cells": [n1, n2, n3]}
+
+
+def adapted_cells_at(cells, errors, target):
+    """Log-log interpolation where the adapted errors first fall to `target` for good."""
     pts = sorted(zip(cells, errors))
-    for (n0, e0), (n1, e1) in zip(pts, pts[1:]):
-        if e0 > 0 and e1 > 0 and (e0 - target) * (e1 - target) <= 0 and e0 != e1:
+    for k in range(len(pts) - 1):
+        (n0, e0), (n1, e1) = pts[k], pts[k + 1]
+        if e0 > target >= e1 and all(e <= target for _, e in pts[k + 1:]):
             t = (math.log(target) - math.log(e0)) / (math.log(e1) - math.log(e0))
             return math.exp(math.log(n0) + t * (math.log(n1) - math.log(n0)))
+    if pts and pts[0][1] <= target and all(e <= target for _, e in pts):
+        return pts[0][0]  # already below at the first cycle: an upper bound
     return None
+
+
+def row(c):
+    st = c.get("stage_time_s", {})
+    return {"cycle": c["cycle"], "cells": c["cells"], "cl": c["cl"], "cd": c["cd"], "cm": c["cm"],
+            "iterations": c["iterations"], "converged": c["converged"],
+            "residual_drop_orders": c["residual_drop_orders"], "time_s": c["time_s"],
+            "solve_s": st.get("solve", float("nan")), "mesh_s": st.get("mesh", float("nan")),
+            "metric_s": st.get("metric", float("nan")), "transfer_s": st.get("transfer", float("nan"))}
 
 
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("out")
-    ap.add_argument("--hymesh", default="build-adapt/app/hymesh")
-    ap.add_argument("--adapt-dir")
-    ap.add_argument("--run-adapt", action="store_true")
-    ap.add_argument("--levels", default="32,64,128")
-    ap.add_argument("--threads", type=int, default=1)
-    ap.add_argument("--iterations", type=int, default=300)
+    ap.add_argument("--hymesh", default="build/app/hymesh")
+    ap.add_argument("--levels", default="1,2,4")
+    ap.add_argument("--complexity", default="4000,8000,16000,32000,64000")
+    ap.add_argument("--iterations", type=int, default=3000)
+    ap.add_argument("--tolerance", type=float, default=8.0)
+    ap.add_argument("--no-run", action="store_true", help="only tabulate what is there")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
+    flow = converged_case(a.out, a.iterations, a.tolerance)
+    uniform_dir = os.path.join(a.out, "uniform")
+    adapted_dir = os.path.join(a.out, "adapted")
+    if not a.no_run:
+        if not os.path.exists(os.path.join(uniform_dir, "report.json")):
+            run([a.hymesh, "adapt", "cases/naca0012", "--flow", flow, "-o", uniform_dir,
+                 "--uniform", a.levels, "--threads", "1"])
+        if not os.path.exists(os.path.join(adapted_dir, "report.json")):
+            n = len(a.complexity.split(","))
+            run([a.hymesh, "adapt", "cases/naca0012", "--flow", flow, "-o", adapted_dir,
+                 "--complexity", a.complexity, "--cycles", str(n + 1), "--threads", "1"])
 
-    adapt_dir = a.adapt_dir or os.path.join(a.out, "adapt")
-    if a.run_adapt:
-        run([a.hymesh, "adapt", "cases/naca0012", "-o", adapt_dir, "--threads", str(a.threads),
-             "--no-pictures"])
-    uniform = []
-    for n in [int(s) for s in a.levels.split(",")]:
-        d = os.path.join(a.out, f"ogrid-{n}")
-        if not os.path.exists(os.path.join(d, "report.json")):
-            os.makedirs(d, exist_ok=True)
-            toml = os.path.join(d, "flow.toml")
-            with open(toml, "w") as f:
-                f.write(FLOW.format(n=n, iterations=a.iterations))
-            run([a.hymesh, "solve", toml, "-o", d, "--threads", str(a.threads), "--no-plots"])
-        r = json.load(open(os.path.join(d, "report.json")))
-        uniform.append({"level": n, "cells": r["cells"], "cd": r["cd"], "cl": r["cl"],
-                        "converged": r["converged"], "time_s": r["time_s"],
-                        "residual_drop_orders": r["residual_drop_orders"]})
-
-    # Read after the O-grids ran, so the loop may still be running when this script starts.
-    adapted = json.load(open(os.path.join(adapt_dir, "report.json")))["cycles"]
-
-    rich = None
-    if len(uniform) >= 3:
-        c1, c2, c3 = (u["cd"] for u in uniform[-3:])
-        if (c1 - c2) * (c2 - c3) > 0 and abs(c2 - c3) > 0:
-            p = math.log(abs(c1 - c2) / abs(c2 - c3)) / math.log(2.0)
-            rich = {"order": p, "cd": c3 + (c3 - c2) / (2.0**p - 1.0)}
-    result = {"uniform": uniform, "adapted": [
-        {k: c[k] for k in ("cycle", "cells", "cl", "cd", "converged", "time_s")} for c in adapted],
-        "richardson": rich}
+    uniform = [row(c) for c in cycles_of(uniform_dir)]
+    adapted = [row(c) for c in cycles_of(adapted_dir)]
+    for u, m in zip(uniform, a.levels.split(",")):
+        u["level"] = int(m)
+    result = {"uniform": uniform, "adapted": adapted,
+              "richardson_cd": richardson([u["cells"] for u in uniform], [u["cd"] for u in uniform]),
+              "richardson_cl": richardson([u["cells"] for u in uniform], [u["cl"] for u in uniform])}
+    rich = result["richardson_cd"]
     if rich:
-        for s in result["uniform"] + result["adapted"]:
-            s["cd_error"] = abs(s["cd"] - rich["cd"])
-        for key in ("uniform", "adapted"):
-            seq = result[key]
-            result[f"{key}_cells_at_one_count"] = cells_at_error(
-                [s["cells"] for s in seq], [s["cd_error"] for s in seq], 1e-4)
-        nu, na = result["uniform_cells_at_one_count"], result["adapted_cells_at_one_count"]
-        result["cell_ratio_at_one_count"] = nu / na if nu and na else None
+        cd_star = rich["limit"]
+        cl_star = result["richardson_cl"]["limit"] if result["richardson_cl"] else None
+        for s in uniform + adapted:
+            s["cd_error"] = abs(s["cd"] - cd_star)
+            if cl_star is not None:
+                s["cl_error"] = abs(s["cl"] - cl_star)
+        # The uniform model: |CD - CD*| = |C| h^p, h = cells^-1/2.
+        nu = (abs(rich["coefficient"]) / ONE_COUNT) ** (2.0 / rich["order"])
+        na = adapted_cells_at([s["cells"] for s in adapted], [s["cd_error"] for s in adapted], ONE_COUNT)
+        result["uniform_cells_at_one_count"] = nu
+        result["adapted_cells_at_one_count"] = na
+        result["cell_ratio_at_one_count"] = nu / na if na else None
     with open(os.path.join(a.out, "drag_study.json"), "w") as f:
         json.dump(result, f, indent=2)
 
-    print("uniform O-grids:")
-    for u in uniform:
-        print(f"  n {u['level']:4d}  cells {u['cells']:7d}  CD {u['cd']:.6f}  CL {u['cl']:.5f}"
-              f"  converged {u['converged']}  {u['time_s']:.0f} s")
-    print("adapted cycles:")
-    for c in result["adapted"]:
-        print(f"  cycle {c['cycle']}  cells {c['cells']:7d}  CD {c['cd']:.6f}  CL {c['cl']:.5f}"
-              f"  converged {c['converged']}  {c['time_s']:.0f} s")
+    md = []
+    md.append("| sequence | level / cycle | cells | CL | CD | CD error (counts) | iterations | "
+              "residual drop (orders) | converged | solve s | cycle s |")
+    md.append("|---|---|---|---|---|---|---|---|---|---|---|")
+    for name, seq, key in (("uniform", uniform, "level"), ("adapted", adapted, "cycle")):
+        for s in seq:
+            err = f"{s['cd_error'] / 1e-4:.2f}" if "cd_error" in s else "-"
+            md.append(f"| {name} | {s[key]} | {s['cells']} | {s['cl']:.5f} | {s['cd']:.6f} | {err} "
+                      f"| {s['iterations']} | {s['residual_drop_orders']:.1f} | {s['converged']} "
+                      f"| {s['solve_s']:.1f} | {s['time_s']:.1f} |")
+    md.append("")
     if rich:
-        print(f"Richardson (3 finest O-grids): order {rich['order']:.2f}, CD* {rich['cd']:.6f}")
-        print(f"cells at a one-count error: uniform {result['uniform_cells_at_one_count']}, "
-              f"adapted {result['adapted_cells_at_one_count']}, ratio {result['cell_ratio_at_one_count']}")
+        rl = result["richardson_cl"]
+        md.append(f"Richardson (uniform levels with {', '.join(str(int(n)) for n in rich['from_cells'])} "
+                  f"cells): CD* = {rich['limit']:.6f}, observed order {rich['order']:.2f}"
+                  + (f"; CL* = {rl['limit']:.5f}, order {rl['order']:.2f}" if rl else "; CL: not monotone"))
+        na = result["adapted_cells_at_one_count"]
+        nu = result["uniform_cells_at_one_count"]
+        md.append(f"Cells at a one-count CD error: uniform {nu:.3g} (Richardson model"
+                  + (", extrapolated beyond the finest level" if nu > max(u["cells"] for u in uniform) else "")
+                  + (f"), adapted {na:.3g}" if na else "), adapted: not reached within the cycles run"))
+        if result["cell_ratio_at_one_count"]:
+            md.append(f"Adaptation needs {result['cell_ratio_at_one_count']:.1f}x fewer cells.")
     else:
-        print("Richardson: unavailable (fewer than three O-grids or no monotone convergence)")
+        md.append("Richardson: unavailable (fewer than three uniform levels, or not monotone)")
+    text = "\n".join(md) + "\n"
+    with open(os.path.join(a.out, "drag_study.md"), "w") as f:
+        f.write(text)
+    print(text)
 
-    fig, ax = plt.subplots(1, 2, figsize=(11, 4.5))
-    ax[0].semilogx([u["cells"] for u in uniform], [u["cd"] for u in uniform], "o-", label="uniform O-grids")
-    ax[0].semilogx([c["cells"] for c in result["adapted"]], [c["cd"] for c in result["adapted"]], "s-",
-                   label="adapted hybrid")
+    fig, ax = plt.subplots(1, 2, figsize=(12, 4.8))
+    ax[0].semilogx([u["cells"] for u in uniform], [u["cd"] for u in uniform], "o-",
+                   label="uniform hybrid (every spacing / 1, 2, 4)")
+    ax[0].semilogx([c["cells"] for c in adapted], [c["cd"] for c in adapted], "s-", label="adapted hybrid")
     if rich:
-        ax[0].axhline(rich["cd"], color="k", ls="--", lw=0.8, label=f"Richardson CD* {rich['cd']:.5f}")
-        ax[1].loglog([u["cells"] for u in uniform], [max(u["cd_error"], 1e-7) for u in uniform], "o-",
-                     label="uniform O-grids")
-        ax[1].loglog([c["cells"] for c in result["adapted"]], [max(c["cd_error"], 1e-7) for c in result["adapted"]],
-                     "s-", label="adapted hybrid")
-        ax[1].axhline(1e-4, color="k", ls=":", lw=0.8, label="one count")
+        ax[0].axhline(rich["limit"], color="k", ls="--", lw=0.8, label=f"Richardson CD* {rich['limit']:.5f}")
+        ax[0].axhspan(rich["limit"] - ONE_COUNT, rich["limit"] + ONE_COUNT, color="0.9", label="+-1 count")
+        ax[1].loglog([u["cells"] for u in uniform], [max(u["cd_error"], 1e-7) for u in uniform], "o",
+                     label="uniform")
+        n_model = [min(u["cells"] for u in uniform) * 0.7, max(result["uniform_cells_at_one_count"],
+                                                                 max(u["cells"] for u in uniform)) * 1.3]
+        ax[1].loglog(n_model, [abs(rich["coefficient"]) * n ** (-rich["order"] / 2) for n in n_model], "-",
+                     color="C0", lw=0.8, label=f"uniform model, order {rich['order']:.2f}")
+        ax[1].loglog([c["cells"] for c in adapted], [max(c["cd_error"], 1e-7) for c in adapted], "s-",
+                     color="C1", label="adapted")
+        ax[1].axhline(ONE_COUNT, color="k", ls=":", lw=0.8, label="one count")
         ax[1].set_ylabel("|CD - CD*|")
-        ax[1].legend()
+        ax[1].set_xlabel("cells")
+        ax[1].legend(fontsize=8)
     ax[0].set_xlabel("cells")
     ax[0].set_ylabel("CD")
-    ax[0].legend()
-    ax[1].set_xlabel("cells")
-    fig.suptitle("NACA 0012, M 0.8, alpha 1.25: drag against cell count")
+    ax[0].legend(fontsize=8)
+    fig.suptitle("NACA 0012, M 0.8, alpha 1.25: drag against cell count (converged solves)")
     fig.tight_layout()
     fig.savefig(os.path.join(a.out, "drag_study.png"), dpi=120)
 

@@ -1,5 +1,6 @@
 #include "hymesh/adapt_loop.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
@@ -95,14 +96,14 @@ AdaptResult run_adaptation(const AdaptOptions& options, const AdaptCallbacks& cb
     rec.residual_drop_orders = out.residual_drop_orders;
 
     // The metric for the next cycle (also written with this one, to show what drove the next).
-    std::vector<Metric> metric;
-    const bool more = k + 1 < cycles;
-    if (more) {
-      t = std::chrono::steady_clock::now();
-      metric = solution_metric(mesh, state, options, options.complexities[k], &rec.metric_stats);
-      sources = sources_from_metric_field(mesh, metric, adapted_cells(mesh));
-      rec.metric_s = seconds_since(t);
-    }
+    // The last cycle's too: what its solution asks for at the schedule's last complexity.
+    t = std::chrono::steady_clock::now();
+    const std::size_t next = std::min<std::size_t>(static_cast<std::size_t>(k),
+                                                   options.complexities.size() - 1);
+    const std::vector<Metric> metric =
+        solution_metric(mesh, state, options, options.complexities[next], &rec.metric_stats);
+    if (k + 1 < cycles) sources = sources_from_metric_field(mesh, metric, adapted_cells(mesh));
+    rec.metric_s = seconds_since(t);
     rec.time_s = seconds_since(t_cycle);
     if (cb.write_cycle) {
       t = std::chrono::steady_clock::now();

@@ -85,34 +85,63 @@ bool finer_somewhere(const Metric& candidate, const Metric& current) {
 int limit_gradation(const Mesh& mesh, std::vector<Metric>& metrics, double beta,
                     std::span<const char> adapted) {
   check_mask(mesh, adapted);
+  const Index nc = mesh.num_cells();
   auto pairs = cell_pairs(mesh);
   std::erase_if(pairs, [&](const std::array<Index, 2>& p) {
     return !is_adapted(adapted, p[0]) || !is_adapted(adapted, p[1]);
   });
-  std::vector<Vec2> centroid(mesh.num_cells());
-  for (Index c = 0; c < mesh.num_cells(); ++c) centroid[c] = cell_centroid(mesh, c);
-  const double log_beta = std::log(beta);
-  int sweeps = 0;
-  // Each sweep can only make metrics finer, and the finest metric in the field is a fixed bound,
-  // so the iteration terminates; the cap guards against a pathological cycle.
-  for (; sweeps < 200; ++sweeps) {
-    bool changed = false;
+  // Neighbours as CSR, both directions.
+  std::vector<Index> offsets(static_cast<std::size_t>(nc) + 1, 0), neighbours(2 * pairs.size());
+  for (const auto& [i, j] : pairs) {
+    ++offsets[i + 1];
+    ++offsets[j + 1];
+  }
+  for (Index c = 0; c < nc; ++c) offsets[c + 1] += offsets[c];
+  {
+    std::vector<Index> fill(offsets.begin(), offsets.end() - 1);
     for (const auto& [i, j] : pairs) {
-      const Vec2 d = centroid[j] - centroid[i];
-      for (int dir = 0; dir < 2; ++dir) {
-        const Index from = dir == 0 ? j : i;
-        const Index to = dir == 0 ? i : j;
+      neighbours[fill[i]++] = j;
+      neighbours[fill[j]++] = i;
+    }
+  }
+  std::vector<Vec2> centroid(nc);
+  for (Index c = 0; c < nc; ++c) centroid[c] = cell_centroid(mesh, c);
+  const double log_beta = std::log(beta);
+  // A worklist instead of sweeps over all faces: a cell is looked at again only when a
+  // neighbour's metric changed. Sweeping every face until nothing changed needed as many sweeps
+  // as the longest chain of refinements crosses cells (hundreds on a 300k-cell mesh, 130 s); the
+  // worklist does the same intersections in the same order of generations, touching only cells
+  // that still change. Each update only makes a metric finer and the finest metric in the field
+  // bounds them, so the process terminates; the generation cap guards a pathological cycle.
+  std::vector<Index> current, next;
+  std::vector<char> queued(static_cast<std::size_t>(nc), 0);
+  for (Index c = 0; c < nc; ++c)
+    if (is_adapted(adapted, c) && offsets[c + 1] > offsets[c]) {
+      current.push_back(c);
+      queued[c] = 1;
+    }
+  int generations = 0;
+  for (; !current.empty() && generations < 100000; ++generations) {
+    next.clear();
+    for (const Index from : current) queued[from] = 0;
+    for (const Index from : current) {
+      for (Index k = offsets[from]; k < offsets[from + 1]; ++k) {
+        const Index to = neighbours[k];
+        const Vec2 d = centroid[to] - centroid[from];
         const Metric seen = spread(metrics[from], metric_length(metrics[from], d), log_beta);
         const Metric merged = intersect(metrics[to], seen);
         if (finer_somewhere(merged, metrics[to])) {
           metrics[to] = merged;
-          changed = true;
+          if (!queued[to]) {
+            queued[to] = 1;
+            next.push_back(to);
+          }
         }
       }
     }
-    if (!changed) break;
+    std::swap(current, next);
   }
-  return sweeps + 1;
+  return generations;
 }
 
 std::vector<Metric> metric_field_from_hessian(const Mesh& mesh, std::span<const Hessian> hessian,

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
+#include <cstdint>
 #include <limits>
 
 #include "hymesh/box.hpp"
@@ -37,79 +38,160 @@ bool cell_contains(const Mesh& mesh, Index c, Vec2 p) {
 
 CellLocator::CellLocator(const Mesh& mesh) : mesh_(mesh) {
   const Index nc = mesh.num_cells();
-  centroid_.resize(nc);
-  Box all;
-  for (const Vec2& p : mesh.points) all.include(p);
+  centroid_.resize(static_cast<std::size_t>(nc));
   for (Index c = 0; c < nc; ++c) centroid_[c] = cell_centroid(mesh, c);
-  if (nc == 0) return;
-  // About two cells per bucket on average.
-  const double w = std::max(all.width(), 1e-300), h = std::max(all.height(), 1e-300);
-  const double buckets = std::max(1.0, nc / 2.0);
-  nx_ = std::clamp(static_cast<int>(std::sqrt(buckets * w / h)), 1, 1 << 14);
-  ny_ = std::clamp(static_cast<int>(buckets / nx_), 1, 1 << 14);
-  lo_ = all.lo;
-  cell_size_ = {w / nx_, h / ny_};
-  std::vector<std::array<int, 4>> ranges(nc);
-  bucket_offsets_.assign(static_cast<std::size_t>(nx_) * ny_ + 1, 0);
+  for (const Vec2& p : mesh.points) bounds_.include(p);
+  order_.resize(static_cast<std::size_t>(nc));
+  for (Index c = 0; c < nc; ++c) order_[c] = c;
+  split_axis_.assign(static_cast<std::size_t>(nc), 0);
+  build_kd(0, nc);
+
+  // Edge neighbours by sorting the undirected edges: two cells share an edge when they list
+  // the same two nodes (hanging nodes are nodes of both sides, so the edges match one to one).
+  struct Edge {
+    Index a, b, slot;
+  };
+  std::vector<Edge> edges;
+  edges.reserve(mesh.cell_nodes.size());
   for (Index c = 0; c < nc; ++c) {
-    Box b;
-    for (Index v : mesh.cell(c)) b.include(mesh.points[v]);
-    ranges[c] = {bucket_x(b.lo.x), bucket_x(b.hi.x), bucket_y(b.lo.y), bucket_y(b.hi.y)};
-    for (int j = ranges[c][2]; j <= ranges[c][3]; ++j)
-      for (int i = ranges[c][0]; i <= ranges[c][1]; ++i) ++bucket_offsets_[j * nx_ + i + 1];
+    const auto nodes = mesh.cell(c);
+    const Index n = static_cast<Index>(nodes.size());
+    for (Index k = 0; k < n; ++k) {
+      const Index u = nodes[k], v = nodes[(k + 1) % n];
+      edges.push_back({std::min(u, v), std::max(u, v), mesh.cell_offsets[c] + k});
+    }
   }
-  for (std::size_t k = 1; k < bucket_offsets_.size(); ++k) bucket_offsets_[k] += bucket_offsets_[k - 1];
-  bucket_cells_.resize(bucket_offsets_.back());
-  std::vector<Index> fill(bucket_offsets_.begin(), bucket_offsets_.end() - 1);
+  std::sort(edges.begin(), edges.end(), [](const Edge& x, const Edge& y) {
+    return x.a != y.a ? x.a < y.a : x.b < y.b;
+  });
+  std::vector<Index> slot_cell(mesh.cell_nodes.size());
   for (Index c = 0; c < nc; ++c)
-    for (int j = ranges[c][2]; j <= ranges[c][3]; ++j)
-      for (int i = ranges[c][0]; i <= ranges[c][1]; ++i) bucket_cells_[fill[j * nx_ + i]++] = c;
+    for (Index k = mesh.cell_offsets[c]; k < mesh.cell_offsets[c + 1]; ++k) slot_cell[k] = c;
+  across_.assign(mesh.cell_nodes.size(), kNoCell);
+  for (std::size_t i = 0; i + 1 < edges.size(); ++i) {
+    if (edges[i].a == edges[i + 1].a && edges[i].b == edges[i + 1].b) {
+      across_[edges[i].slot] = slot_cell[edges[i + 1].slot];
+      across_[edges[i + 1].slot] = slot_cell[edges[i].slot];
+      ++i;
+    }
+  }
 }
 
-int CellLocator::bucket_x(double x) const {
-  return std::clamp(static_cast<int>(std::floor((x - lo_.x) / cell_size_.x)), 0, nx_ - 1);
+void CellLocator::build_kd(Index lo, Index hi) {
+  if (hi - lo <= 1) return;
+  Box b;
+  for (Index k = lo; k < hi; ++k) b.include(centroid_[order_[k]]);
+  const int axis = b.width() >= b.height() ? 0 : 1;
+  const Index mid = lo + (hi - lo) / 2;
+  std::nth_element(order_.begin() + lo, order_.begin() + mid, order_.begin() + hi,
+                   [&](Index x, Index y) {
+                     return axis == 0 ? centroid_[x].x < centroid_[y].x
+                                      : centroid_[x].y < centroid_[y].y;
+                   });
+  split_axis_[mid] = static_cast<char>(axis);
+  build_kd(lo, mid);
+  build_kd(mid + 1, hi);
 }
-int CellLocator::bucket_y(double y) const {
-  return std::clamp(static_cast<int>(std::floor((y - lo_.y) / cell_size_.y)), 0, ny_ - 1);
+
+void CellLocator::nearest_in(Index lo, Index hi, Vec2 p, Index& best, double& best_d2) const {
+  if (lo >= hi) return;
+  const Index mid = lo + (hi - lo) / 2;
+  const Index c = order_[mid];
+  const Vec2 d = centroid_[c] - p;
+  const double d2 = dot(d, d);
+  if (d2 < best_d2) {
+    best_d2 = d2;
+    best = c;
+  }
+  const double delta = split_axis_[mid] == 0 ? p.x - centroid_[c].x : p.y - centroid_[c].y;
+  // The side holding p first; the other only if the splitting line is closer than the best.
+  if (delta < 0.0) {
+    nearest_in(lo, mid, p, best, best_d2);
+    if (delta * delta < best_d2) nearest_in(mid + 1, hi, p, best, best_d2);
+  } else {
+    nearest_in(mid + 1, hi, p, best, best_d2);
+    if (delta * delta < best_d2) nearest_in(lo, mid, p, best, best_d2);
+  }
+}
+
+Index CellLocator::nearest(Vec2 p) const {
+  Index best = kNoCell;
+  double best_d2 = std::numeric_limits<double>::infinity();
+  nearest_in(0, mesh_.num_cells(), p, best, best_d2);
+  return best;
+}
+
+namespace {
+constexpr Index kWalkFailed = -2;
+constexpr std::size_t kBoundarySearchCells = 64;
+}  // namespace
+
+Index CellLocator::walk(Index start, Vec2 p) const {
+  // Visibility walk (after Devillers, Pion and Teillaud's "Walking in a triangulation"): leave
+  // through an edge with p strictly outside it. On meshes that are not Delaunay a fixed choice
+  // among several such edges can cycle, so the first edge tried rotates with a small
+  // pseudo-random sequence (the stochastic walk), which makes cycles vanishingly unlikely; a
+  // step cap still bounds the work, and a walk that ends at the boundary reports p outside.
+  std::uint32_t state = 2463534242u;
+  Index c = start;
+  const Index max_steps = 64 + 4 * static_cast<Index>(std::sqrt(static_cast<double>(mesh_.num_cells())));
+  for (Index step = 0; step < max_steps; ++step) {
+    const auto nodes = mesh_.cell(c);
+    const Index n = static_cast<Index>(nodes.size());
+    state ^= state << 13;
+    state ^= state >> 17;
+    state ^= state << 5;
+    const Index first = static_cast<Index>(state % static_cast<std::uint32_t>(n));
+    Index next = kNoCell;
+    bool outside = false;
+    for (Index i = 0; i < n; ++i) {
+      const Index k = (first + i) % n;
+      const Vec2 a = mesh_.points[nodes[k]], b = mesh_.points[nodes[(k + 1) % n]];
+      if (orient2d(a, b, p) < 0) {
+        outside = true;
+        const Index other = across_[mesh_.cell_offsets[c] + k];
+        if (other != kNoCell) {
+          next = other;
+          break;
+        }
+      }
+    }
+    if (!outside) return cell_contains(mesh_, c, p) ? c : kWalkFailed;
+    if (next == kNoCell) return kNoCell;  // only boundary edges face p
+    c = next;
+  }
+  return kWalkFailed;
 }
 
 Index CellLocator::locate(Vec2 p) const {
   if (mesh_.num_cells() == 0) return kNoCell;
-  const double fx = (p.x - lo_.x) / cell_size_.x, fy = (p.y - lo_.y) / cell_size_.y;
-  if (fx < 0.0 || fy < 0.0 || fx > nx_ || fy > ny_) return kNoCell;
-  const int b = bucket_y(p.y) * nx_ + bucket_x(p.x);
-  for (Index k = bucket_offsets_[b]; k < bucket_offsets_[b + 1]; ++k)
-    if (cell_contains(mesh_, bucket_cells_[k], p)) return bucket_cells_[k];
-  return kNoCell;
-}
-
-Index CellLocator::nearest(Vec2 p) const {
-  // Search rings of buckets outward until a candidate is found and the ring is farther than it.
-  Index best = kNoCell;
-  double best_d2 = std::numeric_limits<double>::infinity();
-  const int bx = bucket_x(p.x), by = bucket_y(p.y);
-  for (int r = 0; r <= std::max(nx_, ny_); ++r) {
-    for (int j = by - r; j <= by + r; ++j) {
-      if (j < 0 || j >= ny_) continue;
-      for (int i = bx - r; i <= bx + r; ++i) {
-        if (i < 0 || i >= nx_) continue;
-        if (std::abs(i - bx) != r && std::abs(j - by) != r) continue;  // ring only
-        const int b = j * nx_ + i;
-        for (Index k = bucket_offsets_[b]; k < bucket_offsets_[b + 1]; ++k) {
-          const Index c = bucket_cells_[k];
-          const Vec2 d = centroid_[c] - p;
-          const double d2 = dot(d, d);
-          if (d2 < best_d2) {
-            best_d2 = d2;
-            best = c;
-          }
-        }
+  if (p.x < bounds_.lo.x || p.x > bounds_.hi.x || p.y < bounds_.lo.y || p.y > bounds_.hi.y)
+    return kNoCell;
+  const Index start = nearest(p);
+  if (cell_contains(mesh_, start, p)) return start;
+  const Index found = walk(start, p);
+  if (found >= 0) return found;
+  // The walk reached the boundary with p beyond it: p is outside, unless the boundary it met is
+  // a concave part between the start and p; the face neighbours around the start (a few rings)
+  // decide that case without a scan of the mesh.
+  if (found == kNoCell) {
+    std::vector<Index> queue{start};
+    for (std::size_t q = 0; q < queue.size() && queue.size() < kBoundarySearchCells; ++q) {
+      const Index c = queue[q];
+      for (Index k = mesh_.cell_offsets[c]; k < mesh_.cell_offsets[c + 1]; ++k) {
+        const Index o = across_[k];
+        if (o == kNoCell || std::find(queue.begin(), queue.end(), o) != queue.end()) continue;
+        if (cell_contains(mesh_, o, p)) return o;
+        queue.push_back(o);
       }
     }
-    const double ring = r * std::min(cell_size_.x, cell_size_.y);
-    if (best != kNoCell && ring * ring > best_d2) break;
+    return kNoCell;
   }
-  return best;
+  // The walk gave up (a cycle through cells that are not convex, never seen on the loop's
+  // meshes): every cell decides, so that a point in the mesh is never reported outside.
+  for (Index c = 0; c < mesh_.num_cells(); ++c)
+    if (cell_contains(mesh_, c, p)) return c;
+  return kNoCell;
 }
 
 namespace {

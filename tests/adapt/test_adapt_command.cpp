@@ -3,6 +3,7 @@
 // lists every cycle with its figures, each cycle folder holds the mesh with the solution and the
 // metric, the solution for VTK readers and the wall and residual tables, the adapted mesh differs
 // from the first one and is valid, and bad input fails without a report.
+// Each cycle folder holds the mesh, the solution (a restart for `hymesh solve`) and the metric.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -54,21 +55,71 @@ TEST(AdaptCommand, RampLoopWritesEveryCycle) {
 
   for (int k = 0; k < 2; ++k) {
     const fs::path d = out / ("cycle-" + std::to_string(k));
-    for (const char* f : {"mesh.h5", "mesh.xdmf", "solution.vtu", "wall_cp.csv", "residual.csv",
-                          "report.json"})
+    for (const char* f : {"mesh.h5", "mesh.xdmf", "solution.h5", "solution.xdmf", "solution.vtu",
+                          "metric.h5", "metric.xdmf", "wall_cp.csv", "residual.csv", "report.json"})
       EXPECT_TRUE(fs::exists(d / f)) << d / f;
-    const hymesh::MeshData data = hymesh::read_mesh_file(d / "mesh.h5");
-    EXPECT_TRUE(hymesh::check_mesh(data.mesh).ok());
-    bool has_rho = false, has_metric = false;
-    for (const auto& f : data.fields) {
-      has_rho |= f.name == "rho";
-      has_metric |= f.name == "metric_h1";
-    }
-    EXPECT_TRUE(has_rho);
-    // Only cycles followed by another carry the metric that drove the next mesh.
-    EXPECT_EQ(has_metric, k == 0);
+    const hymesh::MeshData mesh = hymesh::read_mesh_file(d / "mesh.h5");
+    EXPECT_TRUE(hymesh::check_mesh(mesh.mesh).ok());
+    const hymesh::MeshData solution = hymesh::read_mesh_file(d / "solution.h5");
+    const hymesh::MeshData metric = hymesh::read_mesh_file(d / "metric.h5");
+    EXPECT_EQ(solution.mesh.num_cells(), mesh.mesh.num_cells());
+    EXPECT_EQ(metric.mesh.num_cells(), mesh.mesh.num_cells());
+    auto has = [](const hymesh::MeshData& m, const std::string& name) {
+      for (const auto& f : m.fields)
+        if (f.name == name) return true;
+      return false;
+    };
+    // The solution is a restart for `hymesh solve` (its conserved field); the metric file holds
+    // the tensor and its spacings.
+    EXPECT_TRUE(has(solution, "rho"));
+    EXPECT_TRUE(has(solution, "conserved"));
+    for (const char* f : {"metric_m11", "metric_m12", "metric_m22", "metric_h1", "metric_h2"})
+      EXPECT_TRUE(has(metric, f)) << f;
+    const nlohmann::json cycle = nlohmann::json::parse(std::ifstream(d / "report.json"));
+    for (const char* stage : {"mesh", "solve", "metric", "transfer"})
+      EXPECT_TRUE(cycle["stage_time_s"].contains(stage)) << stage;
   }
   fs::remove_all(out);
+}
+
+// The uniform reference sequence: each level has about four times the cells of the one before
+// (every spacing halved), and a level that the split-tree cannot make is refused.
+TEST(AdaptCommand, UniformLevelsQuadrupleTheCells) {
+  const fs::path out = fresh_dir("uniform");
+  const std::string ramp = std::string(HYMESH_SOURCE_DIR) + "/cases/ramp30";
+  ASSERT_EQ(run(ramp + " -o " + out.string() +
+                " --uniform 1,2 --iterations 3 --threads 1 --no-pictures"),
+            0);
+  const nlohmann::json report = nlohmann::json::parse(std::ifstream(out / "report.json"));
+  ASSERT_EQ(report["cycles"].size(), 2u);
+  EXPECT_EQ(report["mode"], "uniform");
+  const double ratio = report["cycles"][1]["cells"].get<double>() /
+                       report["cycles"][0]["cells"].get<double>();
+  EXPECT_GT(ratio, 3.0);
+  EXPECT_LT(ratio, 5.0);
+  fs::remove_all(out);
+  EXPECT_NE(run(ramp + " -o " + out.string() + " --uniform 1,3 --no-pictures"), 0);
+  EXPECT_FALSE(fs::exists(out / "report.json"));
+  fs::remove_all(out);
+}
+
+// --surface-level refines the geometry's segments on every cycle of an adapted loop: the first
+// cycle has more cells than the plain case's, and a level the tree cannot make is refused.
+TEST(AdaptCommand, SurfaceLevelRefinesTheGeometry) {
+  const fs::path plain = fresh_dir("plain"), fine = fresh_dir("fine");
+  const std::string ramp = std::string(HYMESH_SOURCE_DIR) + "/cases/ramp30";
+  const std::string common = " --cycles 1 --iterations 2 --threads 1 --no-pictures";
+  ASSERT_EQ(run(ramp + " -o " + plain.string() + common), 0);
+  ASSERT_EQ(run(ramp + " -o " + fine.string() + common + " --surface-level 2"), 0);
+  const auto cells = [](const fs::path& d) {
+    return nlohmann::json::parse(std::ifstream(d / "report.json"))["cycles"][0]["cells"].get<int>();
+  };
+  EXPECT_GT(cells(fine), cells(plain));
+  fs::remove_all(fine);
+  EXPECT_NE(run(ramp + " -o " + fine.string() + common + " --surface-level 3"), 0);
+  EXPECT_FALSE(fs::exists(fine / "report.json"));
+  fs::remove_all(plain);
+  fs::remove_all(fine);
 }
 
 TEST(AdaptCommand, BadScheduleFailsWithoutReport) {

@@ -108,3 +108,21 @@ TEST(SolutionTransfer, RejectsWrongSizes) {
   std::vector<double> v(m.num_cells() * 4 - 1, 1.0);
   EXPECT_THROW(transfer_cell_field(m, v, 4, m), InputError);
 }
+
+// The walk on a graded hybrid mesh (viscous layers around an ellipse, stitch triangles, voxels
+// with hanging nodes): every cell's centroid and every cell's vertices are found, the centroids
+// in their own cell, and a point in the ellipse's hole (inside the mesh's box, outside every
+// cell) is reported outside without being snapped to a cell.
+TEST(SolutionTransfer, LocatesOnGradedHybridMeshes) {
+  const Mesh m = family(MeshFamily::hybrid, 1);
+  const CellLocator loc(m);
+  for (Index c = 0; c < m.num_cells(); ++c) {
+    ASSERT_EQ(loc.locate(cell_centroid(m, c)), c) << "cell " << c;
+    for (Index v : m.cell(c)) {
+      const Index found = loc.locate(m.points[v]);
+      ASSERT_NE(found, kNoCell);
+      EXPECT_TRUE(cell_contains(m, found, m.points[v]));
+    }
+  }
+  EXPECT_EQ(loc.locate({0.5, 0.5}), kNoCell);  // the ellipse is centred in the unit square
+}

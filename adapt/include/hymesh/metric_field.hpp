@@ -44,7 +44,7 @@ struct MetricFieldStats {
   Index clipped_min_size = 0;             // cells whose spacing hit h_min
   Index clipped_max_size = 0;             // cells whose spacing hit h_max
   Index clipped_aspect = 0;               // cells whose anisotropy hit max_aspect
-  int gradation_sweeps = 0;
+  int gradation_sweeps = 0;     // generations of the gradation worklist (limit_gradation)
   int normalization_passes = 0;  // rescalings until the bounded, graded field met the target
 };
 
@@ -69,7 +69,9 @@ std::vector<Metric> metric_field_from_hessian(const Mesh& mesh, std::span<const 
 // (1: h_min, 2: h_max, 4: aspect).
 int bound_metric(Metric& m, double h_min, double h_max, double max_aspect);
 
-// Step 4 over the face neighbours of the mesh; returns the number of sweeps.
+// Step 4 over the face neighbours of the mesh (a worklist: a cell is revisited only when a
+// neighbour's metric changed); returns the number of generations of updates, i.e. how far in
+// cells the gradation had to spread.
 int limit_gradation(const Mesh& mesh, std::vector<Metric>& metrics, double beta,
                     std::span<const char> adapted = {});
 

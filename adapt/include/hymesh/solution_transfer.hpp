@@ -6,13 +6,20 @@
 // that the reconstruction inside a source cell never leaves the range of the cell and its vertex
 // ring: across a shock the transfer is monotone instead of overshooting.
 //
-// Point location: a uniform bucket grid over the source cells' bounding boxes, then an exact
-// point-in-polygon test (winding number with orient2d: a point on an edge counts as inside).
+// Point location (CellLocator): a kd-tree of the source cells' centroids gives the cell nearest
+// to the query point, and a walk across cell faces from there, each step leaving the cell
+// through an edge that has the point strictly on its outer side (orient2d, exact), ends in the
+// containing cell (exact point-in-polygon test: winding number with orient2d, a point on an
+// edge counting as inside). A uniform bucket grid was the first locator: over the graded
+// meshes of the loop (cells from 1e-4 to 10 chords in a 200-chord domain) one bucket near the
+// airfoil held thousands of cells, and a 60k-cell transfer took 28 s. The walk starts a few
+// cells from its goal whatever the grading, so a query costs O(log n).
 // Target centroids outside every source cell (the new mesh resolves a curved wall more finely
 // than the old one) take the nearest source cell's value without extrapolation.
 #include <span>
 #include <vector>
 
+#include "hymesh/box.hpp"
 #include "hymesh/mesh.hpp"
 
 namespace hymesh {
@@ -27,12 +34,18 @@ public:
 
 private:
   const Mesh& mesh_;
-  Vec2 lo_{}, cell_size_{};
-  int nx_ = 1, ny_ = 1;
-  std::vector<Index> bucket_offsets_, bucket_cells_;
   std::vector<Vec2> centroid_;
-  int bucket_x(double x) const;
-  int bucket_y(double y) const;
+  // The kd-tree: a permutation of the cells, the median of each range [lo, hi) at (lo + hi) / 2
+  // splitting it on axis split_axis_[(lo + hi) / 2] (0: x, 1: y).
+  std::vector<Index> order_;
+  std::vector<char> split_axis_;
+  // Cell across each cell edge (CSR parallel to mesh.cell_nodes: edge k of cell c runs from its
+  // node k to node k + 1), kNoCell on the boundary.
+  std::vector<Index> across_;
+  Box bounds_;
+  void build_kd(Index lo, Index hi);
+  void nearest_in(Index lo, Index hi, Vec2 p, Index& best, double& best_d2) const;
+  Index walk(Index start, Vec2 p) const;
 };
 
 // True when p is inside or on the boundary of cell c (exact).

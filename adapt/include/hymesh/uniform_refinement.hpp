@@ -1,0 +1,44 @@
+#pragma once
+// Uniform refinement of a case's hybrid mesh: the reference sequence that an adapted sequence is
+// judged against (issue 8: "uniformly refined meshes of the same kind"). Level m is the case
+// meshed by the same pipeline with every spacing divided by m:
+//
+//  - every geometry segment split into m equal pieces (the loop files are rewritten; the polygon
+//    stays the same one, so both sequences converge to the solution on the same discrete
+//    geometry), the generated outer circle or box with m times the segments;
+//  - viscous layers: first height h0 / m and growth rate r / m. Along a stack the spacing grows
+//    as h(d) ~ h0 + r d (thesis eq. 5.1 for small r), so both together divide the spacing at
+//    every wall distance by m; the layer cap grows by m to leave the stacks their height;
+//  - the split-tree's minimum and maximum spacing and the spacing boxes divided by m;
+//  - the background away from the geometry: the base mesh's (level 1) non-viscous cells as
+//    metric sources, each its implied metric with the spacing divided by m over the cell's box.
+//    Without them the tree's 2:1 gradation would leave the far field as coarse as level 1, so
+//    only the wall region would refine.
+// Cells then grow about as m^2. Meshes to mimic ([[spacing_mesh]]) cannot be scaled and are
+// refused.
+#include <filesystem>
+#include <vector>
+
+#include "hymesh/case_file.hpp"
+#include "hymesh/mesh.hpp"
+#include "hymesh/metric.hpp"
+
+namespace hymesh {
+
+// The case at level m, a power of two (the split-tree only halves: another factor would round
+// the background to the next power of two below while the surface took the exact factor);
+// InputError otherwise, or for a case with [[spacing_mesh]] entries.
+// Body and outer loop files are written split into `dir` (created if needed) as
+// `<stem>_x<m>.dat` and the returned case points at them; the base case is unchanged.
+Case uniformly_refined_case(const Case& base, int m, const std::filesystem::path& dir);
+
+// Each segment of a closed loop split into m equal pieces, in loop order (the closing segment
+// too): m times the points, the originals at every m-th position.
+std::vector<Vec2> split_loop_segments(const std::vector<Vec2>& points, int m);
+
+// The implied metric (metric.hpp) of every non-viscous cell of `base` with all spacings
+// multiplied by `factor` (> 0), each over the cell's bounding box. Cells whose implied metric is
+// not positive definite give none.
+std::vector<MetricSource> scaled_mesh_sources(const Mesh& base, double factor);
+
+}  // namespace hymesh

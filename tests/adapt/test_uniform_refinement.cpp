@@ -1,0 +1,127 @@
+// Uniform refinement of a case (the reference sequence of the drag study): every spacing of the
+// case divided by the level, the geometry polygon kept, the base mesh's spacing as sources.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+
+#include "hymesh/case_file.hpp"
+#include "hymesh/error.hpp"
+#include "hymesh/geometry_io.hpp"
+#include "hymesh/mesh_families.hpp"
+#include "hymesh/uniform_refinement.hpp"
+
+namespace fs = std::filesystem;
+using namespace hymesh;
+
+namespace {
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() /
+                     ("hymesh_test_uniform_" + name + "_" +
+                      std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
+  fs::remove_all(d);
+  return d;
+}
+double distance_to_segment(Vec2 p, Vec2 a, Vec2 b) {
+  const Vec2 ab = b - a;
+  const double t = std::clamp(dot(p - a, ab) / dot(ab, ab), 0.0, 1.0);
+  const Vec2 d = p - (a + t * ab);
+  return std::sqrt(dot(d, d));
+}
+}  // namespace
+
+TEST(UniformRefinement, SplitSegmentsKeepThePolygon) {
+  const std::vector<Vec2> square{{0, 0}, {2, 0}, {2, 1}, {0, 1}};
+  const auto split = split_loop_segments(square, 4);
+  ASSERT_EQ(split.size(), 16u);
+  for (std::size_t i = 0; i < square.size(); ++i) {
+    EXPECT_EQ(split[4 * i].x, square[i].x);
+    EXPECT_EQ(split[4 * i].y, square[i].y);
+    const Vec2 a = square[i], b = square[(i + 1) % square.size()];
+    for (int k = 1; k < 4; ++k) {
+      const Vec2 p = split[4 * i + k];
+      EXPECT_LT(distance_to_segment(p, a, b), 1e-15);
+      // Equal pieces: the k-th point is k/4 of the way.
+      const Vec2 d = p - a;
+      EXPECT_NEAR(std::sqrt(dot(d, d)), 0.25 * k * std::sqrt(dot(b - a, b - a)), 1e-14);
+    }
+  }
+  EXPECT_EQ(split_loop_segments(square, 1).size(), 4u);
+}
+
+TEST(UniformRefinement, RefinedCaseDividesEverySpacing) {
+  const Case base = read_case(fs::path(HYMESH_SOURCE_DIR) / "cases/naca0012");
+  const fs::path dir = fresh_dir("naca");
+  const Case c = uniformly_refined_case(base, 4, dir);
+  ASSERT_EQ(c.bodies.size(), base.bodies.size());
+  EXPECT_DOUBLE_EQ(c.bodies[0].first_height, base.bodies[0].first_height / 4);
+  EXPECT_DOUBLE_EQ(c.bodies[0].growth, base.bodies[0].growth / 4);
+  EXPECT_EQ(c.outer.segments, 4 * (base.outer.segments > 0 ? base.outer.segments : 128));
+  EXPECT_DOUBLE_EQ(c.mesh.tree.min_spacing, base.mesh.tree.min_spacing / 4);
+  EXPECT_EQ(c.viscous.max_layers, 4 * base.viscous.max_layers);
+  // The written body file reads back as the same polygon with four times the points.
+  const LoopFile original = read_loop_file(base.bodies[0].file);
+  const LoopFile split = read_loop_file(c.bodies[0].file);
+  ASSERT_EQ(split.loops.size(), 1u);
+  ASSERT_EQ(split.loops[0].points.size(), 4 * original.loops[0].points.size());
+  for (std::size_t i = 0; i < original.loops[0].points.size(); ++i) {
+    EXPECT_EQ(split.loops[0].points[4 * i].x, original.loops[0].points[i].x);
+    EXPECT_EQ(split.loops[0].points[4 * i].y, original.loops[0].points[i].y);
+  }
+  EXPECT_EQ(base.bodies[0].file.parent_path(), base.dir);  // the base case is untouched
+  fs::remove_all(dir);
+}
+
+// The ramp's outer loop is a file with boundary names: every split point lies on a segment of
+// the same name.
+TEST(UniformRefinement, OuterLoopFileKeepsItsBoundaryNames) {
+  const Case base = read_case(fs::path(HYMESH_SOURCE_DIR) / "cases/ramp30");
+  const fs::path dir = fresh_dir("ramp");
+  const Case c = uniformly_refined_case(base, 2, dir);
+  const RawLoop a = read_loop_file(base.outer.file).loops.at(0);
+  const RawLoop b = read_loop_file(c.outer.file).loops.at(0);
+  ASSERT_EQ(b.points.size(), 2 * a.points.size());
+  auto name_of = [](const RawLoop& l, std::size_t i) {
+    // A point without a name continues the previous segment's (geometry_io.hpp).
+    for (std::size_t k = i + 1; k-- > 0;)
+      if (!l.segment_names[k].empty()) return l.segment_names[k];
+    return std::string();
+  };
+  for (std::size_t i = 0; i < b.points.size(); ++i) EXPECT_EQ(name_of(b, i), name_of(a, i / 2)) << i;
+  fs::remove_all(dir);
+}
+
+TEST(UniformRefinement, RefusesLevelsTheTreeCannotMake) {
+  const Case base = read_case(fs::path(HYMESH_SOURCE_DIR) / "cases/naca0012");
+  const fs::path dir = fresh_dir("bad");
+  EXPECT_THROW(uniformly_refined_case(base, 3, dir), InputError);
+  EXPECT_THROW(uniformly_refined_case(base, 0, dir), InputError);
+  Case with_mesh = base;
+  with_mesh.spacing_meshes.push_back({});
+  EXPECT_THROW(uniformly_refined_case(with_mesh, 2, dir), InputError);
+  fs::remove_all(dir);
+}
+
+// The sources are the implied metrics with every spacing times the factor: on a uniform quad
+// grid of spacing h, halving gives isotropic sources of spacing h / 2; viscous cells give none.
+TEST(UniformRefinement, ScaledSourcesHalveTheImpliedSpacing) {
+  FamilyOptions fo;
+  fo.base = 8;
+  Mesh m = family_mesh(MeshFamily::quads, 0, fo);
+  const Index n = m.num_cells();
+  m.cell_region.assign(static_cast<std::size_t>(n), Region::background);
+  m.cell_region[0] = Region::viscous;
+  const auto sources = scaled_mesh_sources(m, 0.5);
+  ASSERT_EQ(static_cast<Index>(sources.size()), n - 1);
+  const double h = 1.0 / 8.0;
+  for (const MetricSource& s : sources) {
+    EXPECT_NEAR(x_spacing(s.m), 0.5 * h, 1e-12);
+    EXPECT_NEAR(y_spacing(s.m), 0.5 * h, 1e-12);
+    EXPECT_NEAR(s.m.b, 0.0, 1e-9 * s.m.a);
+    // Inside the cell's box, so that it does not refine the cells beyond the cell's edges.
+    EXPECT_LT(s.extent.width(), h);
+    EXPECT_GT(s.extent.width(), 0.999 * h);
+  }
+  EXPECT_THROW(scaled_mesh_sources(m, 0.0), InputError);
+}
