@@ -42,11 +42,7 @@ public:
 
 private:
   std::size_t start(Vec2 p) const {
-    std::uint64_t h = detail::position_hash(p);
-    h = (h ^ (h >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    h = (h ^ (h >> 27)) * 0x94d049bb133111ebULL;
-    h ^= h >> 31;
-    return static_cast<std::size_t>(h) & (slots_.size() - 1);
+    return static_cast<std::size_t>(detail::mix_bits(detail::position_hash(p))) & (slots_.size() - 1);
   }
   void grow(const std::vector<Vec2>& points) {
     std::vector<Index> old(2 * slots_.size(), kNoCell);

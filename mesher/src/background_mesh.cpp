@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cstdint>
 
+#include "point_key.hpp"
+
 namespace hymesh {
 
 std::string_view output_form_name(OutputForm f) {
@@ -115,11 +117,8 @@ private:
   static std::uint64_t key_of(const UnitPoint& p) {
     return (static_cast<std::uint64_t>(p[0]) << 32) | static_cast<std::uint64_t>(p[1]);
   }
-  std::size_t slot_of(std::uint64_t h) const {
-    h = (h ^ (h >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    h = (h ^ (h >> 27)) * 0x94d049bb133111ebULL;
-    h ^= h >> 31;
-    return static_cast<std::size_t>(h) & (keys_.size() - 1);
+  std::size_t slot_of(std::uint64_t key) const {
+    return static_cast<std::size_t>(detail::mix_bits(key)) & (keys_.size() - 1);
   }
   void grow() {
     std::vector<std::uint64_t> keys(2 * keys_.size(), kEmpty);
