@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <deque>
 #include <fmt/format.h>
 #include <limits>
 #include <numbers>
@@ -132,47 +131,76 @@ namespace detail {
 
 EdgeCells::EdgeCells(const Mesh& mesh) : mesh_(mesh) {
   const Index np = mesh.num_points();
+  const Index nc = mesh.num_cells();
   offsets_.assign(static_cast<std::size_t>(np) + 1, 0);
   for (Index v : mesh.cell_nodes)
     if (v < 0 || v >= np)
       throw InputError("background mesh", fmt::format("cell node {} out of range [0, {})", v, np));
   for (Index v : mesh.cell_nodes) ++offsets_[v + 1];
   for (Index v = 0; v < np; ++v) offsets_[v + 1] += offsets_[v];
-  cells_.resize(mesh.cell_nodes.size());
-  std::vector<Index> fill(offsets_.begin(), offsets_.end() - 1);
-  for (Index c = 0; c < mesh.num_cells(); ++c)
-    for (Index v : mesh.cell(c)) cells_[fill[v]++] = c;
+  const std::size_t entries = mesh.cell_nodes.size();
+  cells_.resize(entries);
+  // Each entry's successor in its cell, for the matching only: freed before the carve's own
+  // arrays are allocated, which reuse its memory.
+  std::vector<Index> next(entries);
+  {
+    std::vector<Index> fill(offsets_.begin(), offsets_.end() - 1);
+    for (Index c = 0; c < nc; ++c) {
+      const Index* nodes = mesh.cell_nodes.data() + mesh.cell_offsets[c];
+      const Index n = mesh.cell_size(c);
+      for (Index i = 0; i < n; ++i) {
+        const Index k = fill[nodes[i]]++;
+        cells_[k] = c;
+        next[k] = nodes[i + 1 == n ? 0 : i + 1];
+      }
+    }
+  }
+  // The cell across edge a -> b of cell c: the other cell with b next to a, in either direction:
+  // b -> a (the one of a consistently oriented mesh: an entry at b followed by a) or a -> b.
+  // Only the entries at a and b are read, no cell's node list; arrays of this size are fresh
+  // memory (a page fault per 4 KiB), so no more of them than these.
+  across_.resize(entries);
+  for (Index c = 0; c < nc; ++c) {
+    const Index first = mesh.cell_offsets[c];
+    const Index n = mesh.cell_size(c);
+    const Index* nodes = mesh.cell_nodes.data() + first;
+    for (Index i = 0; i < n; ++i) {
+      const Index a = nodes[i], b = nodes[i + 1 == n ? 0 : i + 1];
+      Index found = kNoCell;
+      auto take = [&](Index d) {
+        if (found != kNoCell)
+          throw InputError(fmt::format("background cell {}", c),
+                           fmt::format("edge {}-{} is shared by more than two cells ({}, {}, {})",
+                                       a, b, c, found, d));
+        found = d;
+      };
+      for (Index k = offsets_[b]; k < offsets_[b + 1]; ++k)
+        if (next[k] == a && cells_[k] != c) take(cells_[k]);
+      for (Index k = offsets_[a]; k < offsets_[a + 1]; ++k)
+        if (next[k] == b && cells_[k] != c) take(cells_[k]);
+      across_[first + i] = found;
+    }
+  }
 }
 
 Index EdgeCells::neighbour(Index c, Index a, Index b) const {
-  Index found = kNoCell;
-  for (Index k = offsets_[a]; k < offsets_[a + 1]; ++k) {
-    const Index d = cells_[k];
-    if (d == c || !has_edge(d, a, b, false)) continue;
-    if (found != kNoCell)
-      throw InputError(fmt::format("background cell {}", c),
-                       fmt::format("edge {}-{} is shared by more than two cells ({}, {}, {})", a, b,
-                                   c, found, d));
-    found = d;
-  }
-  return found;
-}
-
-Index EdgeCells::owner(Index a, Index b) const {
-  for (Index k = offsets_[a]; k < offsets_[a + 1]; ++k)
-    if (has_edge(cells_[k], a, b, true)) return cells_[k];
-  return kNoCell;
-}
-
-bool EdgeCells::has_edge(Index d, Index a, Index b, bool directed) const {
-  const auto nodes = mesh_.cell(d);
+  const auto nodes = mesh_.cell(c);
   const std::size_t n = nodes.size();
   for (std::size_t i = 0; i < n; ++i) {
     if (nodes[i] != a) continue;
-    if (nodes[(i + 1) % n] == b) return true;
-    if (!directed && nodes[(i + n - 1) % n] == b) return true;
+    if (nodes[(i + 1) % n] == b) return across_[mesh_.cell_offsets[c] + i];
+    if (nodes[(i + n - 1) % n] == b) return across_[mesh_.cell_offsets[c] + (i + n - 1) % n];
   }
-  return false;
+  return kNoCell;
+}
+
+Index EdgeCells::owner(Index a, Index b) const {
+  for (Index k = offsets_[a]; k < offsets_[a + 1]; ++k) {
+    const auto nodes = mesh_.cell(cells_[k]);
+    for (std::size_t i = 0; i < nodes.size(); ++i)
+      if (nodes[i] == a && nodes[i + 1 == nodes.size() ? 0 : i + 1] == b) return cells_[k];
+  }
+  return kNoCell;
 }
 
 VoxelFronts CarveSteps::fronts(std::span<const CarveState> state) const {
@@ -188,9 +216,10 @@ VoxelFronts CarveSteps::fronts(std::span<const CarveState> state) const {
   for (Index c = 0; c < nc; ++c) {
     if (state[c] == CarveState::kept) continue;
     const auto nodes = background.cell(c);
+    const auto across = edges_.across(c);
     for (std::size_t i = 0; i < nodes.size(); ++i) {
       const Index a = nodes[i], b = nodes[(i + 1) % nodes.size()];
-      const Index d = edges_.neighbour(c, a, b);
+      const Index d = across[i];
       if (d != kNoCell && state[d] != CarveState::kept) continue;
       // The background's own boundary bounds the gap only where the removed cells are in the
       // domain; beyond an outer barrier loop (the root box larger than the outer boundary) the
@@ -325,28 +354,31 @@ std::vector<CarveState> CarveSteps::decide(std::span<const std::vector<Vec2>> ba
     if (hit) state[c] = CarveState::cut;
   }
 
-  auto neighbour = [&](Index c, Index a, Index b) { return edges_.neighbour(c, a, b); };
-
   // Stage 2: the flood fill of Figure 6.1 with a queue. Blocks never cross a cut cell.
   std::vector<Index> block(static_cast<std::size_t>(nc), kNoCell);
   std::vector<Index> block_seed;
-  std::deque<Index> queue;
+  std::vector<Index> queue;  // FIFO: read from `head`, cleared per block
+  // For the pruning: each kept cell's distinct kept neighbours, counted on the way.
+  const bool count = options.min_neighbours > 0;
+  std::vector<std::uint16_t> counts(count ? static_cast<std::size_t>(nc) : 0, 0);
+  std::vector<Index> seen;
   for (Index start = 0; start < nc; ++start) {
     if (state[start] != CarveState::kept || block[start] != kNoCell) continue;
     const Index id = static_cast<Index>(block_seed.size());
     block_seed.push_back(start);
     block[start] = id;
-    queue.push_back(start);
-    while (!queue.empty()) {
-      const Index c = queue.front();
-      queue.pop_front();
-      const auto nodes = background.cell(c);
-      for (std::size_t i = 0; i < nodes.size(); ++i) {
-        const Index d = neighbour(c, nodes[i], nodes[(i + 1) % nodes.size()]);
-        if (d == kNoCell || state[d] != CarveState::kept || block[d] != kNoCell) continue;
+    queue.assign(1, start);
+    for (std::size_t head = 0; head < queue.size(); ++head) {
+      const Index c = queue[head];
+      seen.clear();
+      for (const Index d : edges_.across(c)) {
+        if (d == kNoCell || state[d] != CarveState::kept) continue;
+        if (count && std::find(seen.begin(), seen.end(), d) == seen.end()) seen.push_back(d);
+        if (block[d] != kNoCell) continue;
         block[d] = id;
         queue.push_back(d);
       }
+      if (count) counts[c] = static_cast<std::uint16_t>(seen.size());
     }
   }
   // One exact point-in-loop test per block: a node of an uncut cell is off every barrier (the
@@ -368,7 +400,150 @@ std::vector<CarveState> CarveSteps::decide(std::span<const std::vector<Vec2>> ba
     if (state[c] == CarveState::kept && block_inside[block[c]]) state[c] = CarveState::enclosed;
 
   if (num_blocks) *num_blocks = static_cast<Index>(block_seed.size());
+  prune(state, options, std::move(counts), block);
   return state;
+}
+
+Index CarveSteps::prune_around(std::vector<CarveState>& state, const CarveOptions& options,
+                               std::span<const Index> removed) const {
+  if (options.min_neighbours < 0 || options.min_island < 0) return prune(state, options);  // throws
+  if (options.min_neighbours == 0 && options.min_island == 0) return 0;
+  const Mesh& background = background_;
+  std::vector<Index> around;
+  auto kept_neighbours = [&](Index c) {
+    around.clear();
+    for (const Index d : edges_.across(c)) {
+      if (d != kNoCell && state[d] == CarveState::kept &&
+          std::find(around.begin(), around.end(), d) == around.end())
+        around.push_back(d);
+    }
+  };
+  Index pruned = 0;
+  std::vector<Index> touched;  // kept cells next to a removed one
+  std::vector<Index> queue(removed.begin(), removed.end());
+  while (!queue.empty()) {
+    const Index r = queue.back();
+    queue.pop_back();
+    kept_neighbours(r);
+    const std::vector<Index> next = around;
+    for (Index d : next) {
+      touched.push_back(d);
+      if (options.min_neighbours == 0) continue;
+      kept_neighbours(d);
+      if (static_cast<int>(around.size()) >= options.min_neighbours) continue;
+      state[d] = CarveState::pruned;
+      ++pruned;
+      queue.push_back(d);
+    }
+  }
+  if (options.min_island <= 1) return pruned;
+  // A component that lost cells: grown from each touched cell until it reaches min_island
+  // cells (then it stays) or runs out (then it goes).
+  std::vector<Index> component;
+  std::vector<char> in_component(static_cast<std::size_t>(background.num_cells()), 0);
+  for (Index start : touched) {
+    if (state[start] != CarveState::kept) continue;
+    component.assign(1, start);
+    in_component[start] = 1;
+    for (std::size_t k = 0; k < component.size() &&
+                            static_cast<Index>(component.size()) < options.min_island;
+         ++k) {
+      kept_neighbours(component[k]);
+      for (Index d : around)
+        if (!in_component[d]) {
+          in_component[d] = 1;
+          component.push_back(d);
+        }
+    }
+    const bool island = static_cast<Index>(component.size()) < options.min_island;
+    for (Index c : component) {
+      in_component[c] = 0;
+      if (island) state[c] = CarveState::pruned;
+    }
+    if (island) pruned += static_cast<Index>(component.size());
+  }
+  return pruned;
+}
+
+Index CarveSteps::prune(std::vector<CarveState>& state, const CarveOptions& options,
+                        std::vector<std::uint16_t> counts, std::span<const Index> block) const {
+  if (options.min_neighbours < 0)
+    throw InputError("carve options",
+                     fmt::format("min_neighbours {} must be >= 0", options.min_neighbours));
+  if (options.min_island < 0)
+    throw InputError("carve options", fmt::format("min_island {} must be >= 0", options.min_island));
+  if (options.min_neighbours == 0 && options.min_island == 0) return 0;
+  const Mesh& background = background_;
+  const Index nc = background.num_cells();
+  // The distinct kept cells across the edges of kept cell c (a voxel side with a hanging node
+  // faces two cells).
+  std::vector<Index> around;
+  auto kept_neighbours = [&](Index c) -> std::span<const Index> {
+    around.clear();
+    for (const Index d : edges_.across(c)) {
+      if (d != kNoCell && state[d] == CarveState::kept &&
+          std::find(around.begin(), around.end(), d) == around.end())
+        around.push_back(d);
+    }
+    return around;
+  };
+  Index pruned = 0;
+  // Peeling: each removal leaves its neighbours one neighbour fewer, and maybe short in turn.
+  if (options.min_neighbours > 0) {
+    if (counts.size() != static_cast<std::size_t>(nc)) {
+      counts.assign(static_cast<std::size_t>(nc), 0);
+      for (Index c = 0; c < nc; ++c)
+        if (state[c] == CarveState::kept)
+          counts[c] = static_cast<std::uint16_t>(kept_neighbours(c).size());
+    }
+    std::vector<Index> queue;
+    for (Index c = 0; c < nc; ++c)
+      if (state[c] == CarveState::kept && counts[c] < options.min_neighbours) queue.push_back(c);
+    while (!queue.empty()) {
+      const Index c = queue.back();
+      queue.pop_back();
+      if (state[c] != CarveState::kept) continue;
+      kept_neighbours(c);
+      state[c] = CarveState::pruned;
+      ++pruned;
+      for (Index d : around)
+        if (counts[d] > 0 && --counts[d] < options.min_neighbours) queue.push_back(d);
+    }
+  }
+  // Islands. Peeling never splits a component (a cell with at most one neighbour holds none
+  // together), so after the flood fill's blocks an island is a block with few cells left.
+  if (options.min_island > 1 && block.size() == static_cast<std::size_t>(nc)) {
+    std::vector<Index> size;
+    for (Index c = 0; c < nc; ++c)
+      if (state[c] == CarveState::kept) {
+        if (static_cast<std::size_t>(block[c]) >= size.size()) size.resize(block[c] + 1, 0);
+        ++size[block[c]];
+      }
+    for (Index c = 0; c < nc; ++c)
+      if (state[c] == CarveState::kept && size[block[c]] < options.min_island) {
+        state[c] = CarveState::pruned;
+        ++pruned;
+      }
+  } else if (options.min_island > 1) {
+    // Components of kept cells across edges, grown by a queue like the flood fill.
+    std::vector<char> seen(static_cast<std::size_t>(nc), 0);
+    std::vector<Index> component;
+    for (Index start = 0; start < nc; ++start) {
+      if (state[start] != CarveState::kept || seen[start]) continue;
+      component.assign(1, start);
+      seen[start] = 1;
+      for (std::size_t k = 0; k < component.size(); ++k)
+        for (Index d : kept_neighbours(component[k]))
+          if (!seen[d]) {
+            seen[d] = 1;
+            component.push_back(d);
+          }
+      if (static_cast<Index>(component.size()) >= options.min_island) continue;
+      for (Index c : component) state[c] = CarveState::pruned;
+      pruned += static_cast<Index>(component.size());
+    }
+  }
+  return pruned;
 }
 
 }  // namespace detail

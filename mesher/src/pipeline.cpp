@@ -34,8 +34,10 @@ void keep_freed_memory_for_reuse() {
   // kernel refuses, the pages are ordinary ones.
   mallopt(M_TOP_PAD, static_cast<int>(kLarge));
   const auto before = reinterpret_cast<std::uintptr_t>(sbrk(0));
-  // Larger than what is left at the top of the heap, so that the heap grows now.
-  void* probe = std::malloc(std::size_t{8} << 20);
+  // Larger than what is left at the top of the heap, so that the heap grows now. volatile:
+  // without it GCC -O3 deletes the unused malloc/free pair, the heap never grew before the
+  // madvise and the hint never applied (THPeligible 0; ~10.7k faults per 1e5-cell run, 1.8k with).
+  void* volatile probe = std::malloc(std::size_t{8} << 20);
   const auto after = reinterpret_cast<std::uintptr_t>(sbrk(0));
   constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
   const std::uintptr_t lo = (before + kHuge - 1) / kHuge * kHuge;

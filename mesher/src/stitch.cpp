@@ -341,6 +341,7 @@ CarvedStitch carve_and_stitch(const Mesh& background, std::span<const std::vecto
     for (const auto& loop : current.loops)
       for (Index v : loop) voxel_node[detail::position_hash(background.points[v])].push_back(v);
     Index now = 0;
+    std::vector<Index> freed;
     for (Index t : current_stitch.limited_cells)
       for (Index v : current_stitch.mesh.cell(t)) {
         const Vec2 p = current_stitch.mesh.points[v];
@@ -351,11 +352,14 @@ CarvedStitch carve_and_stitch(const Mesh& background, std::span<const std::vecto
           for (Index c : steps.edges().cells_at(b))
             if (state[c] == CarveState::kept) {
               state[c] = CarveState::released;
+              freed.push_back(c);
               ++now;
             }
         }
       }
     if (now == 0) break;  // the bad triangles lie between viscous fronts and geometry only
+    // Releasing can leave voxels isolated in turn.
+    now += steps.prune_around(state, carve, freed);
     released += now;
     current = steps.fronts(state);
     current_stitch = stitch_of(current);

@@ -251,6 +251,86 @@ TEST(Carve, FrontReachingTheOuterBoxIncludesTheBoxEdges) {
   }
 }
 
+// A clockwise axis-aligned rectangle (a body).
+std::vector<Vec2> rectangle_cw(double x0, double y0, double x1, double y1) {
+  return {{x0, y0}, {x0, y1}, {x1, y1}, {x1, y0}};
+}
+
+// Kept cells across the edges of cell c (distinct).
+Index kept_neighbours(const Mesh& m, const std::vector<CarveState>& state, Index c) {
+  std::set<Index> around;
+  const auto a = m.cell(c);
+  for (Index d = 0; d < m.num_cells(); ++d) {
+    if (d == c || state[d] != CarveState::kept) continue;
+    const auto b = m.cell(d);
+    for (std::size_t i = 0; i < a.size(); ++i)
+      for (std::size_t j = 0; j < b.size(); ++j)
+        if (a[i] == b[(j + 1) % b.size()] && a[(i + 1) % a.size()] == b[j]) around.insert(d);
+  }
+  return static_cast<Index>(around.size());
+}
+
+TEST(Carve, PruningRemovesStripsOneVoxelWideAndSmallIslands) {
+  // A 16 x 16 grid of 0.25 voxels on [-2, 2]^2. Two bars cut the rows just above and below
+  // y in [0, 0.25], which is left as a strip one voxel wide from the box side to x = 1.25;
+  // four bars frame a pocket of 3 x 3 voxels (x in [0.5, 1.25], y in [-1.5, -0.75]) that the
+  // cut separates from the rest.
+  const Mesh bg = test::voxel_mesh(test::quadtree_leaves(-2.0, 2.0, 16, [](const Leaf&, int) { return false; }));
+  const std::vector<std::vector<Vec2>> bodies{
+      rectangle_cw(-1.9, 0.3, 1.0, 0.9),     rectangle_cw(-1.9, -0.45, 1.0, -0.05),
+      rectangle_cw(0.3, -0.7, 1.45, -0.55),  rectangle_cw(0.3, -1.7, 1.45, -1.55),
+      rectangle_cw(0.3, -1.7, 0.45, -0.55),  rectangle_cw(1.3, -1.7, 1.45, -0.55)};
+  CarveOptions plain;
+  plain.tolerance = 0.0;
+  const CarveResult unpruned = carve_background(bg, bodies, plain);
+  auto centre = [&](Index c) { return cell_centroid(bg, c); };
+  auto in_strip = [&](Index c) { return centre(c).y > 0.0 && centre(c).y < 0.25 && centre(c).x < 1.25; };
+  auto in_pocket = [&](Index c) {
+    const Vec2 x = centre(c);
+    return x.x > 0.5 && x.x < 1.25 && x.y > -1.5 && x.y < -0.75;
+  };
+  Index strip = 0, pocket = 0;
+  for (Index c = 0; c < bg.num_cells(); ++c) {
+    strip += in_strip(c) && unpruned.state[c] == CarveState::kept;
+    pocket += in_pocket(c) && unpruned.state[c] == CarveState::kept;
+  }
+  ASSERT_EQ(strip, 13);  // x from -2 to 1.25
+  ASSERT_EQ(pocket, 9);
+
+  for (const Index island : {Index{8}, Index{10}}) {
+    SCOPED_TRACE("min_island " + std::to_string(island));
+    CarveOptions o = plain;
+    o.min_neighbours = 2;
+    o.min_island = island;
+    const CarveResult r = carve_background(bg, bodies, o);
+    for (Index c = 0; c < bg.num_cells(); ++c) {
+      // Pruning only ever takes cells the cut and the fill kept.
+      if (unpruned.state[c] != CarveState::kept) {
+        EXPECT_EQ(r.state[c], unpruned.state[c]) << "cell " << c;
+        continue;
+      }
+      const bool gone = in_strip(c) || (island > 9 && in_pocket(c));
+      EXPECT_EQ(r.state[c], gone ? CarveState::pruned : CarveState::kept) << "cell " << c;
+      if (r.state[c] == CarveState::kept) {
+        EXPECT_GE(kept_neighbours(bg, r.state, c), 2) << "cell " << c;
+      }
+    }
+    // The fronts still close around the (larger) gap, with the gap on their left.
+    double removed_area = 0.0, front_area = 0.0;
+    for (Index c = 0; c < bg.num_cells(); ++c)
+      if (r.state[c] != CarveState::kept) removed_area += cell_area(bg, c);
+    for (const auto& loop : r.fronts) {
+      std::vector<Vec2> p;
+      for (Index v : loop) p.push_back(r.kept.points[v]);
+      front_area += test::polygon_area(p);
+    }
+    EXPECT_NEAR(front_area, removed_area, 1e-12);
+  }
+  CarveOptions bad = plain;
+  bad.min_neighbours = -1;
+  EXPECT_THROW(carve_background(bg, bodies, bad), InputError);
+}
+
 TEST(Carve, WindingNumberIsExactOnDyadicPoints) {
   const std::vector<Vec2> square{{0, 0}, {1, 0}, {1, 1}, {0, 1}};
   EXPECT_EQ(winding_number(square, {0.5, 0.5}), 1);

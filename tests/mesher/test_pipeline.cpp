@@ -1,7 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <string>
+#include <vector>
 
 #include "hymesh/pipeline.hpp"
 #include "hymesh/validity.hpp"
@@ -53,6 +56,41 @@ TEST(Pipeline, Naca0012FullHybridMeshIsValid) {
   EXPECT_EQ(farfield, num_segments(r.geometry.loops[0]));
   // The stitch reaches angles a plain triangulation of staircase fronts would not guarantee.
   EXPECT_GT(r.carved.stitch.min_angle_deg, 5.0);
+  EXPECT_EQ(r.carved.stitch.unforced, 0);
+  // Pruning (PipelineOptions::carve): no kept voxel stands alone in the gap. At the blunt
+  // trailing edge's corners a few tiny voxels used to be left enclosed by stitch triangles.
+  const Mesh& kept = r.carved.carved.kept;
+  std::map<std::pair<Index, Index>, std::vector<Index>> by_edge;
+  for (Index k = 0; k < kept.num_cells(); ++k) {
+    const auto n = kept.cell(k);
+    for (std::size_t i = 0; i < n.size(); ++i)
+      by_edge[std::minmax(n[i], n[(i + 1) % n.size()])].push_back(k);
+  }
+  std::vector<std::vector<Index>> around(static_cast<std::size_t>(kept.num_cells()));
+  for (const auto& [e, cells] : by_edge)
+    if (cells.size() == 2) {
+      around[static_cast<std::size_t>(cells[0])].push_back(cells[1]);
+      around[static_cast<std::size_t>(cells[1])].push_back(cells[0]);
+    }
+  std::vector<int> component(around.size(), -1);
+  std::vector<Index> sizes;
+  for (std::size_t v = 0; v < around.size(); ++v) {
+    std::sort(around[v].begin(), around[v].end());
+    around[v].erase(std::unique(around[v].begin(), around[v].end()), around[v].end());
+    EXPECT_GE(around[v].size(), 2u) << "kept voxel " << v;
+    if (component[v] >= 0) continue;
+    const int id = static_cast<int>(sizes.size());
+    std::vector<Index> queue{static_cast<Index>(v)};
+    component[v] = id;
+    for (std::size_t k = 0; k < queue.size(); ++k)
+      for (Index d : around[static_cast<std::size_t>(queue[k])])
+        if (component[static_cast<std::size_t>(d)] < 0) {
+          component[static_cast<std::size_t>(d)] = id;
+          queue.push_back(d);
+        }
+    sizes.push_back(static_cast<Index>(queue.size()));
+  }
+  for (Index n : sizes) EXPECT_GE(n, 8);
   EXPECT_EQ(r.timings.back().stage, "check");
 }
 

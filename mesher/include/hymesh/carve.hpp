@@ -1,7 +1,7 @@
 #pragma once
 // Removal of background voxels (thesis chapter 6, "Removal of Background Mesh Elements").
 //
-// Two stages:
+// Stages:
 //  1. Cut: every background cell that a barrier segment touches, or comes within a tolerance of,
 //     is removed. Barriers are closed curves: the body loops and the viscous layers' outer fronts.
 //     The cut partitions the remaining cells into blocks that lie wholly on one side of every
@@ -10,6 +10,8 @@
 //     call stack): unmarked cells are grown into blocks across shared edges; each block is then
 //     classified once, by an exact point-in-loop test of one of its cells against the barriers,
 //     and the blocks enclosed by a barrier are removed.
+//  3. Optionally (CarveOptions::min_neighbours, min_island), voxels left standing alone in the
+//     gap are pruned.
 // What is left is compacted into a new Mesh, and its exposed edges facing the removed cells are
 // chained into the voxel front: closed polylines with the gap to be stitched on their left.
 #include <array>
@@ -39,6 +41,14 @@ struct CarveOptions {
   // an outer loop of a few long sides (a box) cuts no deeper than about one cell. 0.5 gives the
   // far field's stitch room for 20-degree triangles without widening rounds.
   double outer_segment_tolerance = 0.0;
+  // Beyond the thesis, stage 3 (pruning): after the flood fill, a kept cell with fewer than
+  // `min_neighbours` kept cells across its edges is removed, repeatedly (so a strip one voxel
+  // wide hanging into the gap goes back to where it meets a thicker block), and then every kept
+  // island (cells connected across edges) of fewer than `min_island` cells. Such voxels stand
+  // alone in the gap, enclosed by stitch triangles, or squeeze a narrow passage into slivers;
+  // the stitch fills their space instead. 0 and 0: no pruning.
+  int min_neighbours = 0;
+  Index min_island = 0;
 };
 
 // Per input cell, what carving decided.
@@ -47,6 +57,7 @@ enum class CarveState : std::uint8_t {
   cut = 1,       // touched by, or within the tolerance of, a barrier segment
   enclosed = 2,  // in a block enclosed by a barrier (inside a body or a viscous front)
   released = 3,  // kept by the carve, then given to the gap to widen it (carve_and_stitch)
+  pruned = 4,    // kept by the cut and the fill, removed by pruning (CarveOptions::min_neighbours)
 };
 
 struct CarveResult {

@@ -68,8 +68,10 @@ struct PipelineResult {
 
 struct PipelineOptions {
   StitchOptions stitch;             // Steiner points on by default
-  // Cut voxels within half a front edge of the viscous fronts and bodies too (carve.hpp).
-  CarveOptions carve{.tolerance = 0.5, .segment_tolerance = 0.5};
+  // Cut voxels within half a front edge of the viscous fronts and bodies too, and prune voxels
+  // left with fewer than two voxel neighbours or in islands of fewer than eight (carve.hpp).
+  CarveOptions carve{.tolerance = 0.5, .segment_tolerance = 0.5, .min_neighbours = 2,
+                     .min_island = 8};
   int widen_rounds = 3;             // carve_and_stitch max_rounds
   // The layer options: the case's [viscous] table (Case::viscous) unless set here.
   std::optional<ViscousOptions> viscous;

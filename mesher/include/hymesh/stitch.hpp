@@ -20,6 +20,18 @@
 // A size field interpolated linearly from the front spacing (each front node's mean adjacent
 // front-edge length) also splits triangles much larger than the local spacing, which grades
 // sizes smoothly from the fine viscous front to the coarser voxels across a wide gap.
+// Each insertion above must improve the faces it touches (greedy, so narrow places cannot
+// cascade), which leaves faces where a good mesh needs several points at once, typically at a
+// step of a viscous front in a narrow passage (a short front edge between long ones). Three
+// further steps, each kept only where it improves the mesh, take care of those:
+//  - corner fans (front corners with very unequal edges) are seeded whole and taken out again
+//    when they leave the wedge worse; a fan point may see the wedge's own edges badly on the way;
+//  - repair transactions: a candidate of a face left bad is inserted whatever its fan, the faces
+//    it makes are refined greedily, and the lot is kept only when it leaves fewer bad faces (or
+//    a larger smallest angle) than it destroyed; otherwise its points are removed again;
+//  - smoothing: Steiner vertices of the faces left bad, and their Steiner neighbours, move to
+//    the best of their neighbours' centroid, the optimal-Delaunay point (Chen and Xu 2004) and a
+//    compass search, or are removed, when that raises the smallest angle around them.
 //
 // What "the fronts allow": since no front edge may be split, StitchResult sorts every triangle
 // left below the target by cause:
