@@ -4,6 +4,7 @@
 Usage:
   /usr/bin/python3 scripts/naca_ogrid_study.py WORK [--hymesh build/app/hymesh]
       [--levels 64,128,256,512] [--radius 150] [--iterations 800] [--threads 1]
+      [--airfoil naca0012_sharp|naca0012_blunt] [--machs 05,08]
       [--doc docs/solver/ogrid_study.md] [--no-run]
 
 For each Mach number and level N it writes WORK/mMM_nN.toml (the case's flow_m05.toml /
@@ -32,17 +33,22 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
+# The O-grid generator's two NACA 0012 closures (solver/src/flow_config.cpp).
+AIRFOILS = {
+    "naca0012_sharp": "Sharp trailing edge (TMR closure, as Vassberg and Jameson close it)",
+    "naca0012_blunt": "Blunt trailing edge (standard formula, coefficient -0.1015)",
+}
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 PUBLISHED = {"05": {"cl": 0.1798, "cd": 0.0}, "08": {"cl": 0.348, "cd": 0.022}}
 
 
-def case_text(mach, level, radius, iterations):
+def case_text(mach, level, radius, iterations, airfoil):
     path = os.path.join(ROOT, "cases", "naca0012", f"flow_m{mach}.toml")
     with open(path) as f:
         text = f.read()
     subs = [
-        (r'airfoil = "[a-z0-9_]+"', 'airfoil = "naca0012_blunt"'),
+        (r'airfoil = "[a-z0-9_]+"', f'airfoil = "{airfoil}"'),
         (r"points_per_side = \d+", f"points_per_side = {level}"),
         (r"radial_cells = \d+", f"radial_cells = {level}"),
         (r"farfield_radius = [0-9.]+", f"farfield_radius = {radius:.1f}"),
@@ -77,15 +83,20 @@ def main():
     ap.add_argument("--radius", type=float, default=150.0)
     ap.add_argument("--iterations", type=int, default=800)
     ap.add_argument("--threads", default="1")
+    ap.add_argument("--airfoil", default="naca0012_sharp", choices=AIRFOILS.keys())
+    ap.add_argument("--machs", default="05,08", help="comma list of 05 and/or 08")
     ap.add_argument("--no-run", action="store_true",
                     help="only tabulate the runs already in WORK (missing ones are listed)")
     ap.add_argument("--doc", default=os.path.join(ROOT, "docs", "solver", "ogrid_study.md"))
     args = ap.parse_args()
     levels = [int(x) for x in args.levels.split(",")]
+    machs = [m for m in args.machs.split(",") if m]
+    if any(m not in PUBLISHED for m in machs):
+        sys.exit(f"--machs {args.machs}: use 05 and/or 08")
     os.makedirs(args.work, exist_ok=True)
 
     results = {}
-    for mach in ("05", "08"):
+    for mach in machs:
         for level in levels:
             name = f"m{mach}_n{level}"
             out = os.path.join(args.work, f"out_{name}")
@@ -95,7 +106,7 @@ def main():
             if not os.path.exists(report):
                 toml = os.path.join(args.work, f"{name}.toml")
                 with open(toml, "w") as f:
-                    f.write(case_text(mach, level, args.radius, args.iterations))
+                    f.write(case_text(mach, level, args.radius, args.iterations, args.airfoil))
                 env = dict(os.environ, OMP_NUM_THREADS=args.threads)
                 print(f"solving {name} ...", flush=True)
                 with open(os.path.join(args.work, f"log_{name}.txt"), "w") as log:
@@ -110,22 +121,21 @@ def main():
     lines = [
         "# NACA 0012 grid convergence on O-grids",
         "",
-        "Written by `scripts/naca_ogrid_study.py` (do not edit by hand). Blunt trailing edge "
-        "(formula coefficient -0.1015),",
+        f"Written by `scripts/naca_ogrid_study.py` (do not edit by hand). {AIRFOILS[args.airfoil]},",
         f"far field at {args.radius:g} chords without the point-vortex correction, Roe, second "
         "order, Venkatakrishnan limiter,",
         "implicit from free stream with `cases/naca0012/flow_m05.toml` / `flow_m08.toml`; "
         "N intervals per surface and N radial cells",
-        "((2N + 1) x N quads: the loop's 2N + 1 wall points include the base), one thread per run.",
+        "(2N x N quads sharp, (2N + 1) x N blunt: its loop's 2N + 1 wall points include the base), one thread per run.",
         "",
         "| M | N | cells | iterations | orders | solve s | CL | CD |",
         "|---|---|---|---|---|---|---|---|",
     ]
-    for mach in ("05", "08"):
+    for mach in machs:
         for level in levels:
             r = results.get((mach, level))
             if r is None:
-                lines.append(f"| 0.{mach[1]} | {level} | {(2 * level + 1) * level:,} | "
+                lines.append(f"| 0.{mach[1]} | {level} | {(2 * level + (args.airfoil == 'naca0012_blunt')) * level:,} | "
                              "failed or not run | | | | |")
                 continue
             lines.append(
@@ -140,7 +150,7 @@ def main():
         "(Vassberg and Jameson 2010, sharp TE, ~150 chords) | finest vs published |",
         "|---|---|---|---|---|---|---|---|",
     ]
-    for mach in ("05", "08"):
+    for mach in machs:
         for q in ("cl", "cd"):
             vals = [results[(mach, n)][q] for n in levels if (mach, n) in results
                     and results[(mach, n)].get("converged", True)]
@@ -169,8 +179,8 @@ def main():
         f.write("\n".join(lines))
     os.replace(tmp, args.doc)
 
-    fig, axes = plt.subplots(2, 2, figsize=(10, 7))
-    for col, mach in enumerate(("05", "08")):
+    fig, axes = plt.subplots(2, len(machs), figsize=(5 * len(machs), 7), squeeze=False)
+    for col, mach in enumerate(machs):
         for row, q in enumerate(("cl", "cd")):
             ax = axes[row][col]
             pts = [(1.0 / n, results[(mach, n)][q]) for n in levels if (mach, n) in results]

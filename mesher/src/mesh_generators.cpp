@@ -136,9 +136,15 @@ Mesh ogrid(std::span<const Vec2> loop, const OgridOptions& opt) {
     const double theta = 2.0 * std::numbers::pi * arc[i] / perimeter;
     outer[i] = opt.center + opt.farfield_radius * Vec2{std::cos(theta), std::sin(theta)};
   }
-  // Radial distribution s_j in [0, 1], geometric from the wall.
+  // Radial distribution s_j in [0, 1], geometric from the wall. The first height follows the
+  // smallest wall spacing (the trailing edge's, with cosine points), so the cells there are about
+  // square: with the mean spacing instead, the trailing-edge cells of a 128-point-per-side grid
+  // were 50 times taller than wide and M 0.5 came out 5 % low in CL with 19 counts of drag
+  // (0.1793 and 5 counts at the smallest spacing; solver/README.md).
+  double smallest = perimeter;
+  for (int i = 0; i < n; ++i) smallest = std::min(smallest, arc[i + 1] - arc[i]);
   const double mean_distance = opt.farfield_radius;
-  const double h0 = opt.wall_aspect * perimeter / n / mean_distance;
+  const double h0 = opt.wall_aspect * smallest / mean_distance;
   const double r = geometric_ratio(h0, mj, 1.0);
   std::vector<double> s(mj + 1, 0.0);
   double h = h0;

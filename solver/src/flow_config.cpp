@@ -58,7 +58,7 @@ FlowConfig parse_flow_config(const std::string& text, const std::filesystem::pat
   c.file = file;
   r.allow(*flow,
           {"mach", "alpha_deg", "scheme", "flux", "entropy_fix", "order", "limiter", "venkat_k", "gradient_stencil", "wall_faces_in_gradient", "cfl",
-           "cfl_max", "cfl_growth", "rk_stages", "iterations", "tolerance", "freeze_limiter_orders", "freeze_limiter_stall",
+           "cfl_max", "cfl_growth", "rk_stages", "iterations", "tolerance", "freeze_limiter_orders", "freeze_limiter_stall", "freeze_force_tolerance",
            "linear_tolerance", "linear_iterations", "end_game_orders", "cfl_max_end_game", "linear_tolerance_end_game",
            "jacobian_reuse", "newton_krylov_orders", "cfl_max_newton", "chord", "moment_center", "vortex_correction",
            "boundary", "mesh"},
@@ -106,6 +106,7 @@ FlowConfig parse_flow_config(const std::string& text, const std::filesystem::pat
   c.solver.residual_drop_orders = r.positive(*flow, "tolerance", 10.0);
   c.solver.freeze_limiter_orders = r.number(*flow, "freeze_limiter_orders", c.solver.freeze_limiter_orders);
   c.solver.freeze_limiter_stall = r.integer(*flow, "freeze_limiter_stall", c.solver.freeze_limiter_stall, 0, 1 << 30);
+  c.solver.freeze_force_tolerance = r.number(*flow, "freeze_force_tolerance", c.solver.freeze_force_tolerance);
   c.solver.end_game_orders = r.number(*flow, "end_game_orders", c.solver.end_game_orders);
   c.solver.cfl_max_end_game = r.number(*flow, "cfl_max_end_game", c.solver.cfl_max_end_game);
   c.solver.linear_tolerance_end_game = r.number(*flow, "linear_tolerance_end_game", c.solver.linear_tolerance_end_game);

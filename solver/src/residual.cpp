@@ -42,10 +42,15 @@ inline Primitive reconstruct(const Primitive& w, const PrimitiveGradient& gr, co
           w.p + phi[3] * dot(gr[3], d)};
 }
 
+// Each variable's own free-stream size. The pressure scale is rho c^2 (= gamma p), not rho q^2
+// with the flow speed q: at M 3 that is 9 times larger, and eps = (K h)^1.5 rho q^2 then
+// exceeded the whole pressure field on coarse cells, so the limiter let the pressure undershoot
+// ahead of the ramp's shock into a steady Mach 8 expansion on triangles (solver/README.md).
+// Subsonic, q = c and nothing changes.
 std::array<double, 4> limiter_scale(const Primitive& ref) {
   const double c = sound_speed(ref);
   const double q = std::max(std::hypot(ref.u, ref.v), c);
-  return {ref.rho, q, q, ref.rho * q * q};
+  return {ref.rho, q, q, ref.rho * c * c};
 }
 
 }  // namespace

@@ -55,6 +55,37 @@ void rk_combine(const FvGeometry& g, double cfl, std::span<const double> spectra
   }
 }
 
+// Whether CL, CD and CM stayed within `tolerance` (max - min) over the last `window`
+// iterations, the current one included (tolerance <= 0: always).
+bool forces_settled(const std::vector<IterationRecord>& history, const Forces& now, int window, double tolerance) {
+  if (!(tolerance > 0.0)) return true;
+  if (static_cast<int>(history.size()) < window) return false;
+  double lo[3] = {now.cl, now.cd, now.cm}, hi[3] = {now.cl, now.cd, now.cm};
+  for (std::size_t k = history.size() - static_cast<std::size_t>(window); k < history.size(); ++k) {
+    const double v[3] = {history[k].cl, history[k].cd, history[k].cm};
+    for (int q = 0; q < 3; ++q) {
+      lo[q] = std::min(lo[q], v[q]);
+      hi[q] = std::max(hi[q], v[q]);
+    }
+  }
+  for (int q = 0; q < 3; ++q)
+    if (hi[q] - lo[q] > tolerance) return false;
+  return true;
+}
+
+// Whether the smallest residual of the last `window` iterations (the current one included) is
+// below `start` and within 10 % of the smallest of the `window` before them: no progress over a
+// window.
+bool ringing_below(const std::vector<IterationRecord>& history, double now, int window, double start) {
+  const std::size_t w = static_cast<std::size_t>(window);
+  if (history.size() + 1 < 2 * w) return false;
+  double recent = now, before = history[history.size() + 1 - 2 * w].residual;
+  for (std::size_t k = history.size() + 1 - w; k < history.size(); ++k) recent = std::min(recent, history[k].residual);
+  for (std::size_t k = history.size() + 1 - 2 * w; k < history.size() + 1 - w; ++k)
+    before = std::min(before, history[k].residual);
+  return recent < start && recent > 0.9 * before;
+}
+
 }  // namespace
 
 SolveResult solve_steady(const EulerProblem& problem_in, const SolverOptions& opt,
@@ -99,6 +130,9 @@ SolveResult solve_steady(const EulerProblem& problem_in, const SolverOptions& op
   std::vector<Conserved> U_nk(nc), R_nk(nc);
   double res0 = 0.0, res_prev = 0.0, res_best = 0.0;
   int since_best = 0;
+  const bool limited = problem.disc.order >= 2 && problem.disc.limiter;
+  const bool implicit = opt.scheme == TimeScheme::implicit_euler;
+  double stall_cap = opt.cfl_max;  // implicit CFL ceiling before the end game, halved on stalls
 
   for (int it = 0;; ++it) {
     compute_residual(problem, U, R, ws);
@@ -153,8 +187,45 @@ SolveResult solve_steady(const EulerProblem& problem_in, const SolverOptions& op
       ++since_best;
     }
     if (opt.freeze_limiter_orders > 0.0 && drop >= opt.freeze_limiter_orders) ws.freeze_limiter = true;
-    if (opt.freeze_limiter_stall > 0 && since_best >= opt.freeze_limiter_stall && std::log10(res0 / res_best) >= 1.0)
-      ws.freeze_limiter = true;
+    if (limited && !ws.freeze_limiter && opt.freeze_limiter_stall > 0 && since_best >= opt.freeze_limiter_stall) {
+      // A stall with the limiter live is limiter ringing. Past one order of drop, and once the
+      // forces have settled, freeze. The forces matter: a limiter frozen while a shock still
+      // moves keeps limiting where the shock was, and the converged solution then depends on
+      // when that happened (a 33k-cell M 0.8 O-grid frozen at iteration ~60 converged to CL
+      // 0.3252; its live limiter rings about the settled CL 0.3221 +- 1e-4). Before one order
+      // the ringing comes from a CFL number the live limiter does not support (a first-order
+      // Jacobian stepping a shock through a switching limiter): on the M 3 ramp's triangles CFL
+      // 300 left cells at Mach 8 ahead of the shock, which a freeze would have kept and CFL 20
+      // heals. So halve the live ceiling first, and freeze once it is down to the starting CFL
+      // number. Explicit runs keep the plain rule.
+      // Before one order, "no new minimum" is not enough: a start-up transient raises the
+      // residual above its first value (the M 3 ramp's 192 x 160 quads: 14 -> 112 by iteration
+      // 20, below 14 again by 55, then falling steadily at CFL 300). Ringing is a residual
+      // below its start that stopped falling.
+      const bool past_one_order = std::log10(res0 / res_best) >= 1.0;
+      const bool ringing = !past_one_order && implicit &&
+                           ringing_below(result.history, res, opt.freeze_limiter_stall, res0);
+      if ((past_one_order && forces_settled(result.history, forces, opt.freeze_limiter_stall,
+                                            opt.freeze_force_tolerance)) ||
+          (ringing && stall_cap <= opt.cfl)) {
+        ws.freeze_limiter = true;
+        stall_cap = opt.cfl_max;
+        since_best = 0;
+      } else if (ringing) {
+        // (Past one order, with forces still moving, the CFL number stays: on our hybrid NACA
+        // 0012 meshes that is the circulation building up, and lower CFL numbers only slow it.)
+        stall_cap = std::max(opt.cfl, 0.5 * std::min(stall_cap, cfl));
+        cfl = std::min(cfl, stall_cap);
+        since_best = 0;
+      }
+    } else if (implicit && limited && ws.freeze_limiter && !end_game && opt.freeze_limiter_stall > 0 &&
+               since_best >= opt.freeze_limiter_stall) {
+      // Frozen, a stall is the first-order Jacobian failing to support the CFL number (the end
+      // game has its own rule): halve the ceiling.
+      stall_cap = std::max(opt.cfl, 0.5 * std::min(stall_cap, cfl));
+      cfl = std::min(cfl, stall_cap);
+      since_best = 0;
+    }
 
     if (opt.scheme == TimeScheme::explicit_rk) {
       U0 = U;
@@ -196,6 +267,7 @@ SolveResult solve_steady(const EulerProblem& problem_in, const SolverOptions& op
       }
       rec.newton_krylov = newton;
       double cfl_cap = newton ? std::max(opt.cfl_max, opt.cfl_max_newton) : opt.cfl_max;
+      if (limited && !end_game) cfl_cap = std::min(cfl_cap, stall_cap);
       if (!end_game && smooth && drop >= opt.end_game_orders) {
         end_game = true;
         end_game_best = res;

@@ -513,6 +513,9 @@ std::unique_ptr<Airfoil> solve_airfoil(double radius, int radial_cells, bool vor
   OgridOptions o;
   o.farfield_radius = radius;
   o.radial_cells = radial_cells;
+  // A first height of 10 trailing-edge spacings (about the mean wall spacing of 32 points per
+  // side): this test is about the far field, and 200 iterations converge these grids.
+  o.wall_aspect = 10.0;
   a->geometry = build_fv_geometry(ogrid(naca0012_loop(32, true), o));
   EulerProblem& p = a->problem;
   p.geometry = &a->geometry;

@@ -38,8 +38,9 @@ struct OgridOptions {
   int radial_cells = 64;           // cells from the wall to the far field
   double farfield_radius = 100.0;  // circle about `center`
   Vec2 center{0.5, 0.0};
-  // First cell height at the wall as a fraction of the mean wall spacing (perimeter / points);
-  // the radial spacing then grows geometrically to reach the far field.
+  // First cell height at the wall as a fraction of the smallest wall spacing (the trailing
+  // edge's with cosine points: cells there about square); the radial spacing then grows
+  // geometrically to reach the far field.
   double wall_aspect = 1.0;
   // Distance over which the grid lines turn from the wall normal to the ray toward the far
   // field point (chords).

@@ -43,8 +43,9 @@ struct Discretization {
   GradientStencil stencil = GradientStencil::node;  // least-squares stencil (gradient.hpp)
   // Slip-wall faces as stencil points (their face state: the cell's pressure, normal velocity
   // removed). Off is more accurate at curved walls (see gradient.hpp) and lets NACA0012 on SU2's
-  // mesh converge 10 orders; but the coarse 24 x 16 ramp of tests/cli/solve_restart.sh then
-  // diverges in its start-up transient, so on is the default and airfoil cases turn it off.
+  // mesh converge 10 orders; airfoil cases turn it off. (Off, the coarse 24 x 16 ramp of
+  // tests/cli/solve_restart.sh diverged in its start-up transient until live-limiter stalls
+  // halved the CFL ceiling; it now converges 8 orders in 58 iterations, in 290 with them in.)
   bool wall_faces_in_gradient = true;
 };
 

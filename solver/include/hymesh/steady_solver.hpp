@@ -39,8 +39,13 @@ struct SolverOptions {
   // (<= 0: never frozen).
   double freeze_limiter_orders = 4.0;
   // ... or once the residual, having dropped at least one order, has not reached a new minimum
-  // for this many iterations (limiter "ringing" stalls convergence; <= 0: never).
+  // for this many iterations (limiter "ringing" stalls convergence; <= 0: never). A stall before
+  // one order halves the implicit CFL ceiling of the live limiter instead (not below cfl; at cfl
+  // the next stall freezes): a CFL number the live limiter does not support rings from the start.
   int freeze_limiter_stall = 25;
+  // The stall freeze also waits until CL, CD and CM have each varied by no more than this over
+  // those freeze_limiter_stall iterations (a shock still moving; <= 0: no such wait).
+  double freeze_force_tolerance = 5e-4;
   GmresOptions gmres;
   // Implicit only: once the limiter is frozen (or off, or first order) and the residual has
   // dropped this many orders, the linear systems use the exact (second-order) Jacobian by
