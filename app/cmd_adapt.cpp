@@ -20,9 +20,12 @@
 // of the same kind (adapt/uniform_refinement.hpp): cycle K is the case with every spacing divided
 // by the K-th level, started from the previous level's transferred solution; everything else
 // (solves, outputs, report) is the same, so both sequences compare one to one.
+// Adapted cycles split the bodies' segments where the previous solution's metric asks
+// (adapt/surface_spacing.hpp; --surface-spacing geometry or [adapt] surface_spacing = "geometry"
+// keeps the case's polygon); the viscous layers follow the finer surface.
 // --surface-level M (adapted loops) meshes every cycle with the geometry's segments and the
-// viscous layers of uniform level M: the layers and the wall spacing follow the geometry, not the
-// metric, so without it the adapted sequence never refines the wall (docs/adapt/README.md).
+// viscous layers of uniform level M (the uniform stopgap that showed the wall held the adapted
+// sequence back, docs/adapt/README.md); the metric's splitting applies on top of it.
 //
 // Convergence of adapted cycles: the solver stops after a residual drop relative to its first
 // iteration, and a transferred state starts far below a free-stream start. Each adapted cycle
@@ -78,6 +81,7 @@ struct AdaptArgs {
   std::string output_form;
   std::vector<int> uniform_levels;
   int surface_level = 1;
+  std::string surface_spacing;  // "metric" or "geometry"; empty: the [adapt] table's
   bool pictures = true;
 };
 
@@ -129,6 +133,12 @@ void run_adapt(const AdaptArgs& a) {
   if (a.cycles) options.max_cycles = *a.cycles;
   if (!a.complexities.empty()) options.complexities = a.complexities;
   if (a.threads > 0) omp_set_num_threads(a.threads);
+  if (!a.surface_spacing.empty()) {
+    if (a.surface_spacing != "metric" && a.surface_spacing != "geometry")
+      throw InputError("--surface-spacing",
+                       fmt::format("'{}': use metric or geometry", a.surface_spacing));
+    options.surface_from_metric = a.surface_spacing == "metric";
+  }
   // The split-tree cannot build cells more anisotropic than its aspect-ratio limit: where the
   // metric asks for more it splits the long side too, so the cells come out at the fine spacing
   // in both directions and the complexity target would undercount them many times over (an
@@ -137,6 +147,7 @@ void run_adapt(const AdaptArgs& a) {
   const double tree_aspect = std::exp2(max_level_difference(c.mesh.tree));
   const double asked_aspect = options.metric.max_aspect;
   options.metric.max_aspect = std::min(options.metric.max_aspect, tree_aspect);
+  options.metric.max_aspect_unadapted = asked_aspect;  // the layers, read along the wall
 
   const bool uniform = !a.uniform_levels.empty();
   if (a.surface_level < 1 || (a.surface_level & (a.surface_level - 1)) != 0)
@@ -161,11 +172,12 @@ void run_adapt(const AdaptArgs& a) {
   const bool tty = isatty(fileno(stdout)) != 0;
 
   std::map<int, nlohmann::json> cycle_extra;  // per-cycle figures only the callbacks know
+  std::map<int, nlohmann::json> surface_extra;  // the metric surface spacing of each cycle
   AdaptCallbacks cb;
   // Uniform mode: the base (level 1) mesh whose cells' spacing every level divides.
   Mesh uniform_base;
   if (uniform) uniform_base = std::move(run_pipeline(c, Stage::full).mesh);
-  cb.make_mesh = [&](int cycle, std::span<const MetricSource> sources) {
+  cb.make_mesh = [&](int cycle, const MeshRequest& request) {
     PipelineOptions po;
     Case cycle_case = c;
     if (uniform) {
@@ -176,7 +188,25 @@ void run_adapt(const AdaptArgs& a) {
       // The viscous layers and the wall spacing follow the geometry, not the metric: a surface
       // level divides them (segments split, layer heights and growth) on every cycle.
       if (a.surface_level > 1) cycle_case = uniformly_refined_case(c, a.surface_level, out / "geometry");
-      po.extra_sources.assign(sources.begin(), sources.end());
+      po.extra_sources.assign(request.sources.begin(), request.sources.end());
+      // The wall where the metric asks: the bodies' segments split by their length in the
+      // previous solution's metric (surface_spacing.hpp), on top of any surface level.
+      if (options.surface_from_metric && request.previous_mesh && !cycle_case.bodies.empty()) {
+        SurfaceSpacingStats st;
+        cycle_case = surface_refined_case(cycle_case, *request.previous_mesh, request.metric,
+                                          options.surface,
+                                          out / "geometry" / fmt::format("cycle-{}", cycle), &st);
+        surface_extra[cycle] = {{"segments", st.segments},
+                                {"pieces", st.pieces},
+                                {"split_segments", st.split_segments},
+                                {"graded_segments", st.graded_segments},
+                                {"unmeasured_segments", st.unmeasured_segments},
+                                {"max_pieces_per_segment", st.max_pieces_per_segment},
+                                {"gradation", options.surface.gradation},
+                                {"metric_normal_spacing_min", st.min_normal_spacing},
+                                {"metric_normal_spacing_median", st.median_normal_spacing},
+                                {"first_height", st.first_height}};
+      }
     }
     PipelineResult pr = run_pipeline(cycle_case, Stage::full, po);
     const ValidityReport v = check_mesh(pr.mesh);
@@ -332,6 +362,10 @@ void run_adapt(const AdaptArgs& a) {
     cycle_extra[r.cycle] = {{"transfer_residual_orders", transfer_orders},
                             {"frozen_limiter_restart", frozen_restart},
                             {"cells_by_region", j["cells_by_region"]}};
+    if (auto it = surface_extra.find(r.cycle); it != surface_extra.end()) {
+      j["surface_spacing"] = it->second;
+      cycle_extra[r.cycle]["surface_spacing"] = it->second;
+    }
     write_file_atomically(dir / "report.json", [&](std::ostream& os) { os << j.dump(2) << "\n"; });
     if (!a.pictures) return;
     PlotOptions po;
@@ -365,6 +399,7 @@ void run_adapt(const AdaptArgs& a) {
   report["metric_max_aspect"] = options.metric.max_aspect;
   report["metric_max_aspect_asked"] = asked_aspect;
   report["mode"] = uniform ? "uniform" : "adapt";
+  report["surface_spacing"] = !uniform && options.surface_from_metric ? "metric" : "geometry";
   if (uniform) report["uniform_levels"] = a.uniform_levels;
   else report["complexities"] = options.complexities;
   report["flow"] = flow_file.string();
@@ -372,10 +407,14 @@ void run_adapt(const AdaptArgs& a) {
   report["alpha_deg"] = flow.alpha_deg;
   report["threads"] = omp_get_max_threads();
   cb.progress = [&](const CycleRecord& r) {
-    fmt::print("cycle {}: {} cells, CL {:.6f} CD {:.6f} CM {:.6f}, {} iterations ({}, {:.1f} "
+    std::string wall;
+    if (auto it = surface_extra.find(r.cycle); it != surface_extra.end())
+      wall = fmt::format(" (wall {} segments from {})", it->second["pieces"].get<Index>(),
+                         it->second["segments"].get<Index>());
+    fmt::print("cycle {}: {} cells{}, CL {:.6f} CD {:.6f} CM {:.6f}, {} iterations ({}, {:.1f} "
                "orders{}), {:.1f} s (mesh {:.1f}, transfer {:.1f}, solve {:.1f}, metric {:.1f}, "
                "write {:.1f})\n",
-               r.cycle, r.cells, r.cl, r.cd, r.cm, r.iterations,
+               r.cycle, r.cells, wall, r.cl, r.cd, r.cm, r.iterations,
                r.converged ? "converged" : "not converged", r.residual_drop_orders,
                r.cycle > 0 ? fmt::format(", {:.1f} from the transfer", transfer_orders) : "",
                r.time_s, r.mesh_s, r.transfer_s, r.solve_s, r.metric_s, r.write_s);
@@ -426,6 +465,10 @@ void register_adapt(CLI::App& app) {
   cmd->add_option("--surface-level", a->surface_level,
                   "adapted loops: the geometry's segments and the viscous layers refined as at this "
                   "uniform level (a power of two) on every cycle");
+  cmd->add_option("--surface-spacing", a->surface_spacing,
+                  "adapted cycles: 'metric' splits the bodies' segments where the solution's "
+                  "metric asks (the default), 'geometry' keeps the case's polygon (overrides "
+                  "[adapt] surface_spacing)");
   cmd->add_flag("!--no-pictures", a->pictures, "skip the PNG pictures");
   cmd->callback([a] { run_adapt(*a); });
 }

@@ -5,7 +5,7 @@ meshes of the same kind (issue 8).
 Usage:
   /usr/bin/python3 scripts/adapt_drag_study.py OUT [--hymesh build/app/hymesh]
       [--levels 1,2,4] [--complexity 4000,8000,16000,32000,64000] [--iterations 3000]
-      [--tolerance 8] [--no-run]
+      [--tolerance 8] [--uniform-dir DIR] [--compare LABEL=DIR ...] [--no-run]
 
 Runs (each skipped when its report.json exists; one solve at a time, one thread, nice):
   OUT/naca0012_converged.toml   cases/naca0012/case.toml with the solver's iteration limit and
@@ -16,6 +16,9 @@ Runs (each skipped when its report.json exists; one solve at a time, one thread,
                  segments split, layers' first height and growth divided, the base mesh's cell
                  spacings divided as sources; the same mesher, solver and geometry polygon
   OUT/adapted    hymesh adapt cases/naca0012 --flow OUT/naca0012_converged.toml --complexity ...
+  --uniform-dir DIR   an existing uniform run to use instead of OUT/uniform (never re-solved)
+  --compare LABEL=DIR  another finished adapted loop to tabulate and plot beside (e.g. one with
+                       --surface-spacing geometry)
 
 Then:
   Richardson   from the three finest uniform levels with h ~ cells^(-1/2): the observed order p
@@ -27,6 +30,12 @@ Then:
                Richardson model |C| h^p (the measured points lie on it by construction), the
                adapted one by log-log interpolation between the cycles that bracket 1e-4 (none
                when it never reaches it). Their ratio is the saving of adaptation.
+  equal CD     reference-free: for each adapted cycle, the cells at which the uniform sequence
+               (log-cells interpolation between its levels) has the same CD. It is the cell ratio
+               at equal error if both sequences converge monotonically from above to one limit,
+               and only then.
+  base         the blunt trailing-edge base's share of each CD (scripts/adapt_base_drag.py):
+               the pressure drag of the x = 1 wall edges, and CD without it.
 Writes OUT/drag_study.json, OUT/drag_study.md (tables), OUT/drag_study.png.
 """
 import argparse
@@ -40,6 +49,8 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
+
+from adapt_base_drag import wall_drag
 
 ONE_COUNT = 1e-4
 
@@ -116,6 +127,26 @@ def adapted_cells_at(cells, errors, target):
     return None
 
 
+def uniform_cells_at_cd(uniform, cd):
+    """Cells where the uniform sequence's CD (piecewise linear in log cells) equals cd."""
+    pts = sorted((u["cells"], u["cd"]) for u in uniform)
+    for (n0, f0), (n1, f1) in zip(pts, pts[1:]):
+        if (f0 - cd) * (f1 - cd) <= 0 and f0 != f1:
+            t = (f0 - cd) / (f0 - f1)
+            return math.exp(math.log(n0) + t * (math.log(n1) - math.log(n0)))
+    return None
+
+
+def add_base(seq, d):
+    for s in seq:
+        cyc = os.path.join(d, f"cycle-{s['cycle']}")
+        if os.path.exists(os.path.join(cyc, "wall_cp.csv")):
+            w = wall_drag(cyc, 1.25)
+            s["cd_base"] = w["cd_base"]
+            s["cd_without_base"] = s["cd"] - w["cd_base"]
+            s["wall_faces"] = w["wall_faces"]
+
+
 def row(c):
     st = c.get("stage_time_s", {})
     return {"cycle": c["cycle"], "cells": c["cells"], "cl": c["cl"], "cd": c["cd"], "cm": c["cm"],
@@ -133,11 +164,14 @@ def main():
     ap.add_argument("--complexity", default="4000,8000,16000,32000,64000")
     ap.add_argument("--iterations", type=int, default=3000)
     ap.add_argument("--tolerance", type=float, default=8.0)
+    ap.add_argument("--uniform-dir", help="an existing uniform run (not re-solved)")
+    ap.add_argument("--compare", action="append", default=[], metavar="LABEL=DIR",
+                    help="another adapted loop to tabulate and plot")
     ap.add_argument("--no-run", action="store_true", help="only tabulate what is there")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     flow = converged_case(a.out, a.iterations, a.tolerance)
-    uniform_dir = os.path.join(a.out, "uniform")
+    uniform_dir = a.uniform_dir or os.path.join(a.out, "uniform")
     adapted_dir = os.path.join(a.out, "adapted")
     if not a.no_run:
         if not os.path.exists(os.path.join(uniform_dir, "report.json")):
@@ -150,16 +184,36 @@ def main():
 
     uniform = [row(c) for c in cycles_of(uniform_dir)]
     adapted = [row(c) for c in cycles_of(adapted_dir)]
+    add_base(uniform, uniform_dir)
+    add_base(adapted, adapted_dir)
+    compare = []
+    for spec in a.compare:
+        label, d = spec.split("=", 1)
+        seq = [row(c) for c in cycles_of(d)]
+        add_base(seq, d)
+        compare.append((label, d, seq))
+    # A solve that did not converge has no drag to compare: tabulated, marked, left out of every
+    # ratio, estimate and line.
+    unconverged = {"adapted": [c for c in adapted if not c["converged"]]}
+    adapted = [c for c in adapted if c["converged"]]
+    for label, d, seq in compare:
+        unconverged[label] = [c for c in seq if not c["converged"]]
+        seq[:] = [c for c in seq if c["converged"]]
+    for s in adapted + [x for _, _, seq in compare for x in seq]:
+        n = uniform_cells_at_cd(uniform, s["cd"])
+        s["uniform_cells_at_equal_cd"] = n
+        s["cell_ratio_at_equal_cd"] = n / s["cells"] if n else None
     for u, m in zip(uniform, a.levels.split(",")):
         u["level"] = int(m)
-    result = {"uniform": uniform, "adapted": adapted,
+    result = {"uniform": uniform, "adapted": adapted, "unconverged": unconverged,
+              "compare": {label: {"dir": d, "cycles": seq} for label, d, seq in compare},
               "richardson_cd": richardson([u["cells"] for u in uniform], [u["cd"] for u in uniform]),
               "richardson_cl": richardson([u["cells"] for u in uniform], [u["cl"] for u in uniform])}
     rich = result["richardson_cd"]
     if rich:
         cd_star = rich["limit"]
         cl_star = result["richardson_cl"]["limit"] if result["richardson_cl"] else None
-        for s in uniform + adapted:
+        for s in uniform + adapted + [x for _, _, seq in compare for x in seq]:
             s["cd_error"] = abs(s["cd"] - cd_star)
             if cl_star is not None:
                 s["cl_error"] = abs(s["cl"] - cl_star)
@@ -173,15 +227,27 @@ def main():
         json.dump(result, f, indent=2)
 
     md = []
-    md.append("| sequence | level / cycle | cells | CL | CD | CD error (counts) | iterations | "
-              "residual drop (orders) | converged | solve s | cycle s |")
-    md.append("|---|---|---|---|---|---|---|---|---|---|---|")
-    for name, seq, key in (("uniform", uniform, "level"), ("adapted", adapted, "cycle")):
+    md.append("| sequence | level / cycle | cells | wall faces | CL | CD | CD - CD* (counts) | "
+              "base CD (counts) | CD - base (counts) | uniform cells at equal CD (ratio) | "
+              "iterations | residual drop (orders) | solve s |")
+    md.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    seqs = [("uniform", uniform, "level"), ("adapted", adapted, "cycle")]
+    seqs += [(label, seq, "cycle") for label, _, seq in compare]
+    for name, seq, key in seqs:
         for s in seq:
-            err = f"{s['cd_error'] / 1e-4:.2f}" if "cd_error" in s else "-"
-            md.append(f"| {name} | {s[key]} | {s['cells']} | {s['cl']:.5f} | {s['cd']:.6f} | {err} "
-                      f"| {s['iterations']} | {s['residual_drop_orders']:.1f} | {s['converged']} "
-                      f"| {s['solve_s']:.1f} | {s['time_s']:.1f} |")
+            err = f"{(s['cd'] - rich['limit']) / 1e-4:.2f}" if rich else "-"
+            base = f"{s['cd_base'] / 1e-4:.2f}" if "cd_base" in s else "-"
+            rest = f"{s['cd_without_base'] / 1e-4:.2f}" if "cd_without_base" in s else "-"
+            eq = "-"
+            if s.get("uniform_cells_at_equal_cd"):
+                eq = f"{s['uniform_cells_at_equal_cd']:.3g} ({s['cell_ratio_at_equal_cd']:.1f}x)"
+            md.append(f"| {name} | {s[key]} | {s['cells']} | {s.get('wall_faces', '-')} | {s['cl']:.5f} "
+                      f"| {s['cd']:.6f} | {err} | {base} | {rest} | {eq} | {s['iterations']} "
+                      f"| {s['residual_drop_orders']:.1f} | {s['solve_s']:.1f} |")
+        for s in unconverged.get(name, []):
+            md.append(f"| {name} | {s[key]} | {s['cells']} | {s.get('wall_faces', '-')} | {s['cl']:.5f} "
+                      f"| {s['cd']:.6f} (not converged) | - | - | - | - | {s['iterations']} "
+                      f"| {s['residual_drop_orders']:.1f} | {s['solve_s']:.1f} |")
     md.append("")
     if rich:
         rl = result["richardson_cl"]
@@ -202,10 +268,33 @@ def main():
         f.write(text)
     print(text)
 
-    fig, ax = plt.subplots(1, 2, figsize=(12, 4.8))
+    fig, ax = plt.subplots(1, 3, figsize=(17, 4.8))
     ax[0].semilogx([u["cells"] for u in uniform], [u["cd"] for u in uniform], "o-",
                    label="uniform hybrid (every spacing / 1, 2, 4)")
     ax[0].semilogx([c["cells"] for c in adapted], [c["cd"] for c in adapted], "s-", label="adapted hybrid")
+    if unconverged["adapted"]:
+        ax[0].semilogx([c["cells"] for c in unconverged["adapted"]], [c["cd"] for c in unconverged["adapted"]],
+                       "x", color="C1", label="adapted, not converged")
+    for k, (label, _, seq) in enumerate(compare):
+        ax[0].semilogx([c["cells"] for c in seq], [c["cd"] for c in seq], "^--", color=f"C{k + 2}",
+                       label=label)
+        if rich:
+            ax[1].loglog([c["cells"] for c in seq], [max(c["cd_error"], 1e-7) for c in seq], "^--",
+                         color=f"C{k + 2}", label=label)
+    styles = [("uniform", uniform, "o-", "C0"), ("adapted", adapted, "s-", "C1")]
+    styles += [(label, seq, "^--", f"C{k + 2}") for k, (label, _, seq) in enumerate(compare)]
+    for label, seq, st, col in styles:
+        pts = [(c["cells"], c["cd_base"] / 1e-4, c["cd_without_base"] / 1e-4) for c in seq if "cd_base" in c]
+        if not pts:
+            continue
+        ax[2].semilogx([p[0] for p in pts], [p[2] - 230.0 for p in pts], st, color=col,
+                       label=f"{label}: CD without base - 230")
+        ax[2].semilogx([p[0] for p in pts], [p[1] for p in pts], st, color=col, alpha=0.5, lw=0.8,
+                       label=f"{label}: base")
+    ax[2].set_xlabel("cells")
+    ax[2].set_ylabel("counts")
+    ax[2].set_title("blunt base's pressure drag and the rest", fontsize=9)
+    ax[2].legend(fontsize=7)
     if rich:
         ax[0].axhline(rich["limit"], color="k", ls="--", lw=0.8, label=f"Richardson CD* {rich['limit']:.5f}")
         ax[0].axhspan(rich["limit"] - ONE_COUNT, rich["limit"] + ONE_COUNT, color="0.9", label="+-1 count")

@@ -40,7 +40,7 @@ AdaptOptions parse_adapt_config(const std::string& text, const std::string& file
   if (!t) return o;
   TomlReader{file}.allow(*t,
                          {"complexities", "cycles", "force_tolerance", "p", "h_min", "h_max",
-                          "max_aspect", "gradation"},
+                          "max_aspect", "gradation", "surface_spacing", "surface_gradation"},
                          "[adapt]");
   if (const toml::node* n = t->get("complexities")) {
     const toml::array* a = n->as_array();
@@ -68,6 +68,13 @@ AdaptOptions parse_adapt_config(const std::string& text, const std::string& file
   o.metric.gradation = number(file, *t, "gradation", o.metric.gradation, 0.0, true);
   if (o.metric.gradation != 0.0 && o.metric.gradation <= 1.0)
     throw InputError(at(file, *t->get("gradation")), "'gradation' must be above 1, or 0 for none");
+  if (const toml::node* n = t->get("surface_spacing")) {
+    const auto v = n->value<std::string>();
+    if (!n->is_string() || (*v != "metric" && *v != "geometry"))
+      throw InputError(at(file, *n), "'surface_spacing' must be \"metric\" or \"geometry\"");
+    o.surface_from_metric = *v == "metric";
+  }
+  o.surface.gradation = number(file, *t, "surface_gradation", o.surface.gradation, 1.0, false);
   return o;
 }
 

@@ -47,6 +47,7 @@ AdaptResult run_adaptation(const AdaptOptions& options, const AdaptCallbacks& cb
   Mesh previous_mesh;
   std::vector<Conserved> previous_state;
   std::vector<MetricSource> sources;
+  std::vector<Metric> previous_metric;
   const int cycles = std::min<int>(options.max_cycles,
                                    static_cast<int>(options.complexities.size()) + 1);
   result.stop_reason = cycles == options.max_cycles ? "max_cycles" : "schedule";
@@ -57,7 +58,9 @@ AdaptResult run_adaptation(const AdaptOptions& options, const AdaptCallbacks& cb
     rec.complexity = k == 0 ? 0.0 : options.complexities[k - 1];
 
     auto t = std::chrono::steady_clock::now();
-    Mesh mesh = cb.make_mesh(k, sources);
+    MeshRequest request;
+    if (k > 0) request = {sources, &previous_mesh, previous_metric};
+    Mesh mesh = cb.make_mesh(k, request);
     rec.mesh_s = seconds_since(t);
     rec.cells = mesh.num_cells();
 
@@ -100,7 +103,7 @@ AdaptResult run_adaptation(const AdaptOptions& options, const AdaptCallbacks& cb
     t = std::chrono::steady_clock::now();
     const std::size_t next = std::min<std::size_t>(static_cast<std::size_t>(k),
                                                    options.complexities.size() - 1);
-    const std::vector<Metric> metric =
+    std::vector<Metric> metric =
         solution_metric(mesh, state, options, options.complexities[next], &rec.metric_stats);
     if (k + 1 < cycles) sources = sources_from_metric_field(mesh, metric, adapted_cells(mesh));
     rec.metric_s = seconds_since(t);
@@ -124,6 +127,7 @@ AdaptResult run_adaptation(const AdaptOptions& options, const AdaptCallbacks& cb
     }
     previous_mesh = std::move(mesh);
     previous_state = std::move(state);
+    previous_metric = std::move(metric);
   }
   return result;
 }

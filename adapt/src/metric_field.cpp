@@ -160,6 +160,11 @@ std::vector<Metric> metric_field_from_hessian(const Mesh& mesh, std::span<const 
                      fmt::format("need 0 < h_min <= h_max (got {}, {})", o.h_min, o.h_max));
   if (!(o.max_aspect >= 1.0))
     throw InputError("metric field", fmt::format("max_aspect {} must be at least 1", o.max_aspect));
+  if (!(o.max_aspect_unadapted == 0.0 || o.max_aspect_unadapted >= 1.0))
+    throw InputError("metric field", fmt::format("max_aspect_unadapted {} must be at least 1 (or "
+                                                 "0: max_aspect)", o.max_aspect_unadapted));
+  const double aspect_unadapted =
+      o.max_aspect_unadapted > 0.0 ? o.max_aspect_unadapted : o.max_aspect;
   if (o.gradation != 0.0 && !(o.gradation > 1.0))
     throw InputError("metric field",
                      fmt::format("gradation {} must be above 1 (or 0 for none)", o.gradation));
@@ -212,8 +217,11 @@ std::vector<Metric> metric_field_from_hessian(const Mesh& mesh, std::span<const 
     if (pass == 0) s.complexity_before_bounds = metric_complexity(mesh, metrics, adapted);
     s.clipped_min_size = s.clipped_max_size = s.clipped_aspect = 0;
     for (Index c = 0; c < nc; ++c) {
+      if (!is_adapted(adapted, c)) {
+        bound_metric(metrics[c], o.h_min, o.h_max, aspect_unadapted);
+        continue;
+      }
       const int active = bound_metric(metrics[c], o.h_min, o.h_max, o.max_aspect);
-      if (!is_adapted(adapted, c)) continue;
       if (active & 1) ++s.clipped_min_size;
       if (active & 2) ++s.clipped_max_size;
       if (active & 4) ++s.clipped_aspect;

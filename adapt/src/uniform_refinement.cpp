@@ -15,43 +15,64 @@ constexpr double kSourceShrink = 1e-6;
 }  // namespace
 
 std::vector<Vec2> split_loop_segments(const std::vector<Vec2>& points, int m) {
+  return split_loop_segments(points,
+                             std::vector<Index>(points.size(), static_cast<Index>(m)));
+}
+
+std::vector<Vec2> split_loop_segments(const std::vector<Vec2>& points,
+                                      std::span<const Index> pieces) {
   std::vector<Vec2> out;
-  out.reserve(points.size() * static_cast<std::size_t>(m));
   const std::size_t n = points.size();
+  std::size_t total = 0;
+  for (std::size_t i = 0; i < n; ++i) total += static_cast<std::size_t>(pieces[i]);
+  out.reserve(total);
   for (std::size_t i = 0; i < n; ++i) {
     const Vec2 a = points[i], b = points[(i + 1) % n];
+    const Index m = pieces[i];
     out.push_back(a);
-    for (int k = 1; k < m; ++k) out.push_back(a + (static_cast<double>(k) / m) * (b - a));
+    for (Index k = 1; k < m; ++k)
+      out.push_back(a + (static_cast<double>(k) / static_cast<double>(m)) * (b - a));
   }
   return out;
 }
 
-namespace {
-
-// Writes the single loop of `file` with its segments split into `dir`. A name on an original
-// point names the segment starting there; the inserted points carry none, so they take the
-// segment's name by the reader's rule (geometry_io.hpp).
-std::filesystem::path write_split_loop_file(const std::filesystem::path& file, int m,
-                                            const std::filesystem::path& dir) {
-  const LoopFile f = read_loop_file(file);
+void write_split_loop_file(const std::filesystem::path& source, std::span<const Index> pieces,
+                           const std::filesystem::path& out, std::string_view how) {
+  const LoopFile f = read_loop_file(source);
   if (f.loops.size() != 1)
-    throw InputError(file.string(),
-                     fmt::format("uniform refinement needs one loop per file, found {}",
+    throw InputError(source.string(),
+                     fmt::format("splitting segments needs one loop per file, found {}",
                                  f.loops.size()));
   const RawLoop& loop = f.loops.front();
-  const std::vector<Vec2> split = split_loop_segments(loop.points, m);
-  const std::filesystem::path out = dir / fmt::format("{}_x{}.dat", file.stem().string(), m);
+  if (pieces.size() != loop.points.size())
+    throw InputError(source.string(),
+                     fmt::format("{} segment counts for a loop of {} segments", pieces.size(),
+                                 loop.points.size()));
+  for (std::size_t i = 0; i < pieces.size(); ++i)
+    if (pieces[i] < 1)
+      throw InputError(file_line(source.string(), loop.lines[i]),
+                       fmt::format("segment split into {} pieces", pieces[i]));
+  const std::vector<Vec2> split = split_loop_segments(loop.points, pieces);
   write_file_atomically(out, [&](std::ostream& os) {
-    os << fmt::format("# {} with every segment split into {} (hymesh adapt --uniform)\n",
-                      file.filename().string(), m);
-    for (std::size_t k = 0; k < split.size(); ++k) {
-      os << fmt::format("{:.17g} {:.17g}", split[k].x, split[k].y);
-      const std::size_t i = k / static_cast<std::size_t>(m);
-      if (k % static_cast<std::size_t>(m) == 0 && !loop.segment_names[i].empty())
-        os << ' ' << loop.segment_names[i];
-      os << '\n';
-    }
+    os << fmt::format("# {} {}\n", source.filename().string(), how);
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < loop.points.size(); ++i)
+      for (Index j = 0; j < pieces[i]; ++j, ++k) {
+        os << fmt::format("{:.17g} {:.17g}", split[k].x, split[k].y);
+        if (j == 0 && !loop.segment_names[i].empty()) os << ' ' << loop.segment_names[i];
+        os << '\n';
+      }
   });
+}
+
+namespace {
+
+std::filesystem::path write_uniformly_split_loop_file(const std::filesystem::path& file, int m,
+                                                      const std::filesystem::path& dir) {
+  const std::size_t n = read_loop_file(file).loops.front().points.size();
+  const std::filesystem::path out = dir / fmt::format("{}_x{}.dat", file.stem().string(), m);
+  write_split_loop_file(file, std::vector<Index>(n, static_cast<Index>(m)), out,
+                        fmt::format("with every segment split into {} (hymesh adapt --uniform)", m));
   return out;
 }
 
@@ -70,7 +91,7 @@ Case uniformly_refined_case(const Case& base, int m, const std::filesystem::path
   if (m == 1) return c;
   std::filesystem::create_directories(dir);
   for (CaseBody& b : c.bodies) {
-    b.file = write_split_loop_file(b.file, m, dir);
+    b.file = write_uniformly_split_loop_file(b.file, m, dir);
     b.first_height /= m;
     b.growth /= m;
   }
@@ -82,7 +103,7 @@ Case uniformly_refined_case(const Case& base, int m, const std::filesystem::path
       c.outer.segments = (c.outer.segments > 0 ? c.outer.segments : 16) * m;
       break;
     case OuterBoundary::Kind::file:
-      c.outer.file = write_split_loop_file(c.outer.file, m, dir);
+      c.outer.file = write_uniformly_split_loop_file(c.outer.file, m, dir);
       break;
   }
   c.viscous.max_layers *= m;

@@ -21,6 +21,8 @@ h_min = 1e-4
 h_max = 5.0
 max_aspect = 50
 gradation = 1.25
+surface_spacing = "geometry"
+surface_gradation = 1.2
 )",
                                             "case.toml");
   EXPECT_EQ(o.complexities, (std::vector<double>{1000.0, 2000.5}));
@@ -31,6 +33,9 @@ gradation = 1.25
   EXPECT_EQ(o.metric.h_max, 5.0);
   EXPECT_EQ(o.metric.max_aspect, 50.0);
   EXPECT_EQ(o.metric.gradation, 1.25);
+  EXPECT_FALSE(o.surface_from_metric);
+  EXPECT_EQ(o.surface.gradation, 1.2);
+  EXPECT_TRUE(AdaptOptions{}.surface_from_metric);  // on by default for adapted cycles
 }
 
 TEST(AdaptConfig, ErrorsNameFileAndLine) {
@@ -49,4 +54,7 @@ TEST(AdaptConfig, ErrorsNameFileAndLine) {
   EXPECT_NE(message("[adapt]\nh_min = 1.0\nh_max = 0.5\n").find("c.toml:3"), std::string::npos);
   EXPECT_NE(message("[adapt]\np = 0.5\n").find("c.toml:2"), std::string::npos);
   EXPECT_NE(message("[adapt\n").find("c.toml:1"), std::string::npos);
+  EXPECT_NE(message("[adapt]\nsurface_spacing = \"wall\"\n").find("c.toml:2"), std::string::npos);
+  EXPECT_NE(message("[adapt]\nsurface_spacing = 1\n").find("c.toml:2"), std::string::npos);
+  EXPECT_NE(message("[adapt]\nsurface_gradation = 1.0\n").find("c.toml:2"), std::string::npos);
 }

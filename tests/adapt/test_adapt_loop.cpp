@@ -21,15 +21,23 @@ struct Harness {
   SplitTreeOptions tree;
   std::vector<Mesh> meshes;
   std::vector<bool> entry_state_ok;
+  std::vector<bool> request_ok;  // per cycle: the previous mesh and its metric field came along
   AdaptCallbacks callbacks;
 
   Harness() {
     tree.aspect_ratio_limit = 4.0;
     tree.max_spacing = 1.0 / 16.0;  // cycle 0: a uniform 16 x 16 background
-    callbacks.make_mesh = [this](int cycle, std::span<const MetricSource> sources) {
+    callbacks.make_mesh = [this](int cycle, const MeshRequest& request) {
       SplitTreeOptions o = tree;
       if (cycle > 0) o.max_spacing = 0.25;  // adapted meshes may coarsen away from the front
-      const SplitTree t = build_split_tree(Box{{0.0, 0.0}, {1.0, 1.0}}, sources, o);
+      request_ok.push_back(
+          cycle == 0 ? request.previous_mesh == nullptr && request.metric.empty() &&
+                           request.sources.empty()
+                     : request.previous_mesh != nullptr && !request.sources.empty() &&
+                           request.previous_mesh->num_cells() == meshes.back().num_cells() &&
+                           request.metric.size() ==
+                               static_cast<std::size_t>(request.previous_mesh->num_cells()));
+      const SplitTree t = build_split_tree(Box{{0.0, 0.0}, {1.0, 1.0}}, request.sources, o);
       Mesh m = background_mesh(t);
       meshes.push_back(m);
       return m;
@@ -87,6 +95,7 @@ TEST(AdaptLoop, CellsGatherAtTheFrontAndFollowTheSchedule) {
   ASSERT_EQ(r.cycles.size(), 4u);
   EXPECT_EQ(seen, (std::vector<int>{0, 1, 2, 3}));
   for (bool ok : h.entry_state_ok) EXPECT_TRUE(ok);
+  for (bool ok : h.request_ok) EXPECT_TRUE(ok);
   for (const Mesh& m : h.meshes) EXPECT_TRUE(check_mesh(m).ok()) << check_mesh(m).problems.size();
 
   // A uniform mesh has about 2 * 0.05 = 10% of its cells within 0.05 of the front. The first

@@ -10,6 +10,9 @@
 //   h_max = 20.0
 //   max_aspect = 1000.0        # anisotropy cap of the metric
 //   gradation = 1.5            # size growth per unit metric length between cells (0: off)
+//   surface_spacing = "metric" # adapted cycles split the bodies' segments where the metric asks
+//                              # ("geometry": the wall keeps the case's polygon)
+//   surface_gradation = 1.5    # largest ratio of neighbouring wall segments' lengths (> 1)
 //
 // Unknown keys and values out of range are InputErrors naming file and line.
 #include <filesystem>

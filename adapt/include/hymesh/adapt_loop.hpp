@@ -16,6 +16,7 @@
 #include "hymesh/mesh.hpp"
 #include "hymesh/metric.hpp"
 #include "hymesh/metric_field.hpp"
+#include "hymesh/surface_spacing.hpp"
 
 namespace hymesh {
 
@@ -29,6 +30,10 @@ struct AdaptOptions {
   double force_tolerance = 1e-4;
   MetricFieldOptions metric;  // complexity is taken from the schedule
   HessianOptions hessian;
+  // Adapted cycles split the bodies' segments where the metric asks (surface_spacing.hpp); off:
+  // the wall keeps the geometry's polygon whatever the metric asks. Used by the mesh callback.
+  bool surface_from_metric = true;
+  SurfaceSpacingOptions surface;
 };
 
 struct SolveOutcome {
@@ -51,9 +56,16 @@ struct CycleRecord {
   MetricFieldStats metric_stats;  // of the metric made from this cycle's solution
 };
 
+// What a cycle's mesh is made from; all empty for cycle 0.
+struct MeshRequest {
+  std::span<const MetricSource> sources;  // the previous solution's metric as split-tree sources
+  const Mesh* previous_mesh = nullptr;    // the previous cycle's mesh
+  std::span<const Metric> metric;         // the metric field on it, one tensor per cell (what
+                                          // the surface spacing is measured in)
+};
+
 struct AdaptCallbacks {
-  // The mesh of a cycle; `sources` is empty for cycle 0, else the previous solution's metric.
-  std::function<Mesh(int cycle, std::span<const MetricSource> sources)> make_mesh;
+  std::function<Mesh(int cycle, const MeshRequest& request)> make_mesh;
   // Solves on `mesh`; `state` holds one Conserved per cell: the transferred solution (or, in
   // cycle 0, empty: the solver starts from its free stream) on entry, the solution on exit.
   std::function<SolveOutcome(int cycle, const Mesh& mesh, std::vector<Conserved>& state)> solve;

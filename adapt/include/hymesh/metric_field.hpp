@@ -29,6 +29,13 @@ struct MetricFieldOptions {
   double h_min = 1e-6;
   double h_max = 1e3;
   double max_aspect = 1e3;    // largest ratio of spacings h2 / h1 in one metric
+  // The same cap for the cells that are not adapted (viscous layers), 0: max_aspect. The cap of
+  // the adapted cells is what the split-tree can build (hymesh adapt sets it to the tree's
+  // aspect-ratio limit) and refines the coarse direction; the layers are anisotropic by
+  // extrusion, and their metric is read along the wall (surface_spacing.hpp): with the tree's cap
+  // of 4 the normal curvature of density at the wall (a layer 1e-4 thick) would set the spacing
+  // along the wall.
+  double max_aspect_unadapted = 0.0;
   double gradation = 1.5;     // beta > 1; 0 turns gradation off
   // Eigenvalue floor of |H| relative to the field's largest, only to keep det|H| > 0 in the Lp
   // formula. It must stay far below any real curvature: through the Lp scaling a floor of 1e-10

@@ -17,6 +17,8 @@
 // Cells then grow about as m^2. Meshes to mimic ([[spacing_mesh]]) cannot be scaled and are
 // refused.
 #include <filesystem>
+#include <span>
+#include <string_view>
 #include <vector>
 
 #include "hymesh/case_file.hpp"
@@ -35,6 +37,16 @@ Case uniformly_refined_case(const Case& base, int m, const std::filesystem::path
 // Each segment of a closed loop split into m equal pieces, in loop order (the closing segment
 // too): m times the points, the originals at every m-th position.
 std::vector<Vec2> split_loop_segments(const std::vector<Vec2>& points, int m);
+// The same with pieces[i] (>= 1) equal pieces for segment i, which starts at points[i].
+std::vector<Vec2> split_loop_segments(const std::vector<Vec2>& points, std::span<const Index> pieces);
+
+// Writes the single loop of the loop file `source` to `out` with segment i split into pieces[i]
+// equal pieces (one per segment of the loop as read_loop_file gives it), `how` in the header
+// comment. A name on an original point names the segment starting there; the inserted points
+// carry none, so they take the segment's name by the reader's rule (geometry_io.hpp).
+// InputError if the file holds more than one loop or `pieces` does not match it.
+void write_split_loop_file(const std::filesystem::path& source, std::span<const Index> pieces,
+                           const std::filesystem::path& out, std::string_view how);
 
 // The implied metric (metric.hpp) of every non-viscous cell of `base` with all spacings
 // multiplied by `factor` (> 0), each over the cell's bounding box. Cells whose implied metric is

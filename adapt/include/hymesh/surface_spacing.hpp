@@ -1,0 +1,87 @@
+#pragma once
+// Metric-driven surface spacing: the adaptation loop's way to reach the wall.
+//
+// The split-tree follows the solution's metric, but the body's segments and the viscous layers
+// extruded from them follow the geometry whatever the metric asks (docs/adapt/README.md: the
+// adapted drag sequence stalled because the shock feet and the trailing edge, where the pressure
+// is integrated, kept the geometry's 0.01-chord wall cells). So each adapted cycle meshes a body
+// whose polygon is the case's own with its segments split where the metric asks:
+//
+//  1. Each segment's length in the previous solution's metric, integrated along the wall: the
+//     previous mesh's wall edges lying on the segment, each measured in the metric of the cell
+//     it bounds (thesis eq. 3.4). The field is cell-wise, so this is its exact length along the
+//     wall; the wall cells are the viscous first layer, whose metric comes from the same Lp
+//     normalisation as the rest (metric_field.hpp), only not graded.
+//  2. ceil(metric length) equal pieces, at least one: never coarser than the original polygon, so
+//     the adapted and the uniform sequences keep the same discrete geometry (every original point
+//     stays, the new ones lie on the original segments).
+//  3. Gradation along the loop: the spacing each segment asks for (its length over its metric
+//     length) is limited so that neighbours' spacings differ by at most `gradation`, or by the
+//     original polygon's own ratio where that is larger (a fixed geometry's ratio cannot be
+//     repaired by splitting without refining it everywhere); then each segment takes the whole
+//     number of pieces that meets its graded spacing. Whole pieces add at most a factor
+//     n / (n - 1) to a neighbour ratio (n >= 2 pieces; 2 between one and two pieces, which no
+//     limit below 2 could avoid without splitting the whole loop). The viscous stacks take their
+//     height from the local surface spacing (viscous.hpp), so this keeps the layer front smooth.
+//
+// The viscous layers keep the case's first height and growth: the layer then stops where its
+// cells reach unit aspect ratio against the finer surface. The metric's own normal spacing at the
+// wall is recorded (SurfaceSpacingStats) to show whether the first height is ever too coarse for
+// it.
+#include <filesystem>
+#include <span>
+#include <vector>
+
+#include "hymesh/case_file.hpp"
+#include "hymesh/mesh.hpp"
+#include "hymesh/metric.hpp"
+
+namespace hymesh {
+
+struct SurfaceSpacingOptions {
+  double gradation = 1.5;     // > 1: largest ratio of neighbouring piece lengths along a loop
+  Index max_pieces = 100000;  // per segment; more is an error (a metric gone wrong), not clamped
+};
+
+// The metric seen along one closed loop's segments.
+struct SegmentMetric {
+  std::vector<double> metric_length;   // per segment; NaN where no wall edge of the mesh lies on it
+  std::vector<double> normal_spacing;  // smallest spacing the metric asks normal to the segment
+};
+
+// Segment i joins loop[i] -> loop[(i + 1) % n]. `metric` holds one tensor per cell of `mesh`. A
+// boundary edge of the mesh belongs to a segment when both its ends lie on it (to 1e-9 of the
+// segment's length; the mesher's points on a segment are computed, not exact).
+SegmentMetric measure_segments(const Mesh& mesh, std::span<const Metric> metric,
+                               std::span<const Vec2> loop);
+
+// Pieces per segment (step 2 and 3 above; a NaN metric length keeps the segment whole). For
+// neighbours i, j with pieces of length h = L / n and r = max(gradation, L_j / L_i):
+// h_j <= r h_i n_i / (n_i - 1) when n_i >= 2, h_j <= r h_i when n_i = 1, and n_i >= the ceil of
+// segment i's metric length. InputError if gradation <= 1, a metric length is negative or
+// infinite, or a segment would need more than max_pieces.
+std::vector<Index> segment_pieces(std::span<const Vec2> loop, std::span<const double> metric_length,
+                                  const SurfaceSpacingOptions& options);
+
+struct SurfaceSpacingStats {
+  Index segments = 0;            // of all bodies
+  Index pieces = 0;              // segments after splitting
+  Index split_segments = 0;      // segments the metric split
+  Index graded_segments = 0;     // segments split further only by the gradation
+  Index unmeasured_segments = 0; // no wall edge of the previous mesh on them (kept whole)
+  double max_pieces_per_segment = 0.0;
+  // The metric's normal spacing at the wall: smallest and median over segments, and the smallest
+  // first-layer height of the bodies, to compare (layers finer than the metric there already).
+  double min_normal_spacing = 0.0, median_normal_spacing = 0.0, first_height = 0.0;
+};
+
+// The case with every body's loop file rewritten into `dir` (created if needed) as
+// `<stem>_surface.dat`, its segments split by segment_pieces on the metric `metric` of `mesh`
+// (the previous cycle's mesh and the metric its solution asks for). Bodies without a loop on the
+// mesh's boundary, or with no wall edges matched, keep their segments. The outer boundary is
+// unchanged. A body file must hold one loop (InputError otherwise).
+Case surface_refined_case(const Case& base, const Mesh& mesh, std::span<const Metric> metric,
+                          const SurfaceSpacingOptions& options, const std::filesystem::path& dir,
+                          SurfaceSpacingStats* stats = nullptr);
+
+}  // namespace hymesh

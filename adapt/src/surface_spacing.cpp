@@ -1,0 +1,221 @@
+#include "hymesh/surface_spacing.hpp"
+
+#include <algorithm>
+#include <cstdint>
+#include <cmath>
+#include <deque>
+#include <fmt/format.h>
+#include <limits>
+#include <numbers>
+#include <unordered_map>
+
+#include "hymesh/error.hpp"
+#include "hymesh/geometry_io.hpp"
+#include "hymesh/uniform_refinement.hpp"
+
+namespace hymesh {
+
+namespace {
+
+// Relative slack of the ceil: a segment whose metric length is 2 up to round-off is two pieces.
+constexpr double kCeilSlack = 1e-6;
+// A mesh point lies on a segment within this fraction of the segment's length.
+constexpr double kOnSegment = 1e-9;
+
+double distance_to_segment(Vec2 p, Vec2 a, Vec2 b) {
+  const Vec2 ab = b - a;
+  const double t = std::clamp(dot(p - a, ab) / dot(ab, ab), 0.0, 1.0);
+  return norm(p - (a + t * ab));
+}
+
+std::uint64_t edge_key(Index a, Index b) {
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
+         static_cast<std::uint32_t>(b);
+}
+
+// The loop of a body as the mesher places it (case_file.cpp build_geometry: scale, rotation,
+// translation, in that order).
+std::vector<Vec2> placed_points(const CaseBody& b, const std::vector<Vec2>& raw) {
+  const double t = b.rotation_deg * (std::numbers::pi / 180.0), ct = std::cos(t), st = std::sin(t);
+  std::vector<Vec2> out;
+  out.reserve(raw.size());
+  for (const Vec2& p : raw) {
+    const Vec2 q = b.scale * p;
+    out.push_back(Vec2{ct * q.x - st * q.y, st * q.x + ct * q.y} + b.translation);
+  }
+  return out;
+}
+
+}  // namespace
+
+SegmentMetric measure_segments(const Mesh& mesh, std::span<const Metric> metric,
+                               std::span<const Vec2> loop) {
+  if (metric.size() != static_cast<std::size_t>(mesh.num_cells()))
+    throw InputError("surface spacing", fmt::format("{} metrics for a mesh of {} cells",
+                                                    metric.size(), mesh.num_cells()));
+  const std::size_t n = loop.size();
+  SegmentMetric out;
+  out.metric_length.assign(n, std::numeric_limits<double>::quiet_NaN());
+  out.normal_spacing.assign(n, std::numeric_limits<double>::infinity());
+  if (n < 3 || mesh.boundary.empty()) return out;
+
+  // The cell each boundary edge bounds: the boundary edge a -> b has the domain on its left, so
+  // it is an edge of the cell that lists a -> b counter-clockwise.
+  std::unordered_map<std::uint64_t, Index> edge_of;
+  edge_of.reserve(mesh.boundary.size() * 2);
+  for (std::size_t e = 0; e < mesh.boundary.size(); ++e)
+    edge_of.emplace(edge_key(mesh.boundary[e].a, mesh.boundary[e].b), static_cast<Index>(e));
+  std::vector<Index> cell_of(mesh.boundary.size(), kNoCell);
+  for (Index c = 0; c < mesh.num_cells(); ++c) {
+    const auto nodes = mesh.cell(c);
+    for (std::size_t k = 0; k < nodes.size(); ++k) {
+      const auto it = edge_of.find(edge_key(nodes[k], nodes[(k + 1) % nodes.size()]));
+      if (it != edge_of.end()) cell_of[static_cast<std::size_t>(it->second)] = c;
+    }
+  }
+
+  // Segments' boxes for a cheap rejection before the distance test.
+  std::vector<Box> boxes(n);
+  std::vector<double> tol(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 a = loop[i], b = loop[(i + 1) % n];
+    tol[i] = kOnSegment * norm(b - a);
+    boxes[i].include(a);
+    boxes[i].include(b);
+    boxes[i].lo = {boxes[i].lo.x - tol[i], boxes[i].lo.y - tol[i]};
+    boxes[i].hi = {boxes[i].hi.x + tol[i], boxes[i].hi.y + tol[i]};
+  }
+  auto inside = [](const Box& bx, Vec2 p) {
+    return p.x >= bx.lo.x && p.x <= bx.hi.x && p.y >= bx.lo.y && p.y <= bx.hi.y;
+  };
+  for (std::size_t e = 0; e < mesh.boundary.size(); ++e) {
+    const Index c = cell_of[e];
+    if (c == kNoCell) continue;
+    const Vec2 p = mesh.points[mesh.boundary[e].a], q = mesh.points[mesh.boundary[e].b];
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!inside(boxes[i], p) || !inside(boxes[i], q)) continue;
+      const Vec2 a = loop[i], b = loop[(i + 1) % n];
+      if (distance_to_segment(p, a, b) > tol[i] || distance_to_segment(q, a, b) > tol[i]) continue;
+      const Metric& m = metric[static_cast<std::size_t>(c)];
+      const double l = metric_length(m, q - p);
+      if (!std::isfinite(l))
+        throw InputError("surface spacing",
+                         fmt::format("cell {} has a non-finite metric at the wall", c));
+      double& total = out.metric_length[i];
+      total = std::isnan(total) ? l : total + l;
+      const Vec2 t = normalized(q - p);
+      out.normal_spacing[i] = std::min(out.normal_spacing[i], 1.0 / metric_length(m, {-t.y, t.x}));
+      break;
+    }
+  }
+  return out;
+}
+
+std::vector<Index> segment_pieces(std::span<const Vec2> loop, std::span<const double> metric_length,
+                                  const SurfaceSpacingOptions& options) {
+  if (!(options.gradation > 1.0) || !std::isfinite(options.gradation))
+    throw InputError("surface spacing",
+                     fmt::format("gradation {} must be above 1", options.gradation));
+  const std::size_t n = loop.size();
+  if (metric_length.size() != n)
+    throw InputError("surface spacing", fmt::format("{} metric lengths for {} segments",
+                                                    metric_length.size(), n));
+  std::vector<double> len(n);
+  for (std::size_t i = 0; i < n; ++i) len[i] = norm(loop[(i + 1) % n] - loop[i]);
+  auto checked = [&](std::size_t i, double pieces) {
+    if (pieces > static_cast<double>(options.max_pieces))
+      throw InputError("surface spacing",
+                       fmt::format("segment {} would need {:.0f} pieces (more than {})", i,
+                                   pieces, options.max_pieces));
+    return static_cast<Index>(pieces);
+  };
+  // The spacing each segment asks for, never coarser than the segment itself.
+  std::vector<double> h(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double l = metric_length[i];
+    h[i] = len[i];
+    if (std::isnan(l)) continue;
+    if (l < 0.0 || !std::isfinite(l))
+      throw InputError("surface spacing", fmt::format("segment {} has metric length {}", i, l));
+    if (l > 1.0) h[i] = len[i] / l;
+  }
+  // Graded as a continuous spacing along the loop, then made whole pieces: grading the piece
+  // counts themselves cannot go below a ratio of 2 between one and two pieces, so with a limit
+  // under 2 a single split would spread round the whole loop. The worklist revisits a segment
+  // only when a neighbour's spacing shrank; spacings only shrink and never below the finest
+  // asked for, so it ends.
+  std::deque<std::size_t> work;
+  std::vector<char> queued(n, 1);
+  for (std::size_t i = 0; i < n; ++i) work.push_back(i);
+  while (!work.empty() && n > 1) {
+    const std::size_t i = work.front();
+    work.pop_front();
+    queued[i] = 0;
+    for (const std::size_t j : {(i + n - 1) % n, (i + 1) % n}) {
+      // The original polygon's own ratio is allowed where it exceeds the limit.
+      const double allowed = std::max(options.gradation, len[j] / len[i]) * h[i];
+      if (h[j] <= allowed * (1.0 + 1e-12)) continue;
+      h[j] = allowed;
+      if (!queued[j]) {
+        queued[j] = 1;
+        work.push_back(j);
+      }
+    }
+  }
+  std::vector<Index> pieces(n);
+  for (std::size_t i = 0; i < n; ++i)
+    pieces[i] = checked(i, std::max(1.0, std::ceil(len[i] / h[i] - kCeilSlack)));
+  return pieces;
+}
+
+Case surface_refined_case(const Case& base, const Mesh& mesh, std::span<const Metric> metric,
+                          const SurfaceSpacingOptions& options, const std::filesystem::path& dir,
+                          SurfaceSpacingStats* stats) {
+  Case c = base;
+  SurfaceSpacingStats st;
+  st.first_height = std::numeric_limits<double>::infinity();
+  std::vector<double> normal;
+  for (CaseBody& b : c.bodies) {
+    if (b.first_height > 0.0) st.first_height = std::min(st.first_height, b.first_height);
+    const LoopFile f = read_loop_file(b.file);
+    if (f.loops.size() != 1)
+      throw InputError(b.file.string(),
+                       fmt::format("metric surface spacing needs one loop per body file, found {}",
+                                   f.loops.size()));
+    const std::vector<Vec2> placed = placed_points(b, f.loops.front().points);
+    const SegmentMetric sm = measure_segments(mesh, metric, placed);
+    std::vector<Index> first(placed.size(), 1);
+    for (std::size_t i = 0; i < placed.size(); ++i) {
+      const double l = sm.metric_length[i];
+      if (std::isnan(l)) {
+        ++st.unmeasured_segments;
+        continue;
+      }
+      first[i] = static_cast<Index>(std::max(1.0, std::ceil(l - kCeilSlack)));
+      normal.push_back(sm.normal_spacing[i]);
+    }
+    const std::vector<Index> pieces = segment_pieces(placed, sm.metric_length, options);
+    st.segments += static_cast<Index>(placed.size());
+    for (std::size_t i = 0; i < pieces.size(); ++i) {
+      st.pieces += pieces[i];
+      if (first[i] > 1) ++st.split_segments;
+      else if (pieces[i] > 1) ++st.graded_segments;
+      st.max_pieces_per_segment = std::max(st.max_pieces_per_segment, static_cast<double>(pieces[i]));
+    }
+    std::filesystem::create_directories(dir);
+    const std::filesystem::path out = dir / fmt::format("{}_surface.dat", b.file.stem().string());
+    write_split_loop_file(b.file, pieces, out,
+                          "with its segments split by the solution's metric (hymesh adapt)");
+    b.file = out;
+  }
+  if (!normal.empty()) {
+    std::sort(normal.begin(), normal.end());
+    st.min_normal_spacing = normal.front();
+    st.median_normal_spacing = normal[normal.size() / 2];
+  }
+  if (!std::isfinite(st.first_height)) st.first_height = 0.0;
+  if (stats) *stats = st;
+  return c;
+}
+
+}  // namespace hymesh

@@ -1,0 +1,217 @@
+// Metric-driven surface spacing: segments measured in the metric along the wall, split into whole
+// pieces, graded along the loop, the original polygon kept, and the hybrid mesh of the refined
+// case valid.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+#include <string>
+
+#include "hymesh/case_file.hpp"
+#include "hymesh/error.hpp"
+#include "hymesh/geometry_io.hpp"
+#include "hymesh/mesh_families.hpp"
+#include "hymesh/pipeline.hpp"
+#include "hymesh/surface_spacing.hpp"
+#include "hymesh/uniform_refinement.hpp"
+#include "hymesh/validity.hpp"
+
+namespace fs = std::filesystem;
+using namespace hymesh;
+
+namespace {
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() /
+                     ("hymesh_test_surface_" + name + "_" +
+                      std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
+  fs::remove_all(d);
+  return d;
+}
+
+double distance_to_segment(Vec2 p, Vec2 a, Vec2 b) {
+  const Vec2 ab = b - a;
+  const double t = std::clamp(dot(p - a, ab) / dot(ab, ab), 0.0, 1.0);
+  return norm(p - (a + t * ab));
+}
+
+// The gradation property segment_pieces promises (surface_spacing.hpp) for every pair of
+// neighbours of the closed loop.
+void expect_graded(std::span<const Vec2> loop, std::span<const Index> pieces, double beta) {
+  const std::size_t n = loop.size();
+  for (std::size_t i = 0; i < n; ++i)
+    for (const std::size_t j : {(i + n - 1) % n, (i + 1) % n}) {
+      const double li = norm(loop[(i + 1) % n] - loop[i]), lj = norm(loop[(j + 1) % n] - loop[j]);
+      const double hi = li / pieces[i], hj = lj / pieces[j];
+      const double r = std::max(beta, lj / li);
+      const double whole = pieces[i] >= 2 ? pieces[i] / (pieces[i] - 1.0) : 1.0;
+      EXPECT_LE(hj, r * hi * whole * (1.0 + 1e-9)) << "segments " << i << ", " << j;
+    }
+}
+
+}  // namespace
+
+// On the unit square's quad grid the wall is the square: a metric asking for half the side along
+// x splits the bottom and top in two and leaves the sides (spacing 1 along y) whole.
+TEST(SurfaceSpacing, HalfSpacingAlongASegmentSplitsItInTwo) {
+  FamilyOptions fo;
+  fo.base = 8;
+  const Mesh m = family_mesh(MeshFamily::quads, 0, fo);
+  const std::vector<Vec2> square{{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+
+  const std::vector<Metric> iso(m.num_cells(), isotropic_metric(0.5));
+  const SegmentMetric a = measure_segments(m, iso, square);
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_NEAR(a.metric_length[i], 2.0, 1e-12);
+    EXPECT_NEAR(a.normal_spacing[i], 0.5, 1e-12);
+  }
+  EXPECT_EQ(segment_pieces(square, a.metric_length, {}), (std::vector<Index>{2, 2, 2, 2}));
+
+  const std::vector<Metric> aniso(m.num_cells(), metric_from_spacing(0.5, 1.0, {1.0, 0.0}));
+  const SegmentMetric b = measure_segments(m, aniso, square);
+  EXPECT_NEAR(b.metric_length[0], 2.0, 1e-12);
+  EXPECT_NEAR(b.metric_length[1], 1.0, 1e-12);
+  EXPECT_NEAR(b.normal_spacing[0], 1.0, 1e-12);  // across the bottom: y spacing
+  SurfaceSpacingOptions wide;
+  wide.gradation = 2.5;  // lets 1/2 sit next to 1
+  EXPECT_EQ(segment_pieces(square, b.metric_length, wide), (std::vector<Index>{2, 1, 2, 1}));
+  // With the default limit the sides follow their neighbours' half spacing.
+  EXPECT_EQ(segment_pieces(square, b.metric_length, {}), (std::vector<Index>{2, 2, 2, 2}));
+
+  // A loop the mesh's boundary does not hold is not measured.
+  const std::vector<Vec2> elsewhere{{2, 0}, {3, 0}, {3, 1}};
+  const SegmentMetric c = measure_segments(m, iso, elsewhere);
+  for (double l : c.metric_length) EXPECT_TRUE(std::isnan(l));
+  EXPECT_EQ(segment_pieces(elsewhere, c.metric_length, {}), (std::vector<Index>{1, 1, 1}));
+}
+
+// A spike of 20 pieces on one segment of a 64-gon grades down along the loop both ways; the far
+// side stays whole; the whole-piece property holds everywhere.
+TEST(SurfaceSpacing, GradationHoldsAlongTheLoop) {
+  std::vector<Vec2> circle;
+  for (int k = 0; k < 64; ++k) {
+    const double t = 2.0 * std::numbers::pi * k / 64;
+    circle.push_back({std::cos(t), std::sin(t)});
+  }
+  std::vector<double> asked(64, 0.5);
+  asked[10] = 20.0;
+  for (const double beta : {1.5, 2.0, 1.2}) {
+    SurfaceSpacingOptions o;
+    o.gradation = beta;
+    const std::vector<Index> p = segment_pieces(circle, asked, o);
+    EXPECT_EQ(p[10], 20);
+    expect_graded(circle, p, beta);
+    EXPECT_EQ(p[42], 1) << beta;  // the opposite side
+    EXPECT_GE(p[9], 20 / beta - 1);
+    EXPECT_GE(p[11], 20 / beta - 1);
+    for (std::size_t i = 0; i < 64; ++i) EXPECT_GE(p[i], 1);
+    // Monotone down from the spike on each side.
+    for (int k = 11; k < 30; ++k) EXPECT_LE(p[k + 1], p[k]) << beta << " at " << k;
+    for (int k = 10; k > -10; --k) EXPECT_LE(p[(k + 63) % 64], p[(k + 64) % 64]) << beta << " at " << k;
+  }
+  // The original polygon's own ratio is allowed: a short segment between long ones forces nothing.
+  const std::vector<Vec2> uneven{{0, 0}, {1, 0}, {1.01, 0}, {2, 0}, {2, 1}, {0, 1}};
+  const std::vector<Index> q = segment_pieces(uneven, std::vector<double>(6, 0.9), {});
+  EXPECT_EQ(q, (std::vector<Index>(6, 1)));
+  // ... and a metric length of 1 up to round-off is one piece.
+  EXPECT_EQ(segment_pieces(uneven, std::vector<double>(6, 1.0 + 1e-12), {}), q);
+}
+
+TEST(SurfaceSpacing, SplitKeepsEveryGeometryPoint) {
+  const std::vector<Vec2> tri{{0, 0}, {3, 0}, {0, 2}};
+  const std::vector<Index> pieces{3, 1, 2};
+  const std::vector<Vec2> s = split_loop_segments(tri, pieces);
+  ASSERT_EQ(s.size(), 6u);
+  EXPECT_EQ(s[0].x, 0.0);
+  EXPECT_EQ(s[3].x, 3.0);  // the second original point, after three pieces
+  EXPECT_EQ(s[4].y, 2.0);
+  EXPECT_NEAR(s[1].x, 1.0, 1e-15);
+  EXPECT_NEAR(s[5].y, 1.0, 1e-15);
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    double d = 1e300;
+    for (std::size_t i = 0; i < 3; ++i) d = std::min(d, distance_to_segment(s[k], tri[i], tri[(i + 1) % 3]));
+    EXPECT_LT(d, 1e-15);
+  }
+}
+
+TEST(SurfaceSpacing, RefusesBadInput) {
+  const std::vector<Vec2> tri{{0, 0}, {1, 0}, {0, 1}};
+  SurfaceSpacingOptions o;
+  o.gradation = 1.0;
+  EXPECT_THROW(segment_pieces(tri, std::vector<double>(3, 1.0), o), InputError);
+  EXPECT_THROW(segment_pieces(tri, std::vector<double>{1.0, -1.0, 1.0}, {}), InputError);
+  EXPECT_THROW(segment_pieces(tri, std::vector<double>{1.0, INFINITY, 1.0}, {}), InputError);
+  EXPECT_THROW(segment_pieces(tri, std::vector<double>(2, 1.0), {}), InputError);
+  SurfaceSpacingOptions few;
+  few.max_pieces = 10;
+  EXPECT_THROW(segment_pieces(tri, std::vector<double>{50.0, 1.0, 1.0}, few), InputError);
+  FamilyOptions fo;
+  const Mesh m = family_mesh(MeshFamily::quads, 0, fo);
+  EXPECT_THROW(measure_segments(m, std::vector<Metric>(3), tri), InputError);
+}
+
+// The loop's own use: the NACA 0012 case meshed, a metric asking for 1e-3 along the wall near the
+// upper shock foot (x ~ 0.6) and nothing elsewhere; the refined case keeps all 257 points, splits
+// only there (and its graded neighbours), and the full hybrid pipeline meshes it validly with the
+// layers on the finer surface.
+TEST(SurfaceSpacing, RefinedNacaCaseMeshesValidly) {
+  const Case base = read_case(fs::path(HYMESH_SOURCE_DIR) / "cases/naca0012");
+  const Mesh m = run_pipeline(base, Stage::full).mesh;
+  const Vec2 foot{0.6, 0.045};
+  auto near_foot = [&](Vec2 p) { return norm(p - foot) < 0.03; };
+  std::vector<Metric> metric(m.num_cells());
+  for (Index c = 0; c < m.num_cells(); ++c)
+    metric[c] = isotropic_metric(near_foot(cell_centroid(m, c)) ? 1e-3 : 1.0);
+
+  const fs::path dir = fresh_dir("naca");
+  SurfaceSpacingStats st;
+  const Case refined = surface_refined_case(base, m, metric, {}, dir, &st);
+  EXPECT_EQ(refined.bodies[0].first_height, base.bodies[0].first_height);
+  EXPECT_EQ(st.unmeasured_segments, 0);
+  EXPECT_EQ(st.segments, 257);
+  EXPECT_GT(st.split_segments, 0);
+  EXPECT_GT(st.graded_segments, 0);
+  EXPECT_LT(st.split_segments + st.graded_segments, 60);  // only around the foot
+  EXPECT_GT(st.pieces, st.segments);
+
+  const RawLoop original = read_loop_file(base.bodies[0].file).loops.at(0);
+  const RawLoop split = read_loop_file(refined.bodies[0].file).loops.at(0);
+  ASSERT_EQ(static_cast<Index>(split.points.size()), st.pieces);
+  // Every original point, in order; every new one on the original polygon.
+  std::size_t k = 0;
+  for (const Vec2& p : original.points) {
+    while (k < split.points.size() && !(split.points[k].x == p.x && split.points[k].y == p.y)) ++k;
+    ASSERT_LT(k, split.points.size()) << "original point lost";
+  }
+  const std::size_t n = original.points.size();
+  for (const Vec2& p : split.points) {
+    double d = 1e300;
+    for (std::size_t i = 0; i < n; ++i)
+      d = std::min(d, distance_to_segment(p, original.points[i], original.points[(i + 1) % n]));
+    EXPECT_LT(d, 1e-14);
+  }
+
+  const PipelineResult pr = run_pipeline(refined, Stage::full);
+  const ValidityReport v = check_mesh(pr.mesh);
+  EXPECT_TRUE(v.ok()) << (v.problems.empty() ? "" : v.problems.front());
+  // The wall of the new mesh is the refined polygon; near the foot its edges meet the metric.
+  const int wall = pr.mesh.find_marker("wall");
+  Index wall_edges = 0;
+  for (const BoundaryEdge& e : pr.mesh.boundary) {
+    if (e.marker != wall) continue;
+    ++wall_edges;
+    const Vec2 a = pr.mesh.points[e.a], b = pr.mesh.points[e.b];
+    // Well inside the disc (a segment that only reaches into it was measured outside it).
+    if (norm(0.5 * (a + b) - foot) < 0.02) {
+      EXPECT_LE(norm(b - a), 1e-3 * (1.0 + 1e-9));
+    }
+  }
+  EXPECT_EQ(wall_edges, st.pieces);
+  Index viscous = 0, viscous_base = 0;
+  for (Region r : pr.mesh.cell_region) viscous += r == Region::viscous;
+  for (Region r : m.cell_region) viscous_base += r == Region::viscous;
+  EXPECT_GT(viscous, viscous_base);  // the layers follow the finer surface
+  fs::remove_all(dir);
+}
