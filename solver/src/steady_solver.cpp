@@ -192,16 +192,17 @@ SolveResult solve_steady(const EulerProblem& problem_in, const SolverOptions& op
       // forces have settled, freeze. The forces matter: a limiter frozen while a shock still
       // moves keeps limiting where the shock was, and the converged solution then depends on
       // when that happened (a 33k-cell M 0.8 O-grid frozen at iteration ~60 converged to CL
-      // 0.3252; its live limiter rings about the settled CL 0.3221 +- 1e-4). Before one order
-      // the ringing comes from a CFL number the live limiter does not support (a first-order
-      // Jacobian stepping a shock through a switching limiter): on the M 3 ramp's triangles CFL
-      // 300 left cells at Mach 8 ahead of the shock, which a freeze would have kept and CFL 20
-      // heals. So halve the live ceiling first, and freeze once it is down to the starting CFL
-      // number. Explicit runs keep the plain rule.
-      // Before one order, "no new minimum" is not enough: a start-up transient raises the
-      // residual above its first value (the M 3 ramp's 192 x 160 quads: 14 -> 112 by iteration
-      // 20, below 14 again by 55, then falling steadily at CFL 300). Ringing is a residual
-      // below its start that stopped falling.
+      // 0.3252; its live limiter rings about the settled CL 0.3221 +- 1e-4). Past one order with
+      // the forces still moving, the CFL number stays: on our hybrid NACA 0012 meshes that is
+      // the circulation building up, and lower CFL numbers only slow it.
+      // Before one order the ringing comes from a CFL number the live limiter does not support
+      // (a first-order Jacobian stepping a shock through a switching limiter): on the M 3 ramp's
+      // triangles CFL 300 left cells at Mach 8 ahead of the shock, which a freeze would have
+      // kept and CFL 20 heals. So the implicit scheme halves its live ceiling, and freezes once
+      // it is down to the starting CFL number. "No new minimum" alone is not ringing there: a
+      // start-up transient raises the residual above its first value (the M 3 ramp's 192 x 160
+      // quads: 14 -> 112 by iteration 20, below 14 again by 55, then falling steadily at CFL
+      // 300); ringing is a residual below its start that stopped falling.
       const bool past_one_order = std::log10(res0 / res_best) >= 1.0;
       const bool ringing = !past_one_order && implicit &&
                            ringing_below(result.history, res, opt.freeze_limiter_stall, res0);
@@ -212,8 +213,6 @@ SolveResult solve_steady(const EulerProblem& problem_in, const SolverOptions& op
         stall_cap = opt.cfl_max;
         since_best = 0;
       } else if (ringing) {
-        // (Past one order, with forces still moving, the CFL number stays: on our hybrid NACA
-        // 0012 meshes that is the circulation building up, and lower CFL numbers only slow it.)
         stall_cap = std::max(opt.cfl, 0.5 * std::min(stall_cap, cfl));
         cfl = std::min(cfl, stall_cap);
         since_best = 0;

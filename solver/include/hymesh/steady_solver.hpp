@@ -39,9 +39,12 @@ struct SolverOptions {
   // (<= 0: never frozen).
   double freeze_limiter_orders = 4.0;
   // ... or once the residual, having dropped at least one order, has not reached a new minimum
-  // for this many iterations (limiter "ringing" stalls convergence; <= 0: never). A stall before
-  // one order halves the implicit CFL ceiling of the live limiter instead (not below cfl; at cfl
-  // the next stall freezes): a CFL number the live limiter does not support rings from the start.
+  // for this many iterations (limiter "ringing" stalls convergence; <= 0: never). Implicit, a
+  // residual that is below its start but has not dropped one order and stopped falling (its
+  // minimum over the last freeze_limiter_stall iterations within 10 % of the window before)
+  // halves the live limiter's CFL ceiling instead (not below cfl; at cfl the next such stall
+  // freezes): a CFL number the live limiter does not support rings from the start. With the
+  // limiter frozen, a stall before the end game halves the ceiling too.
   int freeze_limiter_stall = 25;
   // The stall freeze also waits until CL, CD and CM have each varied by no more than this over
   // those freeze_limiter_stall iterations (a shock still moving; <= 0: no such wait).
