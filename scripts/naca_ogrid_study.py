@@ -157,7 +157,12 @@ def main():
             if not vals:
                 continue
             est = richardson(vals)
-            why = "not monotone" if len(vals) >= 3 else "fewer than 3 levels"
+            if len(vals) < 3:
+                why = "fewer than 3 levels"
+            elif (vals[-3] - vals[-2] > 0) == (vals[-2] - vals[-1] > 0):
+                why = "differences grow"
+            else:
+                why = "not monotone"
             pub = PUBLISHED[mach][q]
             vs_pub = f"{100 * (vals[-1] - pub) / pub:+.2f} %" if pub else f"{vals[-1]:.6f} (exact 0)"
             if est is None:
