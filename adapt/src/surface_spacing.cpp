@@ -22,12 +22,6 @@ constexpr double kCeilSlack = 1e-6;
 // A mesh point lies on a segment within this fraction of the segment's length.
 constexpr double kOnSegment = 1e-9;
 
-double distance_to_segment(Vec2 p, Vec2 a, Vec2 b) {
-  const Vec2 ab = b - a;
-  const double t = std::clamp(dot(p - a, ab) / dot(ab, ab), 0.0, 1.0);
-  return norm(p - (a + t * ab));
-}
-
 std::uint64_t edge_key(Index a, Index b) {
   return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
          static_cast<std::uint32_t>(b);

@@ -16,15 +16,6 @@ namespace hymesh {
 
 namespace {
 
-double point_segment_distance(Vec2 p, Vec2 a, Vec2 b) {
-  const Vec2 d = b - a;
-  const double l2 = d.x * d.x + d.y * d.y;
-  double t = l2 > 0.0 ? ((p.x - a.x) * d.x + (p.y - a.y) * d.y) / l2 : 0.0;
-  t = std::clamp(t, 0.0, 1.0);
-  const Vec2 q{a.x + t * d.x - p.x, a.y + t * d.y - p.y};
-  return std::hypot(q.x, q.y);
-}
-
 // Smallest distance between non-neighbouring parts of one loop: a point against segments that
 // do not share a corner region with it (more than `skip` segments away along the loop).
 double self_clearance(const std::vector<Vec2>& loop, std::size_t skip) {
@@ -34,7 +25,7 @@ double self_clearance(const std::vector<Vec2>& loop, std::size_t skip) {
     for (std::size_t j = 0; j < n; ++j) {
       const std::size_t ahead = (j + n - i) % n, behind = (i + n - j) % n;
       if (ahead <= skip || behind <= skip + 1) continue;
-      best = std::min(best, point_segment_distance(loop[i], loop[j], loop[(j + 1) % n]));
+      best = std::min(best, distance_to_segment(loop[i], loop[j], loop[(j + 1) % n]));
     }
   return best;
 }
@@ -109,7 +100,7 @@ double loop_distance(const std::vector<Vec2>& a, const std::vector<Vec2>& b) {
     const auto& q = pass == 0 ? b : a;
     for (Vec2 v : p)
       for (std::size_t j = 0; j < q.size(); ++j)
-        best = std::min(best, point_segment_distance(v, q[j], q[(j + 1) % q.size()]));
+        best = std::min(best, distance_to_segment(v, q[j], q[(j + 1) % q.size()]));
   }
   return best;
 }
@@ -190,7 +181,7 @@ RandomGeometry random_geometry(std::uint64_t seed, const RandomGeometryOptions& 
         double best = std::numeric_limits<double>::infinity();
         for (Vec2 p : accepted[i].loop)
           for (std::size_t s = 0; s < accepted[j].loop.size(); ++s) {
-            const double e = point_segment_distance(
+            const double e = distance_to_segment(
                 p, accepted[j].loop[s], accepted[j].loop[(s + 1) % accepted[j].loop.size()]);
             if (e < best) {
               best = e;

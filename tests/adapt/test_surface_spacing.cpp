@@ -31,12 +31,6 @@ fs::path fresh_dir(const std::string& name) {
   return d;
 }
 
-double distance_to_segment(Vec2 p, Vec2 a, Vec2 b) {
-  const Vec2 ab = b - a;
-  const double t = std::clamp(dot(p - a, ab) / dot(ab, ab), 0.0, 1.0);
-  return norm(p - (a + t * ab));
-}
-
 // The gradation property segment_pieces promises (surface_spacing.hpp) for every pair of
 // neighbours of the closed loop.
 void expect_graded(std::span<const Vec2> loop, std::span<const Index> pieces, double beta) {

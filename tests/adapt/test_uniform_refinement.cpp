@@ -23,12 +23,6 @@ fs::path fresh_dir(const std::string& name) {
   fs::remove_all(d);
   return d;
 }
-double distance_to_segment(Vec2 p, Vec2 a, Vec2 b) {
-  const Vec2 ab = b - a;
-  const double t = std::clamp(dot(p - a, ab) / dot(ab, ab), 0.0, 1.0);
-  const Vec2 d = p - (a + t * ab);
-  return std::sqrt(dot(d, d));
-}
 }  // namespace
 
 TEST(UniformRefinement, SplitSegmentsKeepThePolygon) {

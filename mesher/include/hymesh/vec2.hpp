@@ -1,5 +1,6 @@
 #pragma once
 // A 2D point or vector: two doubles, trivially copyable, stored in flat arrays.
+#include <algorithm>
 #include <cmath>
 
 namespace hymesh {
@@ -27,5 +28,13 @@ inline double norm(Vec2 a) { return std::hypot(a.x, a.y); }
 // The vector turned 90 degrees counter-clockwise.
 constexpr Vec2 perp(Vec2 a) { return {-a.y, a.x}; }
 inline Vec2 normalized(Vec2 a) { return a / norm(a); }
+// Distance from p to the segment ab (to a when a == b). A measure, not a decision: in/out and
+// crossing tests use predicates.hpp.
+inline double distance_to_segment(Vec2 p, Vec2 a, Vec2 b) {
+  const Vec2 d = b - a;
+  const double l2 = dot(d, d);
+  const double t = l2 > 0.0 ? std::clamp(dot(p - a, d) / l2, 0.0, 1.0) : 0.0;
+  return norm(p - (a + t * d));
+}
 
 }  // namespace hymesh
