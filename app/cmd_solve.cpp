@@ -136,6 +136,12 @@ void run_solve(const SolveArgs& a) {
   j["converged"] = r.converged;
   j["diverged"] = r.diverged;
   j["message"] = r.message;
+  j["limiter_refreshes"] = r.limiter_refreshes;
+  j["limiter_refresh_change"] = r.refresh_force_change;
+  j["limiter_settled"] = r.limiter_settled;
+  j["limiter_refresh_points"] = nlohmann::json::array();
+  for (const Forces& f : r.refresh_points)
+    j["limiter_refresh_points"].push_back({{"cl", f.cl}, {"cd", f.cd}, {"cm", f.cm}});
   j["cells"] = g.num_cells();
   j["faces"] = g.num_faces();
   j["threads"] = omp_get_max_threads();

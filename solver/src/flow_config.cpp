@@ -59,6 +59,7 @@ FlowConfig parse_flow_config(const std::string& text, const std::filesystem::pat
   r.allow(*flow,
           {"mach", "alpha_deg", "scheme", "flux", "entropy_fix", "order", "limiter", "venkat_k", "gradient_stencil", "wall_faces_in_gradient", "cfl",
            "cfl_max", "cfl_growth", "rk_stages", "iterations", "tolerance", "freeze_limiter_orders", "freeze_limiter_stall", "freeze_force_tolerance",
+           "limiter_refreshes", "limiter_refresh_orders", "refresh_force_tolerance", "limiter_refresh_weight",
            "linear_tolerance", "linear_iterations", "end_game_orders", "cfl_max_end_game", "linear_tolerance_end_game",
            "jacobian_reuse", "newton_krylov_orders", "cfl_max_newton", "chord", "moment_center", "vortex_correction",
            "boundary", "mesh"},
@@ -107,6 +108,10 @@ FlowConfig parse_flow_config(const std::string& text, const std::filesystem::pat
   c.solver.freeze_limiter_orders = r.number(*flow, "freeze_limiter_orders", c.solver.freeze_limiter_orders);
   c.solver.freeze_limiter_stall = r.integer(*flow, "freeze_limiter_stall", c.solver.freeze_limiter_stall, 0, 1 << 30);
   c.solver.freeze_force_tolerance = r.number(*flow, "freeze_force_tolerance", c.solver.freeze_force_tolerance);
+  c.solver.limiter_refreshes = r.integer(*flow, "limiter_refreshes", c.solver.limiter_refreshes, 0, 1000);
+  c.solver.limiter_refresh_orders = r.positive(*flow, "limiter_refresh_orders", c.solver.limiter_refresh_orders);
+  c.solver.refresh_force_tolerance = r.positive(*flow, "refresh_force_tolerance", c.solver.refresh_force_tolerance);
+  c.solver.limiter_refresh_weight = r.positive(*flow, "limiter_refresh_weight", c.solver.limiter_refresh_weight);
   c.solver.end_game_orders = r.number(*flow, "end_game_orders", c.solver.end_game_orders);
   c.solver.cfl_max_end_game = r.number(*flow, "cfl_max_end_game", c.solver.cfl_max_end_game);
   c.solver.linear_tolerance_end_game = r.number(*flow, "linear_tolerance_end_game", c.solver.linear_tolerance_end_game);

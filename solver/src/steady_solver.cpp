@@ -134,18 +134,78 @@ SolveResult solve_steady(const EulerProblem& problem_in, const SolverOptions& op
   const bool implicit = opt.scheme == TimeScheme::implicit_euler;
   double stall_cap = opt.cfl_max;  // implicit CFL ceiling before the end game, halved on stalls
 
+  // The residual of the first evaluation with the limiter frozen as it is now (at the freeze or
+  // the last refresh); refresh points are limiter_refresh_orders below it. Relative to this and
+  // not to the start: a free-stream start on fine O-grid cells can begin 2 orders above the
+  // level where the transient ends, and 6 orders from there left CL drifting 5e-6 per iteration.
+  double frozen_residual = -1.0;
+  Forces refresh_forces;  // at the last refresh point
+  std::vector<LimiterValues> phi_before;
+  if (!(opt.limiter_refresh_weight > 0.0 && opt.limiter_refresh_weight <= 1.0))
+    throw InputError("solver options",
+                     fmt::format("limiter_refresh_weight must be in (0, 1], not {}", opt.limiter_refresh_weight));
+  const auto drop_from_start = [&](double r) {
+    return res0 > 0.0 && r > 0.0 ? std::log10(res0 / r) : (r == 0.0 ? 16.0 : 0.0);
+  };
+
   for (int it = 0;; ++it) {
     compute_residual(problem, U, R, ws);
-    const double res = residual_norm(g, R);
+    double res = residual_norm(g, R);
     if (it == 0) res0 = res;
+    double drop = drop_from_start(res);
+    Forces forces = compute_forces(problem, ws, opt.forces);
+    bool refreshed = false;
+    if (limited && ws.freeze_limiter && frozen_residual < 0.0) frozen_residual = res;
+    if (limited && ws.freeze_limiter && opt.limiter_refreshes > 0 && !result.limiter_settled &&
+        (res <= frozen_residual * std::pow(10.0, -opt.limiter_refresh_orders) ||
+         drop >= opt.residual_drop_orders)) {
+      if (result.limiter_refreshes > 0) {
+        result.refresh_force_change = std::max({std::abs(forces.cl - refresh_forces.cl),
+                                                std::abs(forces.cd - refresh_forces.cd),
+                                                std::abs(forces.cm - refresh_forces.cm)});
+        result.limiter_settled = result.refresh_force_change <= opt.refresh_force_tolerance;
+      }
+      if (!result.limiter_settled && result.limiter_refreshes < opt.limiter_refreshes) {
+        refresh_forces = forces;
+        result.refresh_points.push_back(forces);
+        phi_before = ws.phi;
+        ws.freeze_limiter = false;
+        compute_residual(problem, U, R, ws);
+        ws.freeze_limiter = true;
+        if (opt.limiter_refresh_weight < 1.0) {
+          const double w = opt.limiter_refresh_weight;
+          for (std::size_t c = 0; c < ws.phi.size(); ++c)
+            for (int v = 0; v < 4; ++v) ws.phi[c][v] = w * ws.phi[c][v] + (1.0 - w) * phi_before[c][v];
+          compute_residual(problem, U, R, ws);
+        }
+        ++result.limiter_refreshes;
+        res = residual_norm(g, R);
+        drop = drop_from_start(res);
+        forces = compute_forces(problem, ws, opt.forces);
+        refreshed = true;
+        frozen_residual = res;
+        // The jump is the new limiter's, not a CFL number too high: no back-off, and the stall
+        // rules count from here, the end game's ceiling back at its maximum (the transient after
+        // a refresh halved it to cfl_max on the 131k-cell M 0.8 O-grid, and the rest of the
+        // drop then took 700 iterations).
+        res_prev = res;
+        res_best = res;
+        since_best = 0;
+        end_game_best = res;
+        end_game_stall = 0;
+        end_game_cap = opt.cfl_max_end_game;
+        if (newton) {
+          ws_nk = ws;
+          ws_nk.freeze_limiter = true;
+        }
+      }
+    }
     // A residual that jumps up means the CFL number outran what the first-order linearisation
     // of the (second-order) residual supports: back off, then ramp again.
-    if (opt.scheme == TimeScheme::implicit_euler && it > 0 && res > opt.cfl_backoff_ratio * res_prev)
+    if (opt.scheme == TimeScheme::implicit_euler && it > 0 && !refreshed && res > opt.cfl_backoff_ratio * res_prev)
       cfl = std::max(opt.cfl, 0.25 * cfl);
     const double res_before = it > 0 ? res_prev : res;
     res_prev = res;
-    const double drop = res0 > 0.0 && res > 0.0 ? std::log10(res0 / res) : (res == 0.0 ? 16.0 : 0.0);
-    const Forces forces = compute_forces(problem, ws, opt.forces);
     if (vortex)
       for (auto& bc : local.boundary)
         if (bc.kind == BcKind::farfield && bc.vortex_correction) bc.vortex_cl = forces.cl;
@@ -168,6 +228,11 @@ SolveResult solve_steady(const EulerProblem& problem_in, const SolverOptions& op
     if (drop >= opt.residual_drop_orders || res == 0.0) {
       result.converged = true;
       result.message = fmt::format("converged: residual dropped {:.2f} orders in {} iterations", drop, it);
+      if (result.limiter_refreshes > 0)
+        result.message += fmt::format("; limiter refreshed {} times, forces {} by {:.2g} between the last two",
+                                      result.limiter_refreshes,
+                                      result.limiter_settled ? "settled" : "NOT settled",
+                                      result.refresh_force_change);
       rec.time_s = seconds_since(t0);
       result.history.push_back(rec);
       if (opt.on_iteration) opt.on_iteration(it, res, drop, cfl, forces);

@@ -107,6 +107,51 @@ TEST(SteadySolver, EndGameReachesTheSameSolution) {
   EXPECT_NEAR(a.forces.cd, c.forces.cd, 1e-8);
 }
 
+TEST(SteadySolver, LimiterRefreshesReachAStateTheLiveLimiterKeeps) {
+  // A limiter frozen during the transient (here after 0.3 orders, the shock still forming) fixes
+  // phi of a state that is not the solution: the frozen problem converges, but evaluated with its
+  // own live limiter the converged state is far from steady. Refreshing phi (blended half and
+  // half) at each 5-order point until the forces stop changing must end on a state the live
+  // limiter nearly keeps.
+  auto rc = ramp_case(36, 24, 2);
+  const std::vector<Conserved> start(rc->geometry.num_cells(), to_conserved(rc->problem.reference));
+  SolverOptions so;
+  so.residual_drop_orders = 9.0;
+  so.max_iterations = 600;
+  so.cfl = 5.0;
+  so.cfl_max = 300.0;
+  so.freeze_limiter_orders = 0.3;
+  std::vector<Conserved> early = start, refreshed = start;
+  const SolveResult a = solve_steady(rc->problem, so, early);
+  so.limiter_refreshes = 10;
+  so.limiter_refresh_orders = 5.0;
+  so.refresh_force_tolerance = 1e-6;
+  so.limiter_refresh_weight = 0.5;
+  const SolveResult b = solve_steady(rc->problem, so, refreshed);
+  ASSERT_TRUE(a.converged) << a.message;
+  ASSERT_TRUE(b.converged) << b.message;
+  EXPECT_EQ(a.limiter_refreshes, 0);
+  EXPECT_GE(b.limiter_refreshes, 1);
+  EXPECT_TRUE(b.limiter_settled) << b.message;
+  EXPECT_EQ(b.refresh_points.size(), static_cast<std::size_t>(b.limiter_refreshes));
+  EXPECT_LE(b.refresh_force_change, 1e-6);
+  const auto live_residual = [&](const std::vector<Conserved>& U) {
+    return residual_norm(rc->geometry, compute_residual(rc->problem, U));
+  };
+  const double live_early = live_residual(early), live_refreshed = live_residual(refreshed);
+  // Measured: 0.65 early, 0.0067 refreshed (9 refreshes), from 5.4 at the start. Unblended
+  // (weight 1) the refreshes overshoot, do not settle in 10, and leave 0.16.
+  EXPECT_LT(live_refreshed, 0.05 * live_early) << live_early << " " << live_refreshed;
+}
+
+TEST(SteadySolver, LimiterRefreshWeightOutsideItsRangeIsRejected) {
+  auto rc = ramp_case(8, 6, 2);
+  std::vector<Conserved> U(rc->geometry.num_cells(), to_conserved(rc->problem.reference));
+  SolverOptions so;
+  so.limiter_refresh_weight = 0.0;
+  EXPECT_THROW(solve_steady(rc->problem, so, U), InputError);
+}
+
 TEST(SteadySolver, ExplicitRungeKuttaReducesTheResidual) {
   auto rc = ramp_case(24, 16, 1);
   std::vector<Conserved> U(rc->geometry.num_cells(), to_conserved(rc->problem.reference));

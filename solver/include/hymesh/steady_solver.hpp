@@ -49,6 +49,23 @@ struct SolverOptions {
   // The stall freeze also waits until CL, CD and CM have each varied by no more than this over
   // those freeze_limiter_stall iterations (a shock still moving; <= 0: no such wait).
   double freeze_force_tolerance = 5e-4;
+  // A frozen limiter belongs to the state it was frozen at: when that state is still far from the
+  // solution (a live limiter ringing about a slowly drifting shock), the frozen problem converges
+  // to another solution (the 131k-cell M 0.8 O-grid: frozen at CL 0.3416 with the forces
+  // settled to 1e-5, converged to 0.3493, and the live limiter restarted there drifts back).
+  // So, with the limiter frozen, once the residual has dropped limiter_refresh_orders below its
+  // value at the freeze (or the last refresh), or the run would otherwise stop converged, phi is
+  // recomputed from the current state and frozen again, up to
+  // limiter_refreshes times, until CL, CD and CM change by no more than refresh_force_tolerance
+  // between two such points: a fixed point of state and limiter (0: never refreshed).
+  // A refresh blends: phi = w phi(state) + (1 - w) phi(before), w = limiter_refresh_weight in
+  // (0, 1]. Unblended (w = 1) the state and the limiter keep overshooting each other: a coarse
+  // M 3 ramp frozen early does not settle in 10 refreshes (forces still changing 1.2e-4); with
+  // w 0.5 it settles in 9 (tests/solver/test_steady_solver.cpp).
+  int limiter_refreshes = 0;
+  double limiter_refresh_orders = 4.0;
+  double refresh_force_tolerance = 1e-4;
+  double limiter_refresh_weight = 0.5;
   GmresOptions gmres;
   // Implicit only: once the limiter is frozen (or off, or first order) and the residual has
   // dropped this many orders, the linear systems use the exact (second-order) Jacobian by
@@ -100,6 +117,13 @@ struct SolveResult {
   Forces forces;
   std::vector<IterationRecord> history;
   std::vector<WallPoint> wall_cp;  // at the final state
+  // Limiter refreshes done (SolverOptions::limiter_refreshes), and the largest change of CL, CD
+  // or CM between the last two refresh points (-1: fewer than two); settled when it was within
+  // refresh_force_tolerance.
+  int limiter_refreshes = 0;
+  double refresh_force_change = -1.0;
+  bool limiter_settled = false;
+  std::vector<Forces> refresh_points;  // the forces at each refresh point, before its refresh
 };
 
 // Marches `state` (one Conserved per cell; the initial guess on entry) to steady state.
