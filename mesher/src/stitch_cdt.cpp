@@ -70,12 +70,55 @@ std::vector<VH> insert_points(Cdt& cdt, std::span<const Vec2> points, const std:
   return handle;
 }
 
+// The angle at o of the triangle o-p-q is atan2(sine, cosine) of these (both scaled by |op| |oq|).
+struct ScaledAngle {
+  double sine, cosine;
+};
+inline ScaledAngle scaled_angle(Vec2 o, Vec2 p, Vec2 q) {
+  return {std::abs(cross(p - o, q - o)), dot(p - o, q - o)};
+}
+
 double min_angle(Vec2 a, Vec2 b, Vec2 c) {
   auto angle = [](Vec2 o, Vec2 p, Vec2 q) {
-    return std::atan2(std::abs(cross(p - o, q - o)), dot(p - o, q - o));
+    const ScaledAngle s = scaled_angle(o, p, q);
+    return std::atan2(s.sine, s.cosine);
   };
   return std::min({angle(a, b, c), angle(b, c, a), angle(c, a, b)});
 }
+
+// Compares angles with a fixed bar as min_angle and atan2 would, mostly without atan2: the
+// smoothing compares the fans of some 10^6 candidate points per stitch of an adapted mesh with
+// the best so far and keeps the value of few. sine * cos(bar) - cosine * sin(bar) is the sine
+// of angle - bar scaled by |op| |oq|; with the angle in [0, pi] and the bar in (0, 3) the
+// difference lies in (-pi, pi), so its sign is the sign of angle - bar. It decides where it is
+// clear by far more than its own rounding and atan2's (some 1e-15 against the 1e-9 asked);
+// elsewhere atan2 does, so every decision, ties included, is the one the computed angle gives.
+class AngleBar {
+ public:
+  explicit AngleBar(double bar)
+      : bar_(bar), cos_(std::cos(bar)), sin_(std::sin(bar)), filter_(bar > 0.0 && bar < 3.0) {}
+
+  // atan2(s.sine, s.cosine) < bar, or <= bar when or_equal.
+  bool below(ScaledAngle s, bool or_equal) const {
+    if (filter_) {
+      const double d = s.sine * cos_ - s.cosine * sin_;
+      const double tol = 1e-9 * (s.sine + std::abs(s.cosine));
+      if (d < -tol) return true;
+      if (d > tol) return false;
+    }
+    const double angle = std::atan2(s.sine, s.cosine);
+    return or_equal ? angle <= bar_ : angle < bar_;
+  }
+  // min_angle(a, b, c) < bar, or <= bar when or_equal.
+  bool min_angle_below(Vec2 a, Vec2 b, Vec2 c, bool or_equal) const {
+    return below(scaled_angle(a, b, c), or_equal) || below(scaled_angle(b, c, a), or_equal) ||
+           below(scaled_angle(c, a, b), or_equal);
+  }
+
+ private:
+  double bar_, cos_, sin_;
+  bool filter_;
+};
 
 double apex_angle(Vec2 x, Vec2 a, Vec2 b) {
   return std::atan2(std::abs(cross(a - x, b - x)), dot(a - x, b - x));
@@ -109,7 +152,12 @@ struct Item {
 class Refiner {
  public:
   Refiner(Cdt& cdt, const CdtRefinement& r, Index first_id)
-      : cdt_(cdt), r_(r), target_(r.min_angle_deg * kDeg), next_id_(first_id), first_id_(first_id) {
+      : cdt_(cdt),
+        r_(r),
+        target_(r.min_angle_deg * kDeg),
+        target_bar_(target_),
+        next_id_(first_id),
+        first_id_(first_id) {
     forced_apex_ = std::numbers::pi - 2.0 * target_;
     accept_apex_ = std::min(120.0 * kDeg, forced_apex_);
   }
@@ -261,8 +309,8 @@ class Refiner {
   bool badness(FH f, double& key) const {
     if (f->info().kept) return false;
     const Vec2 a = vec(f->vertex(0)), b = vec(f->vertex(1)), c = vec(f->vertex(2));
-    const double angle = min_angle(a, b, c);
-    if (angle < target_) {
+    if (target_bar_.min_angle_below(a, b, c, false)) {
+      const double angle = min_angle(a, b, c);
       if (r_.forced &&
           r_.forced({f->vertex(0)->info().id, f->vertex(1)->info().id, f->vertex(2)->info().id},
                     {a, b, c}))
@@ -425,6 +473,7 @@ class Refiner {
       while (++fc != first);
     }
     double best = std::max(old_min, hole_min) + 0.01 * kDeg;
+    AngleBar bar(best);
     Vec2 chosen = old;
     FH loc;
     Cdt::Locate_type lt;
@@ -432,9 +481,10 @@ class Refiner {
     const FH start = cdt_.locate(Point(old.x, old.y), lt, li);
     // Evaluating a point leaves the triangulation as it is, so many can be tried.
     auto consider = [&](Vec2 x) {
-      const Evaluation ev = evaluate({x, 0.0, start, old, {}, {}}, FH(), false);
+      const Evaluation ev = evaluate({x, 0.0, start, old, {}, {}}, FH(), false, &bar);
       if (ev.outcome != Outcome::fits || !(ev.fan_min > best)) return false;
       best = ev.fan_min;
+      bar = AngleBar(best);
       chosen = x;
       loc = ev.loc;
       return true;
@@ -578,8 +628,11 @@ class Refiner {
   // Whether c may be inserted: in the gap, visible from the candidate's walk start, its cavity
   // holding `must_go` (so the bad face goes) and the own edge's face, seeing no other front edge
   // of its cavity under more than accept_apex_, and no nearer than kNearest * spacing to a vertex
-  // it would join when `near_check`. Leaves the cavity's boundary in edges_.
-  Evaluation evaluate(const Candidate& c, FH must_go, bool near_check) {
+  // it would join when `near_check`. Leaves the cavity's boundary in edges_. With `must_beat`,
+  // the caller only wants a fit whose fan_min beats that bar: a point whose fan does not comes
+  // out rejected as soon as that shows, whatever else would have been found.
+  Evaluation evaluate(const Candidate& c, FH must_go, bool near_check,
+                      const AngleBar* must_beat = nullptr) {
     if (!std::isfinite(c.x.x) || !std::isfinite(c.x.y)) return {};
     const Point x(c.x.x, c.x.y);
     Evaluation e = walk(c.start, Point(c.from.x, c.from.y), x);
@@ -590,6 +643,16 @@ class Refiner {
     if (lt != Cdt::FACE && lt != Cdt::EDGE) return {};
     if (loc->info().side != 1 || loc->info().kept) return {};
     if (lt == Cdt::EDGE && loc->is_constrained(li)) return {Outcome::blocked, {loc, li}, FH(), 0.0};
+    // The edges of loc that bound the cavity (by CGAL's own rule: constrained, or the face
+    // beyond not in conflict) give fan faces before the cavity is searched; the boundary edge
+    // is reported from the face beyond, so a and b come in the order used below.
+    if (must_beat != nullptr)
+      for (int j = 0; j < 3; ++j) {
+        const VH a = loc->vertex(Cdt::ccw(j)), b = loc->vertex(Cdt::cw(j));
+        if (must_beat->min_angle_below(vec(a), vec(b), c.x, true) &&
+            (loc->is_constrained(j) || !cdt_.test_conflict(x, loc->neighbor(j))))
+          return {};
+      }
     faces_.clear();
     edges_.clear();
     cdt_.get_conflicts_and_boundary(x, std::back_inserter(faces_), std::back_inserter(edges_), loc);
@@ -597,6 +660,11 @@ class Refiner {
       return {};
     if (c.own.face != FH() && std::find(faces_.begin(), faces_.end(), c.own.face) == faces_.end())
       return {};
+    if (must_beat != nullptr)
+      for (const auto& [g, i] : edges_)
+        if (must_beat->min_angle_below(vec(g->vertex(Cdt::cw(i))), vec(g->vertex(Cdt::ccw(i))),
+                                       c.x, true))
+          return {};
     const VH own_a = c.own.face != FH() ? c.own.face->vertex(Cdt::ccw(c.own.i)) : VH();
     const VH own_b = c.own.face != FH() ? c.own.face->vertex(Cdt::cw(c.own.i)) : VH();
     const double near = kNearest * c.spacing;
@@ -671,10 +739,12 @@ class Refiner {
     const double bar = std::min(target_, face_angle(f) + 1.0 * kDeg);
     double best = bar;
     Vec2 chosen;
+    AngleBar best_bar(best);
     for (const Candidate& c : candidates_) {
-      const Evaluation ev = evaluate(c, f, false);
+      const Evaluation ev = evaluate(c, f, false, &best_bar);
       if (ev.outcome == Outcome::fits && ev.fan_min > best) {
         best = ev.fan_min;
+        best_bar = AngleBar(best);
         chosen = c.x;
         loc = ev.loc;
       }
@@ -790,6 +860,7 @@ class Refiner {
   Cdt& cdt_;
   CdtRefinement r_;
   double target_;
+  AngleBar target_bar_;
   double forced_apex_ = 0.0;  // an apex seeing its front edge under more: bad for good
   double accept_apex_ = 0.0;  // a new point may see the front edges of its cavity under this
   Index next_id_;
