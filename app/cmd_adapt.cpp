@@ -191,7 +191,7 @@ void run_adapt(const AdaptArgs& a) {
       po.extra_sources.assign(request.sources.begin(), request.sources.end());
       // The wall where the metric asks: the bodies' segments split by their length in the
       // previous solution's metric (surface_spacing.hpp), on top of any surface level.
-      if (options.surface_from_metric && request.previous_mesh && !cycle_case.bodies.empty()) {
+      if (options.surface_from_metric && request.previous_mesh) {
         SurfaceSpacingStats st;
         cycle_case = surface_refined_case(cycle_case, *request.previous_mesh, request.metric,
                                           options.surface,
@@ -205,7 +205,9 @@ void run_adapt(const AdaptArgs& a) {
                                 {"gradation", options.surface.gradation},
                                 {"metric_normal_spacing_min", st.min_normal_spacing},
                                 {"metric_normal_spacing_median", st.median_normal_spacing},
-                                {"first_height", st.first_height}};
+                                {"first_height", st.first_height},
+                                {"outer_segments", st.outer_segments},
+                                {"outer_pieces", st.outer_pieces}};
       }
     }
     PipelineResult pr = run_pipeline(cycle_case, Stage::full, po);
@@ -409,8 +411,12 @@ void run_adapt(const AdaptArgs& a) {
   cb.progress = [&](const CycleRecord& r) {
     std::string wall;
     if (auto it = surface_extra.find(r.cycle); it != surface_extra.end())
-      wall = fmt::format(" (wall {} segments from {})", it->second["pieces"].get<Index>(),
-                         it->second["segments"].get<Index>());
+      wall = it->second["segments"].get<Index>() > 0
+                 ? fmt::format(" (wall {} segments from {}, outer {} from {})", it->second["pieces"].get<Index>(),
+                               it->second["segments"].get<Index>(), it->second["outer_pieces"].get<Index>(),
+                               it->second["outer_segments"].get<Index>())
+                 : fmt::format(" (outer {} segments from {})", it->second["outer_pieces"].get<Index>(),
+                               it->second["outer_segments"].get<Index>());
     fmt::print("cycle {}: {} cells{}, CL {:.6f} CD {:.6f} CM {:.6f}, {} iterations ({}, {:.1f} "
                "orders{}), {:.1f} s (mesh {:.1f}, transfer {:.1f}, solve {:.1f}, metric {:.1f}, "
                "write {:.1f})\n",

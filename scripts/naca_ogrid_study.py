@@ -128,20 +128,33 @@ def main():
         "N intervals per surface and N radial cells",
         "(2N x N quads sharp, (2N + 1) x N blunt: its loop's 2N + 1 wall points include the base), one thread per run.",
         "",
-        "| M | N | cells | iterations | orders | solve s | CL | CD |",
-        "|---|---|---|---|---|---|---|---|",
+        "The flow tables refresh a frozen limiter until the forces change less than 1e-4 between two",
+        "refresh points (`limiter_refreshes`, solver/README.md); \"CL at the freeze\" is what the run",
+        "would have reported without that.",
+        "",
+        "| M | N | cells | iterations | orders | solve s | CL | CD | limiter refreshes | CL at the freeze |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for mach in machs:
         for level in levels:
             r = results.get((mach, level))
             if r is None:
+                ran = os.path.exists(os.path.join(args.work, f"log_m{mach}_n{level}.txt"))
                 lines.append(f"| 0.{mach[1]} | {level} | {(2 * level + (args.airfoil == 'naca0012_blunt')) * level:,} | "
-                             "failed or not run | | | | |")
+                             f"{'failed (see its log)' if ran else 'not run'} | | | | | | |")
                 continue
+            if r.get("diverged"):
+                lines.append(f"| 0.{mach[1]} | {level} | {r['cells']:,} | diverged: {r['message']} "
+                             f"(CL {r['cl']:.5f} at that point) | | | | | | |")
+                continue
+            points = r.get("limiter_refresh_points", [])
+            refreshes = (f"{r['limiter_refreshes']} ({'settled' if r['limiter_settled'] else 'NOT settled'})"
+                         if "limiter_refreshes" in r else "-")
+            first = f"{points[0]['cl']:.5f}" if points else "-"
             lines.append(
                 f"| 0.{mach[1]} | {level} | {r['cells']:,} | {r['iterations']} | "
                 f"{r['residual_drop_orders']:.2f} | {r['time_s']:.1f} | {r['cl']:.5f} | "
-                f"{r['cd']:.6f} |")
+                f"{r['cd']:.6f} | {refreshes} | {first} |")
     lines += [
         "",
         "Richardson extrapolation from the three finest levels (refinement ratio 2):",
@@ -173,7 +186,8 @@ def main():
                 rel = f"{100 * (vals[-1] - f) / f:+.2f} %" if f else "-"
                 # A second-order scheme with a shock converges at first order at best; an observed
                 # order far below 1 says the meshes are not in the asymptotic range.
-                flag = " (p < 1: not asymptotic, unreliable)" if p < 1.0 else ""
+                flag = (" (p < 1: not asymptotic, unreliable)" if p < 1.0 else
+                        " (above the scheme's order 2: not asymptotic)" if p > 2.5 else "")
                 lines.append(f"| 0.{mach[1]} | {q.upper()} | {vals[-1]:.5f} | {p:.2f}{flag} | {f:.5f} "
                              f"| {rel} | {pub} | {vs_pub} |")
     os.makedirs(os.path.dirname(args.doc), exist_ok=True)
@@ -188,7 +202,8 @@ def main():
     for col, mach in enumerate(machs):
         for row, q in enumerate(("cl", "cd")):
             ax = axes[row][col]
-            pts = [(1.0 / n, results[(mach, n)][q]) for n in levels if (mach, n) in results]
+            pts = [(1.0 / n, results[(mach, n)][q]) for n in levels if (mach, n) in results
+                   and results[(mach, n)].get("converged", True)]
             if pts:
                 ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", label="O-grids")
                 est = richardson([p[1] for p in pts])

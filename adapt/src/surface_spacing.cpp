@@ -9,7 +9,9 @@
 #include <numbers>
 #include <unordered_map>
 
+#include "hymesh/atomic_file.hpp"
 #include "hymesh/error.hpp"
+#include "hymesh/geometry.hpp"
 #include "hymesh/geometry_io.hpp"
 #include "hymesh/uniform_refinement.hpp"
 
@@ -201,6 +203,37 @@ Case surface_refined_case(const Case& base, const Mesh& mesh, std::span<const Me
     write_split_loop_file(b.file, pieces, out,
                           "with its segments split by the solution's metric (hymesh adapt)");
     b.file = out;
+  }
+  if (options.outer) {
+    // The outer loop too: where the metric reaches it (the wake at the far field, the ramp's
+    // walls) its segments were the geometry's (a 100-chord circle of 128: 4.9 chords each)
+    // against voxels a hundred times finer, and the stitch between them was slivers (0.06 deg
+    // at cycle 4 of the NACA 0012 loop). Its loop is rebuilt from the case's geometry (a
+    // generated circle or box, or the file) and written as a loop file with boundary names.
+    const Geometry g = build_geometry(base);
+    const auto it = std::find_if(g.loops.begin(), g.loops.end(), [](const Loop& l) { return l.is_outer; });
+    if (it != g.loops.end()) {
+      const Loop& outer = *it;
+      const SegmentMetric sm = measure_segments(mesh, metric, outer.points);
+      const std::vector<Index> pieces = segment_pieces(outer.points, sm.metric_length, options);
+      st.outer_segments = static_cast<Index>(outer.points.size());
+      for (Index p : pieces) st.outer_pieces += p;
+      if (st.outer_pieces > st.outer_segments) {
+        const std::vector<Vec2> split = split_loop_segments(outer.points, pieces);
+        std::filesystem::create_directories(dir);
+        const std::filesystem::path out = dir / "outer_surface.dat";
+        write_file_atomically(out, [&](std::ostream& os) {
+          os << "# the case's outer boundary with its segments split by the solution's metric (hymesh adapt)\n";
+          std::size_t k = 0;
+          for (std::size_t i = 0; i < outer.points.size(); ++i)
+            for (Index j = 0; j < pieces[i]; ++j, ++k)
+              os << fmt::format("{:.17g} {:.17g} {}\n", split[k].x, split[k].y,
+                                g.markers[static_cast<std::size_t>(outer.segment_marker[i])]);
+        });
+        c.outer.kind = OuterBoundary::Kind::file;
+        c.outer.file = out;
+      }
+    }
   }
   if (!normal.empty()) {
     std::sort(normal.begin(), normal.end());

@@ -209,3 +209,57 @@ TEST(SurfaceSpacing, RefinedNacaCaseMeshesValidly) {
   EXPECT_GT(viscous, viscous_base);  // the layers follow the finer surface
   fs::remove_all(dir);
 }
+
+// The outer loop where the metric reaches it (the wake at the far field): a metric asking for
+// spacing 0.5 downstream of x = 90 splits the 100-chord circle's 4.9-chord segments there (and
+// their graded neighbours) and nowhere else; the refined outer boundary is a loop file with the
+// circle's 128 points kept and its marker named on every point, and the case meshes validly on
+// it. With options.outer off the outer boundary stays the generated circle.
+TEST(SurfaceSpacing, OuterBoundarySplitsWhereTheMetricReachesIt) {
+  const Case base = read_case(fs::path(HYMESH_SOURCE_DIR) / "cases/naca0012");
+  const Mesh m = run_pipeline(base, Stage::full).mesh;
+  std::vector<Metric> metric(m.num_cells());
+  for (Index c = 0; c < m.num_cells(); ++c)
+    metric[c] = isotropic_metric(cell_centroid(m, c).x > 90.0 ? 0.5 : 50.0);
+
+  const fs::path dir = fresh_dir("outer");
+  SurfaceSpacingStats st;
+  const Case refined = surface_refined_case(base, m, metric, {}, dir, &st);
+  EXPECT_EQ(st.split_segments, 0);  // the body's segments are all finer than 50
+  EXPECT_EQ(st.outer_segments, 128);
+  EXPECT_GT(st.outer_pieces, 128 + 20);
+  ASSERT_EQ(refined.outer.kind, OuterBoundary::Kind::file);
+  const RawLoop split = read_loop_file(refined.outer.file).loops.at(0);
+  ASSERT_EQ(static_cast<Index>(split.points.size()), st.outer_pieces);
+  for (const std::string& name : split.segment_names) EXPECT_EQ(name, "farfield");
+  const Geometry circle = build_geometry(base);
+  const std::vector<Vec2>& original = circle.loops.front().points;
+  ASSERT_TRUE(circle.loops.front().is_outer);
+  std::size_t k = 0;
+  for (const Vec2& p : original) {
+    while (k < split.points.size() && norm(split.points[k] - p) > 1e-12) ++k;
+    ASSERT_LT(k, split.points.size()) << "original outer point lost";
+  }
+  // New points only on the downstream side (segments near x = 90 and their graded neighbours).
+  for (const Vec2& p : split.points) {
+    const bool original_point = std::any_of(original.begin(), original.end(),
+                                            [&](Vec2 q) { return norm(p - q) < 1e-12; });
+    if (!original_point) {
+      EXPECT_GT(p.x, 40.0) << p.x << " " << p.y;
+    }
+  }
+  const PipelineResult pr = run_pipeline(refined, Stage::full);
+  const ValidityReport v = check_mesh(pr.mesh);
+  EXPECT_TRUE(v.ok()) << (v.problems.empty() ? "" : v.problems.front());
+  const int farfield = pr.mesh.find_marker("farfield");
+  Index far_edges = 0;
+  for (const BoundaryEdge& e : pr.mesh.boundary) far_edges += e.marker == farfield;
+  EXPECT_EQ(far_edges, st.outer_pieces);
+
+  SurfaceSpacingOptions off;
+  off.outer = false;
+  SurfaceSpacingStats st_off;
+  const Case kept = surface_refined_case(base, m, metric, off, fresh_dir("outer_off"), &st_off);
+  EXPECT_EQ(kept.outer.kind, OuterBoundary::Kind::circle);
+  EXPECT_EQ(st_off.outer_pieces, 0);
+}

@@ -41,6 +41,7 @@ namespace hymesh {
 struct SurfaceSpacingOptions {
   double gradation = 1.5;     // > 1: largest ratio of neighbouring piece lengths along a loop
   Index max_pieces = 100000;  // per segment; more is an error (a metric gone wrong), not clamped
+  bool outer = true;          // split the outer boundary's segments too (surface_refined_case)
 };
 
 // The metric seen along one closed loop's segments.
@@ -73,13 +74,16 @@ struct SurfaceSpacingStats {
   // The metric's normal spacing at the wall: smallest and median over segments, and the smallest
   // first-layer height of the bodies, to compare (layers finer than the metric there already).
   double min_normal_spacing = 0.0, median_normal_spacing = 0.0, first_height = 0.0;
+  Index outer_segments = 0, outer_pieces = 0;  // the outer loop before and after splitting
 };
 
 // The case with every body's loop file rewritten into `dir` (created if needed) as
 // `<stem>_surface.dat`, its segments split by segment_pieces on the metric `metric` of `mesh`
 // (the previous cycle's mesh and the metric its solution asks for). Bodies without a loop on the
-// mesh's boundary, or with no wall edges matched, keep their segments. The outer boundary is
-// unchanged. A body file must hold one loop (InputError otherwise).
+// mesh's boundary, or with no wall edges matched, keep their segments. With options.outer the
+// outer boundary's segments are split the same way, its loop (generated or read) written to
+// `dir/outer_surface.dat` with its boundary names and the case's outer made that file (kept as it
+// is when no segment splits). A body file must hold one loop (InputError otherwise).
 Case surface_refined_case(const Case& base, const Mesh& mesh, std::span<const Metric> metric,
                           const SurfaceSpacingOptions& options, const std::filesystem::path& dir,
                           SurfaceSpacingStats* stats = nullptr);
