@@ -189,8 +189,9 @@ void run_adapt(const AdaptArgs& a) {
       // level divides them (segments split, layer heights and growth) on every cycle.
       if (a.surface_level > 1) cycle_case = uniformly_refined_case(c, a.surface_level, out / "geometry");
       po.extra_sources.assign(request.sources.begin(), request.sources.end());
-      // The wall where the metric asks: the bodies' segments split by their length in the
-      // previous solution's metric (surface_spacing.hpp), on top of any surface level.
+      // The wall where the metric asks: the bodies' and the outer loop's segments split by their
+      // length in the previous solution's metric (surface_spacing.hpp), on top of any surface
+      // level.
       if (options.surface_from_metric && request.previous_mesh) {
         SurfaceSpacingStats st;
         cycle_case = surface_refined_case(cycle_case, *request.previous_mesh, request.metric,
