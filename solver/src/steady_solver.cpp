@@ -139,7 +139,6 @@ SolveResult solve_steady(const EulerProblem& problem_in, const SolverOptions& op
   // not to the start: a free-stream start on fine O-grid cells can begin 2 orders above the
   // level where the transient ends, and 6 orders from there left CL drifting 5e-6 per iteration.
   double frozen_residual = -1.0;
-  Forces refresh_forces;  // at the last refresh point
   std::vector<LimiterValues> phi_before;
   if (!(opt.limiter_refresh_weight > 0.0 && opt.limiter_refresh_weight <= 1.0))
     throw InputError("solver options",
@@ -160,13 +159,12 @@ SolveResult solve_steady(const EulerProblem& problem_in, const SolverOptions& op
         (res <= frozen_residual * std::pow(10.0, -opt.limiter_refresh_orders) ||
          drop >= opt.residual_drop_orders)) {
       if (result.limiter_refreshes > 0) {
-        result.refresh_force_change = std::max({std::abs(forces.cl - refresh_forces.cl),
-                                                std::abs(forces.cd - refresh_forces.cd),
-                                                std::abs(forces.cm - refresh_forces.cm)});
+        const Forces& last = result.refresh_points.back();
+        result.refresh_force_change = std::max({std::abs(forces.cl - last.cl), std::abs(forces.cd - last.cd),
+                                                std::abs(forces.cm - last.cm)});
         result.limiter_settled = result.refresh_force_change <= opt.refresh_force_tolerance;
       }
       if (!result.limiter_settled && result.limiter_refreshes < opt.limiter_refreshes) {
-        refresh_forces = forces;
         result.refresh_points.push_back(forces);
         phi_before = ws.phi;
         ws.freeze_limiter = false;
