@@ -133,7 +133,14 @@ Mesh ogrid(std::span<const Vec2> loop, const OgridOptions& opt) {
     const Vec2 e0 = loop[i] - loop[(i + n - 1) % n], e1 = loop[(i + 1) % n] - loop[i];
     const Vec2 nn = Vec2{e0.y, -e0.x} / norm(e0) + Vec2{e1.y, -e1.x} / norm(e1);
     normal[i] = normalized(nn);
-    const double theta = 2.0 * std::numbers::pi * arc[i] / perimeter;
+    // Far-field points evenly by index, as a conformal map's circle-plane angles are: with them
+    // spread by arc length instead, the lines from the clustered trailing-edge points (cosine
+    // spacing, ~N^-2 apart) left the wall fanned by the normals and were pulled back together
+    // toward far-field points as close as they were, so cells 0.2-2 chords behind the trailing
+    // edge were 400-850 times longer than wide on N 256-512 (the aspect ratio doubling with N)
+    // and the 525k-cell M 0.8 solve diverged there (solver/README.md, session 6). Now the cells
+    // more than 2 chords from mid-chord stay within 4.1:1 at N 64-512.
+    const double theta = 2.0 * std::numbers::pi * i / n;
     outer[i] = opt.center + opt.farfield_radius * Vec2{std::cos(theta), std::sin(theta)};
   }
   // Radial distribution s_j in [0, 1], geometric from the wall. The first height follows the

@@ -66,6 +66,35 @@ TEST(MeshGenerators, OgridKeepsTheAirfoilPointsAndReachesTheFarField) {
   }
 }
 
+// A grid family for a convergence study must refine every cell alike. Away from the body the
+// O-grid's cells stay near square under refinement: with far-field points spread by arc length
+// the lines from the clustered trailing-edge points bunched up behind it, and the worst cell
+// more than a chord from mid-chord was 41 / 89 times longer than wide at N 32 / 64 (6 / 7 now).
+TEST(MeshGenerators, OgridCellsAwayFromTheBodyStayNearSquareUnderRefinement) {
+  std::vector<double> worst;
+  for (int per_side : {32, 64}) {
+    OgridOptions o;
+    o.radial_cells = per_side;
+    o.farfield_radius = 150.0;
+    const Mesh m = ogrid(naca0012_loop(per_side, true), o);
+    double w = 0.0;
+    for (Index c = 0; c < m.num_cells(); ++c) {
+      const auto nodes = m.cell(c);
+      ASSERT_EQ(nodes.size(), 4u);
+      Vec2 centre{0.0, 0.0};
+      for (Index v : nodes) centre = centre + 0.25 * m.points[v];
+      if (norm(centre - o.center) <= 1.0) continue;
+      const auto edge = [&](int k) { return norm(m.points[nodes[(k + 1) % 4]] - m.points[nodes[k]]); };
+      const double along = edge(0) + edge(2), across = edge(1) + edge(3);
+      w = std::max(w, std::max(along / across, across / along));
+    }
+    worst.push_back(w);
+  }
+  EXPECT_LT(worst[0], 10.0);
+  EXPECT_LT(worst[1], 10.0);
+  EXPECT_LT(worst[1], 1.5 * worst[0]) << "the aspect ratio grows with refinement";
+}
+
 TEST(MeshGenerators, Naca0012Formula) {
   const auto blunt = naca0012_loop(64, false);
   const auto sharp = naca0012_loop(64, true);

@@ -50,8 +50,8 @@ struct OgridOptions {
 };
 
 // `loop`: the closed airfoil, counter-clockwise around the body, last point not repeating the
-// first. Its points are the wall nodes exactly. Far-field points are spread by the loop's
-// normalised arc length (TE at angle 0). Throws InputError if a cell comes out inverted.
+// first. Its points are the wall nodes exactly. Far-field points are evenly spaced in angle by
+// loop index (point 0, the trailing edge, at angle 0). Throws InputError if a cell comes out inverted.
 Mesh ogrid(std::span<const Vec2> loop, const OgridOptions& opt);
 
 // NACA 0012 from the thickness formula with cosine spacing, `per_side` intervals on each
