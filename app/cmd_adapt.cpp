@@ -107,7 +107,8 @@ nlohmann::json cycle_json(const CycleRecord& r) {
            {{"complexity", r.metric_stats.complexity},
             {"clipped_min_size", r.metric_stats.clipped_min_size},
             {"clipped_max_size", r.metric_stats.clipped_max_size},
-            {"clipped_aspect", r.metric_stats.clipped_aspect}}}};
+            {"clipped_aspect", r.metric_stats.clipped_aspect},
+            {"clipped_farfield", r.metric_stats.clipped_farfield}}}};
 }
 
 void run_adapt(const AdaptArgs& a) {
@@ -148,6 +149,9 @@ void run_adapt(const AdaptArgs& a) {
   const double asked_aspect = options.metric.max_aspect;
   options.metric.max_aspect = std::min(options.metric.max_aspect, tree_aspect);
   options.metric.max_aspect_unadapted = asked_aspect;  // the layers, read along the wall
+  for (const FlowBoundary& b : flow.boundaries)
+    if (b.bc.kind == BcKind::farfield) options.farfield_markers.push_back(b.marker);
+    else if (b.bc.kind == BcKind::slip_wall) options.wall_markers.push_back(b.marker);
 
   const bool uniform = !a.uniform_levels.empty();
   if (a.surface_level < 1 || (a.surface_level & (a.surface_level - 1)) != 0)

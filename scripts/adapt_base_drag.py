@@ -67,7 +67,9 @@ def wall_drag(cycle_dir, alpha_deg):
                "base": base}
     return {"cd_wall": float(contrib.sum()), "cd_base": float(contrib[base].sum()),
             "regions": {k: float(contrib[m].sum()) for k, m in regions.items()},
-            "base_faces": int(base.sum()), "base_cp_mean": float(np.average(cp_e[base], weights=length[base])),
+            "base_faces": int(base.sum()),
+            # A sharp trailing edge has no base edge: no mean Cp to give.
+            "base_cp_mean": float(np.average(cp_e[base], weights=length[base])) if base.any() else float("nan"),
             "wall_faces": int(len(mid))}
 
 

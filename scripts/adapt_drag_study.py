@@ -6,6 +6,7 @@ Usage:
   /usr/bin/python3 scripts/adapt_drag_study.py OUT [--hymesh build/app/hymesh]
       [--levels 1,2,4] [--complexity 4000,8000,16000,32000,64000] [--iterations 3000]
       [--tolerance 8] [--uniform-dir DIR] [--compare LABEL=DIR ...] [--no-run]
+      [--case cases/naca0012]   (cases/naca0012_sharp: the sharp trailing edge, no base)
 
 Runs (each skipped when its report.json exists; one solve at a time, one thread, nice):
   OUT/naca0012_converged.toml   cases/naca0012/case.toml with the solver's iteration limit and
@@ -61,15 +62,15 @@ def run(cmd):
     subprocess.run(["nice"] + cmd, check=True, env=env)
 
 
-def converged_case(out, iterations, tolerance):
-    text = open("cases/naca0012/case.toml").read()
+def converged_case(case, out, iterations, tolerance):
+    text = open(os.path.join(case, "case.toml")).read()
     text, n1 = re.subn(r"(?m)^iterations = \d+", f"iterations = {iterations}", text)
     text, n2 = re.subn(r"(?m)^tolerance = [0-9.]+", f"tolerance = {tolerance}", text)
     if n1 != 1 or n2 != 1:
-        raise SystemExit("cases/naca0012/case.toml: expected one [flow] iterations and tolerance")
-    path = os.path.join(out, "naca0012_converged.toml")
+        raise SystemExit(f"{case}/case.toml: expected one [flow] iterations and tolerance")
+    path = os.path.join(out, os.path.basename(os.path.normpath(case)) + "_converged.toml")
     with open(path, "w") as f:
-        f.write("# cases/naca0012/case.toml with the solver converged (scripts/adapt_drag_study.py)\n")
+        f.write(f"# {case}/case.toml with the solver converged (scripts/adapt_drag_study.py)\n")
         f.write(text)
     return path
 
@@ -168,18 +169,19 @@ def main():
     ap.add_argument("--compare", action="append", default=[], metavar="LABEL=DIR",
                     help="another adapted loop to tabulate and plot")
     ap.add_argument("--no-run", action="store_true", help="only tabulate what is there")
+    ap.add_argument("--case", default="cases/naca0012")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
-    flow = converged_case(a.out, a.iterations, a.tolerance)
+    flow = converged_case(a.case, a.out, a.iterations, a.tolerance)
     uniform_dir = a.uniform_dir or os.path.join(a.out, "uniform")
     adapted_dir = os.path.join(a.out, "adapted")
     if not a.no_run:
         if not os.path.exists(os.path.join(uniform_dir, "report.json")):
-            run([a.hymesh, "adapt", "cases/naca0012", "--flow", flow, "-o", uniform_dir,
+            run([a.hymesh, "adapt", a.case, "--flow", flow, "-o", uniform_dir,
                  "--uniform", a.levels, "--threads", "1"])
         if not os.path.exists(os.path.join(adapted_dir, "report.json")):
             n = len(a.complexity.split(","))
-            run([a.hymesh, "adapt", "cases/naca0012", "--flow", flow, "-o", adapted_dir,
+            run([a.hymesh, "adapt", a.case, "--flow", flow, "-o", adapted_dir,
                  "--complexity", a.complexity, "--cycles", str(n + 1), "--threads", "1"])
 
     uniform = [row(c) for c in cycles_of(uniform_dir)]
@@ -241,8 +243,11 @@ def main():
             eq = "-"
             if s.get("uniform_cells_at_equal_cd"):
                 eq = f"{s['uniform_cells_at_equal_cd']:.3g} ({s['cell_ratio_at_equal_cd']:.1f}x)"
+            # Only the uniform sequence keeps an unconverged level (it is the reference; the
+            # caller says how settled its forces are): marked, never silently.
+            cd = f"{s['cd']:.6f}" + ("" if s["converged"] else " (not converged, used)")
             md.append(f"| {name} | {s[key]} | {s['cells']} | {s.get('wall_faces', '-')} | {s['cl']:.5f} "
-                      f"| {s['cd']:.6f} | {err} | {base} | {rest} | {eq} | {s['iterations']} "
+                      f"| {cd} | {err} | {base} | {rest} | {eq} | {s['iterations']} "
                       f"| {s['residual_drop_orders']:.1f} | {s['solve_s']:.1f} |")
         for s in unconverged.get(name, []):
             md.append(f"| {name} | {s[key]} | {s['cells']} | {s.get('wall_faces', '-')} | {s['cl']:.5f} "
@@ -253,6 +258,7 @@ def main():
         rl = result["richardson_cl"]
         md.append(f"Richardson (uniform levels with {', '.join(str(int(n)) for n in rich['from_cells'])} "
                   f"cells): CD* = {rich['limit']:.6f}, observed order {rich['order']:.2f}"
+                  + (" (above the scheme's 2: not asymptotic)" if rich["order"] > 2.5 else "")
                   + (f"; CL* = {rl['limit']:.5f}, order {rl['order']:.2f}" if rl else "; CL: not monotone"))
         na = result["adapted_cells_at_one_count"]
         nu = result["uniform_cells_at_one_count"]

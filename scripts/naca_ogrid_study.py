@@ -128,7 +128,7 @@ def main():
         "N intervals per surface and N radial cells",
         "(2N x N quads sharp, (2N + 1) x N blunt: its loop's 2N + 1 wall points include the base), one thread per run.",
         "Far-field points evenly spaced in angle by wall-point index (`mesher/src/mesh_generators.cpp`, session 6; the",
-        "cells more than 2 chords from mid-chord stay within 4.1:1 at N 64-512, where spreading them by arc length made 400:1 to 850:1 at N 256-512).",
+        "cells more than 2 chords from mid-chord stay within 4.1:1 at N 64-512, where spreading them by arc length made 404:1 and 858:1 at N 256 and 512).",
         "",
         "The flow tables refresh a frozen limiter until the forces change less than 1e-4 between two",
         "refresh points (`limiter_refreshes`, solver/README.md); \"CL at the freeze\" is what the run",
@@ -181,7 +181,14 @@ def main():
             pub = PUBLISHED[mach][q]
             vs_pub = f"{100 * (vals[-1] - pub) / pub:+.2f} %" if pub else f"{vals[-1]:.6f} (exact 0)"
             if est is None:
-                lines.append(f"| 0.{mach[1]} | {q.upper()} | {vals[-1]:.5f} | {why} | - "
+                # No observed order: what the two finest give for an assumed order, as a band
+                # (p = 1: first order at the shocks; p = 2: the scheme's order), never as "the"
+                # estimate.
+                assumed = ""
+                if len(vals) >= 2:
+                    band = [vals[-1] + (vals[-1] - vals[-2]) / (2.0 ** p - 1.0) for p in (1, 2)]
+                    assumed = f"; assumed p = 1 / 2 from the two finest: {band[0]:.5f} / {band[1]:.5f}"
+                lines.append(f"| 0.{mach[1]} | {q.upper()} | {vals[-1]:.5f} | {why}{assumed} | - "
                              f"| - | {pub} | {vs_pub} |")
             else:
                 p, f = est

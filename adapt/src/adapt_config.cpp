@@ -40,7 +40,8 @@ AdaptOptions parse_adapt_config(const std::string& text, const std::string& file
   if (!t) return o;
   TomlReader{file}.allow(*t,
                          {"complexities", "cycles", "force_tolerance", "p", "h_min", "h_max",
-                          "max_aspect", "gradation", "surface_spacing", "surface_gradation"},
+                          "max_aspect", "gradation", "surface_spacing", "surface_gradation",
+                          "farfield_floor", "wall_distance_floor"},
                          "[adapt]");
   if (const toml::node* n = t->get("complexities")) {
     const toml::array* a = n->as_array();
@@ -75,6 +76,12 @@ AdaptOptions parse_adapt_config(const std::string& text, const std::string& file
     o.surface_from_metric = *v == "metric";
   }
   o.surface.gradation = number(file, *t, "surface_gradation", o.surface.gradation, 1.0, false);
+  if (const toml::node* n = t->get("farfield_floor")) {
+    const auto v = n->value<bool>();
+    if (!n->is_boolean() || !v) throw InputError(at(file, *n), "'farfield_floor' must be true or false");
+    o.farfield_floor = *v;
+  }
+  o.wall_distance_floor = number(file, *t, "wall_distance_floor", o.wall_distance_floor, 0.0, true);
   return o;
 }
 

@@ -25,7 +25,22 @@ std::vector<Metric> solution_metric(const Mesh& mesh, std::span<const Conserved>
   MetricFieldOptions mo = options.metric;
   mo.complexity = complexity;
   const std::vector<char> adapted = adapted_cells(mesh);
-  return metric_field_from_hessian(mesh, hessian, mo, stats, adapted);
+  const auto marker_ids = [&](const std::vector<std::string>& names) {
+    std::vector<int> ids;
+    for (const std::string& name : names)
+      if (const int id = mesh.find_marker(name); id != kNoMarker) ids.push_back(id);
+    return ids;
+  };
+  std::vector<double> floor;
+  const auto raise_floor = [&](const std::vector<double>& f) {
+    if (floor.empty()) floor.assign(f.size(), 0.0);
+    for (std::size_t c = 0; c < f.size(); ++c) floor[c] = std::max(floor[c], f[c]);
+  };
+  if (const auto ids = marker_ids(options.farfield_markers); options.farfield_floor && !ids.empty())
+    raise_floor(farfield_spacing_floor(mesh, ids, std::log(mo.gradation > 1.0 ? mo.gradation : 1.5)));
+  if (const auto ids = marker_ids(options.wall_markers); options.wall_distance_floor > 0.0 && !ids.empty())
+    raise_floor(wall_distance_floor(mesh, ids, options.wall_distance_floor));
+  return metric_field_from_hessian(mesh, hessian, mo, stats, adapted, floor);
 }
 
 std::vector<char> adapted_cells(const Mesh& mesh) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
+#include <limits>
 #include <unordered_map>
 
 #include "hymesh/error.hpp"
@@ -147,9 +148,12 @@ int limit_gradation(const Mesh& mesh, std::vector<Metric>& metrics, double beta,
 std::vector<Metric> metric_field_from_hessian(const Mesh& mesh, std::span<const Hessian> hessian,
                                               const MetricFieldOptions& o,
                                               MetricFieldStats* stats,
-                                              std::span<const char> adapted) {
+                                              std::span<const char> adapted,
+                                              std::span<const double> min_spacing) {
   const Index nc = mesh.num_cells();
   check_mask(mesh, adapted);
+  if (!min_spacing.empty() && static_cast<Index>(min_spacing.size()) != nc)
+    throw InputError("metric field", fmt::format("{} spacing floors for {} cells", min_spacing.size(), nc));
   if (static_cast<Index>(hessian.size()) != nc)
     throw InputError("metric field", fmt::format("{} Hessians for {} cells", hessian.size(), nc));
   if (!(o.p >= 1.0)) throw InputError("metric field", fmt::format("p = {} must be at least 1", o.p));
@@ -215,14 +219,16 @@ std::vector<Metric> metric_field_from_hessian(const Mesh& mesh, std::span<const 
       metrics[c] = from_eigen(e);
     }
     if (pass == 0) s.complexity_before_bounds = metric_complexity(mesh, metrics, adapted);
-    s.clipped_min_size = s.clipped_max_size = s.clipped_aspect = 0;
+    s.clipped_min_size = s.clipped_max_size = s.clipped_aspect = s.clipped_farfield = 0;
     for (Index c = 0; c < nc; ++c) {
       if (!is_adapted(adapted, c)) {
         bound_metric(metrics[c], o.h_min, o.h_max, aspect_unadapted);
         continue;
       }
-      const int active = bound_metric(metrics[c], o.h_min, o.h_max, o.max_aspect);
-      if (active & 1) ++s.clipped_min_size;
+      const double floor_c = min_spacing.empty() ? 0.0 : std::min(min_spacing[c], o.h_max);
+      const int active = bound_metric(metrics[c], std::max(o.h_min, floor_c), o.h_max, o.max_aspect);
+      if ((active & 1) && floor_c > o.h_min) ++s.clipped_farfield;
+      else if (active & 1) ++s.clipped_min_size;
       if (active & 2) ++s.clipped_max_size;
       if (active & 4) ++s.clipped_aspect;
     }
@@ -239,6 +245,68 @@ std::vector<Metric> metric_field_from_hessian(const Mesh& mesh, std::span<const 
   s.complexity = metric_complexity(mesh, metrics, adapted);
   if (stats) *stats = s;
   return metrics;
+}
+
+namespace {
+std::vector<std::pair<Vec2, Vec2>> marked_edges(const Mesh& mesh, std::span<const int> markers) {
+  std::vector<std::pair<Vec2, Vec2>> edges;
+  for (const BoundaryEdge& e : mesh.boundary)
+    if (std::find(markers.begin(), markers.end(), e.marker) != markers.end())
+      edges.emplace_back(mesh.points[e.a], mesh.points[e.b]);
+  return edges;
+}
+Vec2 vertex_mean(const Mesh& mesh, Index c) {
+  Vec2 x{0.0, 0.0};
+  const auto nodes = mesh.cell(c);
+  for (Index v : nodes) x = x + mesh.points[v];
+  return x / static_cast<double>(nodes.size());
+}
+double segment_distance(Vec2 x, Vec2 a, Vec2 b) {
+  const Vec2 ab = b - a;
+  const double t = std::clamp(dot(x - a, ab) / dot(ab, ab), 0.0, 1.0);
+  return norm(x - (a + t * ab));
+}
+}  // namespace
+
+namespace {
+// One value per cell from its vertex mean and the edges of the marked boundaries (all zero when
+// there are none).
+template <class PerCell>
+std::vector<double> floor_from_edges(const Mesh& mesh, std::span<const int> markers, PerCell per_cell) {
+  const auto edges = marked_edges(mesh, markers);
+  std::vector<double> floor(static_cast<std::size_t>(mesh.num_cells()), 0.0);
+  if (edges.empty()) return floor;
+  for (Index c = 0; c < mesh.num_cells(); ++c)
+    floor[static_cast<std::size_t>(c)] = per_cell(vertex_mean(mesh, c), edges);
+  return floor;
+}
+using EdgeList = std::vector<std::pair<Vec2, Vec2>>;
+}  // namespace
+
+std::vector<double> farfield_spacing_floor(const Mesh& mesh, std::span<const int> farfield_markers,
+                                           double growth) {
+  if (!(growth > 0.0))
+    throw InputError("far-field floor", fmt::format("growth {} must be positive", growth));
+  return floor_from_edges(mesh, farfield_markers, [growth](Vec2 x, const EdgeList& edges) {
+    double best = 0.0;
+    for (const auto& [a, b] : edges) {
+      const double length = norm(b - a);
+      if (length <= best) continue;  // cannot raise the floor (L - growth d <= L)
+      best = std::max(best, length - growth * segment_distance(x, a, b));
+    }
+    return best;
+  });
+}
+
+std::vector<double> wall_distance_floor(const Mesh& mesh, std::span<const int> wall_markers,
+                                        double ratio) {
+  if (!(ratio > 0.0))
+    throw InputError("wall-distance floor", fmt::format("ratio {} must be positive", ratio));
+  return floor_from_edges(mesh, wall_markers, [ratio](Vec2 x, const EdgeList& edges) {
+    double d = std::numeric_limits<double>::infinity();
+    for (const auto& [a, b] : edges) d = std::min(d, segment_distance(x, a, b));
+    return ratio * d;
+  });
 }
 
 std::vector<MetricSource> sources_from_metric_field(const Mesh& mesh,

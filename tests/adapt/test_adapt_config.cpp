@@ -23,6 +23,8 @@ max_aspect = 50
 gradation = 1.25
 surface_spacing = "geometry"
 surface_gradation = 1.2
+farfield_floor = false
+wall_distance_floor = 0.005
 )",
                                             "case.toml");
   EXPECT_EQ(o.complexities, (std::vector<double>{1000.0, 2000.5}));
@@ -36,6 +38,10 @@ surface_gradation = 1.2
   EXPECT_FALSE(o.surface_from_metric);
   EXPECT_EQ(o.surface.gradation, 1.2);
   EXPECT_TRUE(AdaptOptions{}.surface_from_metric);  // on by default for adapted cycles
+  EXPECT_FALSE(o.farfield_floor);
+  EXPECT_TRUE(AdaptOptions{}.farfield_floor);
+  EXPECT_EQ(o.wall_distance_floor, 0.005);
+  EXPECT_EQ(AdaptOptions{}.wall_distance_floor, 0.0);
 }
 
 TEST(AdaptConfig, ErrorsNameFileAndLine) {
@@ -57,4 +63,6 @@ TEST(AdaptConfig, ErrorsNameFileAndLine) {
   EXPECT_NE(message("[adapt]\nsurface_spacing = \"wall\"\n").find("c.toml:2"), std::string::npos);
   EXPECT_NE(message("[adapt]\nsurface_spacing = 1\n").find("c.toml:2"), std::string::npos);
   EXPECT_NE(message("[adapt]\nsurface_gradation = 1.0\n").find("c.toml:2"), std::string::npos);
+  EXPECT_NE(message("[adapt]\nfarfield_floor = 1\n").find("c.toml:2"), std::string::npos);
+  EXPECT_NE(message("[adapt]\nwall_distance_floor = -1\n").find("c.toml:2"), std::string::npos);
 }

@@ -5,6 +5,7 @@
 
 #include "hymesh/error.hpp"
 #include "hymesh/mesh_families.hpp"
+#include "hymesh/mesh_generators.hpp"
 #include "hymesh/metric_field.hpp"
 
 using namespace hymesh;
@@ -34,6 +35,14 @@ std::vector<Hessian> varying_hessian(const Mesh& m) {
     h[c] = {s * (2.0 + x.y), 0.3 * s, -s * 0.5};  // indefinite: |H| must take absolute values
   }
   return h;
+}
+Mesh marked_rectangle(Vec2 hi, int nx, int ny, std::array<std::string, 4> markers) {
+  RectangleGrid g;
+  g.hi = hi;
+  g.nx = nx;
+  g.ny = ny;
+  g.markers = std::move(markers);
+  return rectangle_quads(g);
 }
 }  // namespace
 
@@ -155,6 +164,66 @@ TEST(MetricField, OnlyAdaptedCellsCountAndMakeSources) {
   for (const MetricSource& s : sources) EXPECT_GT(s.extent.hi.y, 0.25 - 0.2);
   const std::vector<char> wrong(3, 1);
   EXPECT_THROW(metric_complexity(m, metrics, wrong), InputError);
+}
+
+// Next to a far-field boundary the spacing is floored at the boundary's edge length, the floor
+// falling off inward at `growth` per unit distance; elsewhere the Hessian's metric stands, and
+// the other boundaries floor nothing.
+TEST(MetricField, FarFieldFloorCoarsensOnlyNextToTheFarField) {
+  // right side x = 20: 20 far-field edges of length 0.5
+  const Mesh m = marked_rectangle({20.0, 10.0}, 40, 20, {"wall", "farfield", "wall", "inflow"});
+  const double growth = std::log(1.5);
+  const std::vector<int> far{m.find_marker("farfield")};
+  const std::vector<double> floor = farfield_spacing_floor(m, far, growth);
+  const std::vector<Hessian> h(m.num_cells(), Hessian{1e6, 0.0, 1e6});  // asks for fine cells
+  MetricFieldOptions o = unbounded(1e6, 2.0);
+  o.h_min = 1e-6;
+  MetricFieldStats st;
+  const auto metrics = metric_field_from_hessian(m, h, o, &st, {}, floor);
+  const double fine = 1.0 / std::sqrt(metrics[0].a);  // cell 0 at x = 0.25, far from the far field
+  ASSERT_LT(fine, 0.05);
+  Index floored = 0;
+  for (Index c = 0; c < m.num_cells(); ++c) {
+    const Vec2 x = cell_centroid(m, c);
+    const double d = 20.0 - x.x;
+    const double expected = 0.5 - growth * d;
+    EXPECT_NEAR(floor[c], std::max(0.0, expected), 1e-12) << "cell " << c;
+    const MetricEigen e = eigen(metrics[c]);
+    const double h_coarse = 1.0 / std::sqrt(std::min(e.l1, e.l2)), h_fine = 1.0 / std::sqrt(std::max(e.l1, e.l2));
+    if (expected > fine) {
+      ++floored;
+      EXPECT_NEAR(h_fine, expected, 1e-9 * expected) << "cell " << c;
+      EXPECT_NEAR(h_coarse, expected, 1e-9 * expected) << "cell " << c;
+    } else {
+      EXPECT_NEAR(h_fine, fine, 1e-9 * fine) << "cell " << c;
+    }
+  }
+  EXPECT_EQ(floored, 40);  // the two columns of cells within 0.5 / growth of the far field
+  EXPECT_EQ(st.clipped_farfield, floored);
+  const std::vector<int> none{m.find_marker("inflow")};
+  for (double f : farfield_spacing_floor(m, std::vector<int>{}, growth)) EXPECT_EQ(f, 0.0);
+  EXPECT_THROW(farfield_spacing_floor(m, none, 0.0), InputError);
+}
+
+// The wall-distance floor is the ratio times the distance to the nearest wall edge, so the
+// spacing asked for far from the walls is coarsened in proportion and near them left alone.
+TEST(MetricField, WallDistanceFloorGrowsWithTheDistanceFromTheWalls) {
+  const Mesh m = marked_rectangle({10.0, 10.0}, 20, 20, {"wall", "farfield", "farfield", "farfield"});
+  const std::vector<int> wall{m.find_marker("wall")};
+  const std::vector<double> floor = wall_distance_floor(m, wall, 0.01);
+  const std::vector<Hessian> h(m.num_cells(), Hessian{1e6, 0.0, 1e6});
+  MetricFieldOptions o = unbounded(1e6, 2.0);
+  o.h_min = 1e-6;
+  const auto metrics = metric_field_from_hessian(m, h, o, nullptr, {}, floor);
+  const double fine = 1.0 / std::sqrt(metrics[0].a);  // the row at the wall (y = 0.25)
+  for (Index c = 0; c < m.num_cells(); ++c) {
+    const Vec2 x = cell_centroid(m, c);
+    EXPECT_NEAR(floor[c], 0.01 * x.y, 1e-12);
+    const double h_fine = 1.0 / std::sqrt(std::max(eigen(metrics[c]).l1, eigen(metrics[c]).l2));
+    EXPECT_NEAR(h_fine, std::max(fine, 0.01 * x.y), 1e-9) << "cell " << c;
+  }
+  EXPECT_LT(fine, 0.01 * 9.75);  // the top rows are floored
+  EXPECT_THROW(wall_distance_floor(m, wall, -1.0), InputError);
 }
 
 TEST(MetricField, RejectsBadOptions) {

@@ -13,6 +13,9 @@
 //   surface_spacing = "metric" # adapted cycles split the bodies' segments where the metric asks
 //                              # ("geometry": the wall keeps the case's polygon)
 //   surface_gradation = 1.5    # largest ratio of neighbouring wall segments' lengths (> 1)
+//   farfield_floor = true      # no finer spacing next to a characteristic far field than its
+//                              # edges, rising inward (metric_field.hpp farfield_spacing_floor)
+//   wall_distance_floor = 0    # spacing at least this times the distance from the walls (0: off)
 //
 // Unknown keys and values out of range are InputErrors naming file and line.
 #include <filesystem>

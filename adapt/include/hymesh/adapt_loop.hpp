@@ -34,6 +34,15 @@ struct AdaptOptions {
   // the wall keeps the geometry's polygon whatever the metric asks. Used by the mesh callback.
   bool surface_from_metric = true;
   SurfaceSpacingOptions surface;
+  // Boundary markers of characteristic far fields (hymesh adapt takes them from the flow's
+  // boundary conditions) and whether the metric's spacing is floored next to them
+  // (farfield_spacing_floor, growth ln(gradation), ln 1.5 without gradation).
+  std::vector<std::string> farfield_markers;
+  bool farfield_floor = true;
+  // Slip-wall markers (from the flow, like the far field's) and the ratio of
+  // wall_distance_floor (0: off).
+  std::vector<std::string> wall_markers;
+  double wall_distance_floor = 0.0;
 };
 
 struct SolveOutcome {

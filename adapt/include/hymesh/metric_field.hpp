@@ -51,6 +51,7 @@ struct MetricFieldStats {
   Index clipped_min_size = 0;             // cells whose spacing hit h_min
   Index clipped_max_size = 0;             // cells whose spacing hit h_max
   Index clipped_aspect = 0;               // cells whose anisotropy hit max_aspect
+  Index clipped_farfield = 0;   // cells whose spacing hit the far-field floor (below)
   int gradation_sweeps = 0;     // generations of the gradation worklist (limit_gradation)
   int normalization_passes = 0;  // rescalings until the bounded, graded field met the target
 };
@@ -67,10 +68,33 @@ double metric_complexity(const Mesh& mesh, std::span<const Metric> metrics,
 
 // The metric field of the recovered Hessian. InputError for options out of range (p < 1,
 // complexity <= 0, h_min <= 0, h_max < h_min, max_aspect < 1, gradation in (0, 1]).
+//
+// `min_spacing` (one entry per cell, or empty): a floor on each adapted cell's spacing on top of
+// h_min, such as farfield_spacing_floor's.
 std::vector<Metric> metric_field_from_hessian(const Mesh& mesh, std::span<const Hessian> hessian,
                                               const MetricFieldOptions& options,
                                               MetricFieldStats* stats = nullptr,
-                                              std::span<const char> adapted = {});
+                                              std::span<const char> adapted = {},
+                                              std::span<const double> min_spacing = {});
+
+// A spacing floor near the characteristic far field, per cell: the length L of the nearest edge
+// of a `farfield_markers` boundary, less `growth` times the cell centroid's distance d to it,
+// max(0, L - growth d). There the flow is held at free stream; a feature that reaches it (the
+// wake leaving a lifting airfoil's domain) is resolved there for nothing. Unfloored, the density
+// Hessian of the M 0.8 NACA 0012 wake refined a 12 x 26-chord block at the far field (27,148 of
+// 85,376 cells beyond 90 chords) once the outer loop was split to match it. With growth ln(beta)
+// for gradation beta, the floor rises toward the boundary no faster than gradation lets spacing
+// grow, so gradation from the fine wake upstream does not undo it.
+std::vector<double> farfield_spacing_floor(const Mesh& mesh, std::span<const int> farfield_markers,
+                                           double growth);
+
+// A spacing floor growing with the distance d from the walls, per cell: ratio * d (the nearest
+// edge of a `wall_markers` boundary). For forces integrated on the wall the far wake of an
+// airfoil matters little, yet the density Hessian refines its entropy layer all the way out: on
+// the sharp NACA 0012 at M 0.8 (far-field floor on) 25,775 of 62,506 cells were more than 10
+// chords away at N 16000. Off unless a case asks ([adapt] wall_distance_floor).
+std::vector<double> wall_distance_floor(const Mesh& mesh, std::span<const int> wall_markers,
+                                        double ratio);
 
 // Eigenvalue bounds (step 3) on one metric; returns which bounds were active as a bit set
 // (1: h_min, 2: h_max, 4: aspect).
