@@ -108,7 +108,7 @@ nlohmann::json cycle_json(const CycleRecord& r) {
             {"clipped_min_size", r.metric_stats.clipped_min_size},
             {"clipped_max_size", r.metric_stats.clipped_max_size},
             {"clipped_aspect", r.metric_stats.clipped_aspect},
-            {"clipped_farfield", r.metric_stats.clipped_farfield}}}};
+            {"clipped_floor", r.metric_stats.clipped_floor}}}};
 }
 
 void run_adapt(const AdaptArgs& a) {

@@ -219,7 +219,7 @@ std::vector<Metric> metric_field_from_hessian(const Mesh& mesh, std::span<const 
       metrics[c] = from_eigen(e);
     }
     if (pass == 0) s.complexity_before_bounds = metric_complexity(mesh, metrics, adapted);
-    s.clipped_min_size = s.clipped_max_size = s.clipped_aspect = s.clipped_farfield = 0;
+    s.clipped_min_size = s.clipped_max_size = s.clipped_aspect = s.clipped_floor = 0;
     for (Index c = 0; c < nc; ++c) {
       if (!is_adapted(adapted, c)) {
         bound_metric(metrics[c], o.h_min, o.h_max, aspect_unadapted);
@@ -227,7 +227,7 @@ std::vector<Metric> metric_field_from_hessian(const Mesh& mesh, std::span<const 
       }
       const double floor_c = min_spacing.empty() ? 0.0 : std::min(min_spacing[c], o.h_max);
       const int active = bound_metric(metrics[c], std::max(o.h_min, floor_c), o.h_max, o.max_aspect);
-      if ((active & 1) && floor_c > o.h_min) ++s.clipped_farfield;
+      if ((active & 1) && floor_c > o.h_min) ++s.clipped_floor;
       else if (active & 1) ++s.clipped_min_size;
       if (active & 2) ++s.clipped_max_size;
       if (active & 4) ++s.clipped_aspect;
@@ -248,8 +248,10 @@ std::vector<Metric> metric_field_from_hessian(const Mesh& mesh, std::span<const 
 }
 
 namespace {
-std::vector<std::pair<Vec2, Vec2>> marked_edges(const Mesh& mesh, std::span<const int> markers) {
-  std::vector<std::pair<Vec2, Vec2>> edges;
+using EdgeList = std::vector<std::pair<Vec2, Vec2>>;
+
+EdgeList marked_edges(const Mesh& mesh, std::span<const int> markers) {
+  EdgeList edges;
   for (const BoundaryEdge& e : mesh.boundary)
     if (std::find(markers.begin(), markers.end(), e.marker) != markers.end())
       edges.emplace_back(mesh.points[e.a], mesh.points[e.b]);
@@ -266,9 +268,7 @@ double segment_distance(Vec2 x, Vec2 a, Vec2 b) {
   const double t = std::clamp(dot(x - a, ab) / dot(ab, ab), 0.0, 1.0);
   return norm(x - (a + t * ab));
 }
-}  // namespace
 
-namespace {
 // One value per cell from its vertex mean and the edges of the marked boundaries (all zero when
 // there are none).
 template <class PerCell>
@@ -280,7 +280,6 @@ std::vector<double> floor_from_edges(const Mesh& mesh, std::span<const int> mark
     floor[static_cast<std::size_t>(c)] = per_cell(vertex_mean(mesh, c), edges);
   return floor;
 }
-using EdgeList = std::vector<std::pair<Vec2, Vec2>>;
 }  // namespace
 
 std::vector<double> farfield_spacing_floor(const Mesh& mesh, std::span<const int> farfield_markers,

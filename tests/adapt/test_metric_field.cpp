@@ -199,7 +199,7 @@ TEST(MetricField, FarFieldFloorCoarsensOnlyNextToTheFarField) {
     }
   }
   EXPECT_EQ(floored, 40);  // the two columns of cells within 0.5 / growth of the far field
-  EXPECT_EQ(st.clipped_farfield, floored);
+  EXPECT_EQ(st.clipped_floor, floored);
   const std::vector<int> none{m.find_marker("inflow")};
   for (double f : farfield_spacing_floor(m, std::vector<int>{}, growth)) EXPECT_EQ(f, 0.0);
   EXPECT_THROW(farfield_spacing_floor(m, none, 0.0), InputError);

@@ -51,7 +51,7 @@ struct MetricFieldStats {
   Index clipped_min_size = 0;             // cells whose spacing hit h_min
   Index clipped_max_size = 0;             // cells whose spacing hit h_max
   Index clipped_aspect = 0;               // cells whose anisotropy hit max_aspect
-  Index clipped_farfield = 0;   // cells whose spacing hit the far-field floor (below)
+  Index clipped_floor = 0;      // cells whose spacing hit a per-cell floor (min_spacing, below)
   int gradation_sweeps = 0;     // generations of the gradation worklist (limit_gradation)
   int normalization_passes = 0;  // rescalings until the bounded, graded field met the target
 };
