@@ -266,7 +266,7 @@ def main():
                   + (", extrapolated beyond the finest level" if nu > max(u["cells"] for u in uniform) else "")
                   + (f"), adapted {na:.3g}" if na else "), adapted: not reached within the cycles run"))
         if result["cell_ratio_at_one_count"]:
-            md.append(f"Adaptation needs {result['cell_ratio_at_one_count']:.1f}x fewer cells.")
+            md.append(f"Cells at one count, uniform / adapted: {result['cell_ratio_at_one_count']:.2f} (above 1: adaptation saves cells).")
     else:
         md.append("Richardson: unavailable (fewer than three uniform levels, or not monotone)")
     text = "\n".join(md) + "\n"
