@@ -415,13 +415,13 @@ void run_adapt(const AdaptArgs& a) {
   report["threads"] = omp_get_max_threads();
   cb.progress = [&](const CycleRecord& r) {
     std::string wall;
-    if (auto it = surface_extra.find(r.cycle); it != surface_extra.end())
-      wall = it->second["segments"].get<Index>() > 0
-                 ? fmt::format(" (wall {} segments from {}, outer {} from {})", it->second["pieces"].get<Index>(),
-                               it->second["segments"].get<Index>(), it->second["outer_pieces"].get<Index>(),
-                               it->second["outer_segments"].get<Index>())
-                 : fmt::format(" (outer {} segments from {})", it->second["outer_pieces"].get<Index>(),
-                               it->second["outer_segments"].get<Index>());
+    if (auto it = surface_extra.find(r.cycle); it != surface_extra.end()) {
+      const auto count = [&](const char* key) { return it->second[key].get<Index>(); };
+      wall = count("segments") > 0
+                 ? fmt::format(" (wall {} segments from {}, outer {} from {})", count("pieces"),
+                               count("segments"), count("outer_pieces"), count("outer_segments"))
+                 : fmt::format(" (outer {} segments from {})", count("outer_pieces"), count("outer_segments"));
+    }
     fmt::print("cycle {}: {} cells{}, CL {:.6f} CD {:.6f} CM {:.6f}, {} iterations ({}, {:.1f} "
                "orders{}), {:.1f} s (mesh {:.1f}, transfer {:.1f}, solve {:.1f}, metric {:.1f}, "
                "write {:.1f})\n",

@@ -36,10 +36,12 @@ std::vector<Metric> solution_metric(const Mesh& mesh, std::span<const Conserved>
     if (floor.empty()) floor.assign(f.size(), 0.0);
     for (std::size_t c = 0; c < f.size(); ++c) floor[c] = std::max(floor[c], f[c]);
   };
-  if (const auto ids = marker_ids(options.farfield_markers); options.farfield_floor && !ids.empty())
-    raise_floor(farfield_spacing_floor(mesh, ids, std::log(mo.gradation > 1.0 ? mo.gradation : 1.5)));
-  if (const auto ids = marker_ids(options.wall_markers); options.wall_distance_floor > 0.0 && !ids.empty())
-    raise_floor(wall_distance_floor(mesh, ids, options.wall_distance_floor));
+  // Both floors are all zero on a mesh without their markers.
+  if (options.farfield_floor)
+    raise_floor(farfield_spacing_floor(mesh, marker_ids(options.farfield_markers),
+                                       std::log(mo.gradation > 1.0 ? mo.gradation : 1.5)));
+  if (options.wall_distance_floor > 0.0)
+    raise_floor(wall_distance_floor(mesh, marker_ids(options.wall_markers), options.wall_distance_floor));
   return metric_field_from_hessian(mesh, hessian, mo, stats, adapted, floor);
 }
 

@@ -86,6 +86,22 @@ bool ringing_below(const std::vector<IterationRecord>& history, double now, int 
   return recent < start && recent > 0.9 * before;
 }
 
+// Recomputes a frozen limiter from U and freezes it again, blended with the values it had:
+// phi = w phi(U) + (1 - w) phi(before). Leaves R and ws at the new limiter. `before` is scratch.
+void refresh_frozen_limiter(const EulerProblem& problem, std::span<const Conserved> U,
+                            std::vector<Conserved>& R, ResidualWorkspace& ws, double w,
+                            std::vector<LimiterValues>& before) {
+  before = ws.phi;
+  ws.freeze_limiter = false;
+  compute_residual(problem, U, R, ws);
+  ws.freeze_limiter = true;
+  if (w < 1.0) {
+    for (std::size_t c = 0; c < ws.phi.size(); ++c)
+      for (int v = 0; v < 4; ++v) ws.phi[c][v] = w * ws.phi[c][v] + (1.0 - w) * before[c][v];
+    compute_residual(problem, U, R, ws);
+  }
+}
+
 }  // namespace
 
 SolveResult solve_steady(const EulerProblem& problem_in, const SolverOptions& opt,
@@ -166,16 +182,7 @@ SolveResult solve_steady(const EulerProblem& problem_in, const SolverOptions& op
       }
       if (!result.limiter_settled && result.limiter_refreshes < opt.limiter_refreshes) {
         result.refresh_points.push_back(forces);
-        phi_before = ws.phi;
-        ws.freeze_limiter = false;
-        compute_residual(problem, U, R, ws);
-        ws.freeze_limiter = true;
-        if (opt.limiter_refresh_weight < 1.0) {
-          const double w = opt.limiter_refresh_weight;
-          for (std::size_t c = 0; c < ws.phi.size(); ++c)
-            for (int v = 0; v < 4; ++v) ws.phi[c][v] = w * ws.phi[c][v] + (1.0 - w) * phi_before[c][v];
-          compute_residual(problem, U, R, ws);
-        }
+        refresh_frozen_limiter(problem, U, R, ws, opt.limiter_refresh_weight, phi_before);
         ++result.limiter_refreshes;
         res = residual_norm(g, R);
         drop = drop_from_start(res);
