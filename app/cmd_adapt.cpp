@@ -186,12 +186,13 @@ void run_adapt(const AdaptArgs& a) {
     Case cycle_case = c;
     if (uniform) {
       const int m = a.uniform_levels[static_cast<std::size_t>(cycle)];
-      cycle_case = uniformly_refined_case(c, m, out / "geometry");
+      cycle_case = uniformly_refined_case(c, m, out / "geometry", options.surface.curve_corner_deg);
       po.extra_sources = scaled_mesh_sources(uniform_base, 1.0 / m);
     } else {
       // The viscous layers and the wall spacing follow the geometry, not the metric: a surface
       // level divides them (segments split, layer heights and growth) on every cycle.
-      if (a.surface_level > 1) cycle_case = uniformly_refined_case(c, a.surface_level, out / "geometry");
+      if (a.surface_level > 1)
+        cycle_case = uniformly_refined_case(c, a.surface_level, out / "geometry", options.surface.curve_corner_deg);
       po.extra_sources.assign(request.sources.begin(), request.sources.end());
       // The wall where the metric asks: the bodies' and the outer loop's segments split by their
       // length in the previous solution's metric (surface_spacing.hpp), on top of any surface
@@ -357,6 +358,8 @@ void run_adapt(const AdaptArgs& a) {
     j["transfer_residual_orders"] = transfer_orders;
     j["frozen_limiter_restart"] = frozen_restart;
     j["solver_message"] = last_solve.message;
+    j["limiter_refreshes"] = last_solve.limiter_refreshes;
+    j["limiter_stall_refreshes"] = last_solve.stall_refreshes;
     {
       std::array<Index, kNumRegions> by_region{};
       for (Region reg : mesh.cell_region) ++by_region[static_cast<std::size_t>(reg)];
@@ -368,6 +371,7 @@ void run_adapt(const AdaptArgs& a) {
     j["quality"] = quality_json(mesh);
     cycle_extra[r.cycle] = {{"transfer_residual_orders", transfer_orders},
                             {"frozen_limiter_restart", frozen_restart},
+                            {"limiter_stall_refreshes", last_solve.stall_refreshes},
                             {"cells_by_region", j["cells_by_region"]}};
     if (auto it = surface_extra.find(r.cycle); it != surface_extra.end()) {
       j["surface_spacing"] = it->second;

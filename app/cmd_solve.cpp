@@ -137,6 +137,7 @@ void run_solve(const SolveArgs& a) {
   j["diverged"] = r.diverged;
   j["message"] = r.message;
   j["limiter_refreshes"] = r.limiter_refreshes;
+  j["limiter_stall_refreshes"] = r.stall_refreshes;
   j["limiter_refresh_change"] = r.refresh_force_change;
   j["limiter_settled"] = r.limiter_settled;
   j["limiter_refresh_points"] = nlohmann::json::array();

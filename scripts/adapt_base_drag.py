@@ -40,9 +40,11 @@ def wall_drag(cycle_dir, alpha_deg):
     cp = np.array([float(r["cp"]) for r in rows])
     if len(xy) != len(mid):
         raise SystemExit(f"{cycle_dir}: {len(xy)} Cp rows for {len(mid)} wall edges")
-    # Match rows to edges by the face centre (sorted lexicographically, then checked).
-    order_e = np.lexsort((mid[:, 1], mid[:, 0]))
-    order_r = np.lexsort((xy[:, 1], xy[:, 0]))
+    # Match rows to edges by the face centre (sorted lexicographically, then checked). x is
+    # rounded first: the CSV's 10 digits would otherwise swap an upper and a lower face whose
+    # centres differ in x only in the last digits (walls split on the loop's curve).
+    order_e = np.lexsort((mid[:, 1], np.round(mid[:, 0], 7)))
+    order_r = np.lexsort((xy[:, 1], np.round(xy[:, 0], 7)))
     gap = np.abs(mid[order_e] - xy[order_r]).max()
     if gap > 1e-8:
         raise SystemExit(f"{cycle_dir}: Cp rows do not match the wall edges (gap {gap:.3g})")

@@ -41,7 +41,7 @@ AdaptOptions parse_adapt_config(const std::string& text, const std::string& file
   TomlReader{file}.allow(*t,
                          {"complexities", "cycles", "force_tolerance", "p", "h_min", "h_max",
                           "max_aspect", "gradation", "surface_spacing", "surface_gradation",
-                          "farfield_floor", "wall_distance_floor"},
+                          "farfield_floor", "wall_distance_floor", "wall_curve", "wall_corner_deg"},
                          "[adapt]");
   if (const toml::node* n = t->get("complexities")) {
     const toml::array* a = n->as_array();
@@ -82,6 +82,17 @@ AdaptOptions parse_adapt_config(const std::string& text, const std::string& file
     o.farfield_floor = *v;
   }
   o.wall_distance_floor = number(file, *t, "wall_distance_floor", o.wall_distance_floor, 0.0, true);
+  bool spline = o.surface.curve_corner_deg > 0.0;
+  if (const toml::node* n = t->get("wall_curve")) {
+    const auto v = n->value<std::string>();
+    if (!n->is_string() || (*v != "spline" && *v != "polygon"))
+      throw InputError(at(file, *n), "'wall_curve' must be \"spline\" or \"polygon\"");
+    spline = *v == "spline";
+  }
+  const double corner = number(file, *t, "wall_corner_deg", kDefaultWallCornerDeg, 0.0, false);
+  if (corner >= 180.0)
+    throw InputError(at(file, *t->get("wall_corner_deg")), "'wall_corner_deg' must be below 180");
+  o.surface.curve_corner_deg = spline ? corner : 0.0;
   return o;
 }
 

@@ -13,6 +13,7 @@
 #include "hymesh/error.hpp"
 #include "hymesh/geometry.hpp"
 #include "hymesh/geometry_io.hpp"
+#include "hymesh/loop_curve.hpp"
 #include "hymesh/uniform_refinement.hpp"
 
 namespace hymesh {
@@ -45,7 +46,7 @@ std::vector<Vec2> placed_points(const CaseBody& b, const std::vector<Vec2>& raw)
 }  // namespace
 
 SegmentMetric measure_segments(const Mesh& mesh, std::span<const Metric> metric,
-                               std::span<const Vec2> loop) {
+                               std::span<const Vec2> loop, double corner_deg) {
   if (metric.size() != static_cast<std::size_t>(mesh.num_cells()))
     throw InputError("surface spacing", fmt::format("{} metrics for a mesh of {} cells",
                                                     metric.size(), mesh.num_cells()));
@@ -73,9 +74,13 @@ SegmentMetric measure_segments(const Mesh& mesh, std::span<const Metric> metric,
   // Segments' boxes for a cheap rejection before the distance test.
   std::vector<Box> boxes(n);
   std::vector<double> tol(n);
+  const std::vector<char> corners = corner_deg > 0.0 ? loop_corners(loop, corner_deg) : std::vector<char>{};
   for (std::size_t i = 0; i < n; ++i) {
     const Vec2 a = loop[i], b = loop[(i + 1) % n];
     tol[i] = kOnSegment * norm(b - a);
+    if (corner_deg > 0.0)
+      for (double s : {0.25, 0.5, 0.75})
+        tol[i] = std::max(tol[i], 1.5 * distance_to_segment(loop_curve_point(loop, corners, i, s), a, b));
     boxes[i].include(a);
     boxes[i].include(b);
     boxes[i].lo = {boxes[i].lo.x - tol[i], boxes[i].lo.y - tol[i]};
@@ -179,7 +184,7 @@ Case surface_refined_case(const Case& base, const Mesh& mesh, std::span<const Me
                        fmt::format("metric surface spacing needs one loop per body file, found {}",
                                    f.loops.size()));
     const std::vector<Vec2> placed = placed_points(b, f.loops.front().points);
-    const SegmentMetric sm = measure_segments(mesh, metric, placed);
+    const SegmentMetric sm = measure_segments(mesh, metric, placed, options.curve_corner_deg);
     std::vector<Index> first(placed.size(), 1);
     for (std::size_t i = 0; i < placed.size(); ++i) {
       const double l = sm.metric_length[i];
@@ -201,7 +206,10 @@ Case surface_refined_case(const Case& base, const Mesh& mesh, std::span<const Me
     std::filesystem::create_directories(dir);
     const std::filesystem::path out = dir / fmt::format("{}_surface.dat", b.file.stem().string());
     write_split_loop_file(b.file, pieces, out,
-                          "with its segments split by the solution's metric (hymesh adapt)");
+                          options.curve_corner_deg > 0.0
+                              ? "with its segments split by the solution's metric on the loop's curve (hymesh adapt)"
+                              : "with its segments split by the solution's metric (hymesh adapt)",
+                          options.curve_corner_deg);
     b.file = out;
   }
   if (options.outer) {

@@ -7,6 +7,7 @@
 #include "hymesh/atomic_file.hpp"
 #include "hymesh/error.hpp"
 #include "hymesh/geometry_io.hpp"
+#include "hymesh/loop_curve.hpp"
 
 namespace hymesh {
 
@@ -37,7 +38,7 @@ std::vector<Vec2> split_loop_segments(const std::vector<Vec2>& points,
 }
 
 void write_split_loop_file(const std::filesystem::path& source, std::span<const Index> pieces,
-                           const std::filesystem::path& out, std::string_view how) {
+                           const std::filesystem::path& out, std::string_view how, double corner_deg) {
   const LoopFile f = read_loop_file(source);
   if (f.loops.size() != 1)
     throw InputError(source.string(),
@@ -52,7 +53,8 @@ void write_split_loop_file(const std::filesystem::path& source, std::span<const 
     if (pieces[i] < 1)
       throw InputError(file_line(source.string(), loop.lines[i]),
                        fmt::format("segment split into {} pieces", pieces[i]));
-  const std::vector<Vec2> split = split_loop_segments(loop.points, pieces);
+  const std::vector<Vec2> split = corner_deg > 0.0 ? split_loop_on_curve(loop.points, pieces, corner_deg)
+                                                   : split_loop_segments(loop.points, pieces);
   write_file_atomically(out, [&](std::ostream& os) {
     os << fmt::format("# {} {}\n", source.filename().string(), how);
     std::size_t k = 0;
@@ -68,17 +70,19 @@ void write_split_loop_file(const std::filesystem::path& source, std::span<const 
 namespace {
 
 std::filesystem::path write_uniformly_split_loop_file(const std::filesystem::path& file, int m,
-                                                      const std::filesystem::path& dir) {
+                                                      const std::filesystem::path& dir, double corner_deg) {
   const std::size_t n = read_loop_file(file).loops.front().points.size();
   const std::filesystem::path out = dir / fmt::format("{}_x{}.dat", file.stem().string(), m);
   write_split_loop_file(file, std::vector<Index>(n, static_cast<Index>(m)), out,
-                        fmt::format("with every segment split into {} (hymesh adapt --uniform)", m));
+                        fmt::format("with every segment split into {} (hymesh adapt --uniform){}", m,
+                                    corner_deg > 0.0 ? ", new points on the loop's curve" : ""),
+                        corner_deg);
   return out;
 }
 
 }  // namespace
 
-Case uniformly_refined_case(const Case& base, int m, const std::filesystem::path& dir) {
+Case uniformly_refined_case(const Case& base, int m, const std::filesystem::path& dir, double corner_deg) {
   // The split-tree only halves: a level that is not a power of two would round the background's
   // spacing to the next power of two below while the surface took the exact factor.
   if (m < 1 || (m & (m - 1)) != 0)
@@ -91,7 +95,7 @@ Case uniformly_refined_case(const Case& base, int m, const std::filesystem::path
   if (m == 1) return c;
   std::filesystem::create_directories(dir);
   for (CaseBody& b : c.bodies) {
-    b.file = write_uniformly_split_loop_file(b.file, m, dir);
+    b.file = write_uniformly_split_loop_file(b.file, m, dir, corner_deg);
     b.first_height /= m;
     b.growth /= m;
   }
@@ -103,7 +107,7 @@ Case uniformly_refined_case(const Case& base, int m, const std::filesystem::path
       c.outer.segments = (c.outer.segments > 0 ? c.outer.segments : 16) * m;
       break;
     case OuterBoundary::Kind::file:
-      c.outer.file = write_uniformly_split_loop_file(c.outer.file, m, dir);
+      c.outer.file = write_uniformly_split_loop_file(c.outer.file, m, dir, 0.0);
       break;
   }
   c.viscous.max_layers *= m;

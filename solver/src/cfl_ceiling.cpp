@@ -20,11 +20,29 @@ CflCeiling::CflCeiling(double floor, double top, int stall_iterations)
 void CflCeiling::reset(double res) {
   cap_ = top_;
   best_ = window_best_ = res;
-  stall_ = window_its_ = wait_ = 0;
-  probing_ = false;
+  stall_ = window_its_ = wait_ = floor_its_ = 0;
+  probing_ = creeping_ = false;
+}
+
+void CflCeiling::watch_floor() {
+  creeping_ = false;
+  if (cap_ > floor_ || floor_ >= top_) {
+    floor_its_ = 0;
+  } else if (floor_its_++ == 0) {
+    floor_best_ = best_;
+  } else if (floor_its_ >= kFloorWindow) {
+    creeping_ = std::log10(floor_best_ / best_) < kFloorRate * floor_its_;
+    floor_its_ = 0;
+  }
 }
 
 double CflCeiling::update(double res, double cfl) {
+  step_ceiling(res, cfl);
+  watch_floor();
+  return cap_;
+}
+
+void CflCeiling::step_ceiling(double res, double cfl) {
   if (res < best_) {
     best_ = res;
     stall_ = 0;
@@ -33,9 +51,9 @@ double CflCeiling::update(double res, double cfl) {
     stall_ = 0;
     if (probing_) fail_probe();
     start_window();
-    return cap_;
+    return;
   }
-  if (++window_its_ < kWindow) return cap_;
+  if (++window_its_ < kWindow) return;
   // Measured on the best residual, not the last: the end game's residual ripples.
   const double rate = std::log10(window_best_ / best_) / window_its_;
   if (probing_) {
@@ -53,7 +71,6 @@ double CflCeiling::update(double res, double cfl) {
     probing_ = true;
   }
   start_window();
-  return cap_;
 }
 
 void CflCeiling::start_window() {

@@ -152,6 +152,11 @@ SolveResult solve_steady(const EulerProblem& problem_in, const SolverOptions& op
   // With the limiter frozen before the end game a stall is the first-order Jacobian failing to
   // support the CFL number: its ceiling (cfl_ceiling.hpp) is halved then, down to cfl.
   CflCeiling frozen_ceiling(std::min(opt.cfl, opt.cfl_max), opt.cfl_max, std::max(1, opt.freeze_limiter_stall));
+  // A frozen limiter can belong to a transient the solve has since left (the loop's adapted
+  // cycles freeze it 80 iterations after a transferred start): the frozen problem then creeps
+  // at the floor CFL number (cfl_ceiling.hpp), and it is recomputed from the state, unblended
+  // (the old one is the problem), as one of the limiter_refreshes.
+  bool stall_refresh = false;
 
   // The residual of the first evaluation with the limiter frozen as it is now (at the freeze or
   // the last refresh); refresh points are limiter_refresh_orders below it. Relative to this and
@@ -178,9 +183,11 @@ SolveResult solve_steady(const EulerProblem& problem_in, const SolverOptions& op
       frozen_ceiling.reset(res);
     }
     if (limited && ws.freeze_limiter && opt.limiter_refreshes > 0 && !result.limiter_settled &&
-        (res <= frozen_residual * std::pow(10.0, -opt.limiter_refresh_orders) ||
+        (stall_refresh || res <= frozen_residual * std::pow(10.0, -opt.limiter_refresh_orders) ||
          drop >= opt.residual_drop_orders)) {
-      if (result.limiter_refreshes > 0) {
+      // A stall refresh says nothing about a fixed point: the forces are compared only at the
+      // points where the frozen problem has converged its orders.
+      if (result.limiter_refreshes > 0 && !stall_refresh) {
         const Forces& last = result.refresh_points.back();
         result.refresh_force_change = std::max({std::abs(forces.cl - last.cl), std::abs(forces.cd - last.cd),
                                                 std::abs(forces.cm - last.cm)});
@@ -188,8 +195,9 @@ SolveResult solve_steady(const EulerProblem& problem_in, const SolverOptions& op
       }
       if (!result.limiter_settled && result.limiter_refreshes < opt.limiter_refreshes) {
         result.refresh_points.push_back(forces);
-        refresh_frozen_limiter(problem, U, R, ws, opt.limiter_refresh_weight, phi_before);
+        refresh_frozen_limiter(problem, U, R, ws, stall_refresh ? 1.0 : opt.limiter_refresh_weight, phi_before);
         ++result.limiter_refreshes;
+        if (stall_refresh) ++result.stall_refreshes;
         res = residual_norm(g, R);
         drop = drop_from_start(res);
         forces = compute_forces(problem, ws, opt.forces);
@@ -210,6 +218,7 @@ SolveResult solve_steady(const EulerProblem& problem_in, const SolverOptions& op
         }
       }
     }
+    stall_refresh = false;
     // A residual that jumps up means the CFL number outran what the first-order linearisation
     // of the (second-order) residual supports: back off, then ramp again.
     if (opt.scheme == TimeScheme::implicit_euler && it > 0 && !refreshed && res > opt.cfl_backoff_ratio * res_prev)
@@ -295,6 +304,7 @@ SolveResult solve_steady(const EulerProblem& problem_in, const SolverOptions& op
     } else if (implicit && limited && ws.freeze_limiter && !end_game && opt.freeze_limiter_stall > 0) {
       stall_cap = frozen_ceiling.update(res, cfl);
       cfl = std::min(cfl, stall_cap);
+      stall_refresh = frozen_ceiling.creeping_at_floor();
     }
 
     if (opt.scheme == TimeScheme::explicit_rk) {

@@ -25,6 +25,8 @@ surface_spacing = "geometry"
 surface_gradation = 1.2
 farfield_floor = false
 wall_distance_floor = 0.005
+wall_curve = "spline"
+wall_corner_deg = 45
 )",
                                             "case.toml");
   EXPECT_EQ(o.complexities, (std::vector<double>{1000.0, 2000.5}));
@@ -42,6 +44,11 @@ wall_distance_floor = 0.005
   EXPECT_TRUE(AdaptOptions{}.farfield_floor);
   EXPECT_EQ(o.wall_distance_floor, 0.005);
   EXPECT_EQ(AdaptOptions{}.wall_distance_floor, 0.0);
+  EXPECT_EQ(o.surface.curve_corner_deg, 45.0);
+  EXPECT_EQ(AdaptOptions{}.surface.curve_corner_deg, 0.0);  // the polygon unless asked
+  EXPECT_EQ(parse_adapt_config("[adapt]\nwall_curve = \"spline\"\n", "c.toml").surface.curve_corner_deg,
+            kDefaultWallCornerDeg);
+  EXPECT_EQ(parse_adapt_config("[adapt]\nwall_corner_deg = 45\n", "c.toml").surface.curve_corner_deg, 0.0);
 }
 
 TEST(AdaptConfig, ErrorsNameFileAndLine) {
@@ -65,4 +72,7 @@ TEST(AdaptConfig, ErrorsNameFileAndLine) {
   EXPECT_NE(message("[adapt]\nsurface_gradation = 1.0\n").find("c.toml:2"), std::string::npos);
   EXPECT_NE(message("[adapt]\nfarfield_floor = 1\n").find("c.toml:2"), std::string::npos);
   EXPECT_NE(message("[adapt]\nwall_distance_floor = -1\n").find("c.toml:2"), std::string::npos);
+  EXPECT_NE(message("[adapt]\nwall_curve = \"bezier\"\n").find("c.toml:2"), std::string::npos);
+  EXPECT_NE(message("[adapt]\nwall_corner_deg = 180\n").find("c.toml:2"), std::string::npos);
+  EXPECT_NE(message("[adapt]\nwall_corner_deg = 0\n").find("c.toml:2"), std::string::npos);
 }

@@ -263,3 +263,58 @@ TEST(SurfaceSpacing, OuterBoundarySplitsWhereTheMetricReachesIt) {
   EXPECT_EQ(kept.outer.kind, OuterBoundary::Kind::circle);
   EXPECT_EQ(st_off.outer_pieces, 0);
 }
+
+// The same foot split on the loop's curve (curve_corner_deg, loop_curve.hpp): the new points
+// leave the polygon (towards the airfoil, by less than the chord's sagitta), the refined case
+// meshes validly, and the next cycle's measurement finds every wall edge of that mesh on the
+// base loop only when it allows for the curve.
+TEST(SurfaceSpacing, CurveSplitLeavesThePolygonAndIsMeasuredOnTheNextCycle) {
+  const Case base = read_case(fs::path(HYMESH_SOURCE_DIR) / "cases/naca0012");
+  const Mesh m = run_pipeline(base, Stage::full).mesh;
+  const Vec2 foot{0.6, 0.045};
+  std::vector<Metric> metric(m.num_cells());
+  for (Index c = 0; c < m.num_cells(); ++c)
+    metric[c] = isotropic_metric(norm(cell_centroid(m, c) - foot) < 0.03 ? 1e-3 : 1.0);
+  const fs::path dir = fresh_dir("curve");
+  SurfaceSpacingOptions opt;
+  opt.curve_corner_deg = kDefaultWallCornerDeg;
+  SurfaceSpacingStats st;
+  const Case refined = surface_refined_case(base, m, metric, opt, dir, &st);
+  EXPECT_GT(st.split_segments, 0);
+
+  const RawLoop original = read_loop_file(base.bodies[0].file).loops.at(0);
+  const RawLoop split = read_loop_file(refined.bodies[0].file).loops.at(0);
+  const std::size_t n = original.points.size();
+  int off_polygon = 0;
+  for (const Vec2& p : split.points) {
+    double d = 1e300;
+    std::size_t seg = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double di = distance_to_segment(p, original.points[i], original.points[(i + 1) % n]);
+      if (di < d) d = di, seg = i;
+    }
+    const double chord = norm(original.points[(seg + 1) % n] - original.points[seg]);
+    EXPECT_LT(d, 0.05 * chord);  // on a curve through the vertices, not anywhere
+    if (d > 1e-9 * chord) ++off_polygon;
+  }
+  EXPECT_GT(off_polygon, 0);
+
+  const Mesh next = run_pipeline(refined, Stage::full).mesh;
+  const ValidityReport v = check_mesh(next);
+  EXPECT_TRUE(v.ok()) << (v.problems.empty() ? "" : v.problems.front());
+  const std::vector<Metric> iso(next.num_cells(), isotropic_metric(1.0));
+  int unmeasured_polygon = 0, unmeasured_curve = 0;
+  const SegmentMetric on_polygon = measure_segments(next, iso, original.points);
+  const SegmentMetric on_curve = measure_segments(next, iso, original.points, kDefaultWallCornerDeg);
+  double total = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    unmeasured_polygon += std::isnan(on_polygon.metric_length[i]);
+    unmeasured_curve += std::isnan(on_curve.metric_length[i]);
+    total += on_curve.metric_length[i];
+  }
+  EXPECT_GT(unmeasured_polygon, 0);
+  EXPECT_EQ(unmeasured_curve, 0);
+  // Metric spacing 1: the lengths add up to the wall's length (the blunt NACA 0012's ~2.04).
+  EXPECT_NEAR(total, 2.04, 0.02);
+  fs::remove_all(dir);
+}

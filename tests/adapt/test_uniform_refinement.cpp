@@ -2,6 +2,7 @@
 // case divided by the level, the geometry polygon kept, the base mesh's spacing as sources.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -9,6 +10,7 @@
 #include "hymesh/case_file.hpp"
 #include "hymesh/error.hpp"
 #include "hymesh/geometry_io.hpp"
+#include "hymesh/loop_curve.hpp"
 #include "hymesh/mesh_families.hpp"
 #include "hymesh/uniform_refinement.hpp"
 
@@ -118,4 +120,32 @@ TEST(UniformRefinement, ScaledSourcesHalveTheImpliedSpacing) {
     EXPECT_GT(s.extent.width(), 0.999 * h);
   }
   EXPECT_THROW(scaled_mesh_sources(m, 0.0), InputError);
+}
+
+TEST(UniformRefinement, CurveSplitConvergesToTheAirfoil) {
+  // Level 2 of the sharp NACA 0012 (the TMR formula sampled at 257 points) with the new points on
+  // the loop's curve: the originals kept, the trailing edge still a corner, and the new points on
+  // the airfoil ~100x closer than the polygon's midpoints (measured 3.7e-6 against 4.5e-4).
+  const Case base = read_case(fs::path(HYMESH_SOURCE_DIR) / "cases/naca0012_sharp");
+  const fs::path dir = fresh_dir("curve");
+  const Case c = uniformly_refined_case(base, 2, dir, 30.0);
+  const RawLoop original = read_loop_file(base.bodies[0].file).loops.at(0);
+  const RawLoop split = read_loop_file(c.bodies[0].file).loops.at(0);
+  ASSERT_EQ(split.points.size(), 2 * original.points.size());
+  const auto thickness = [](double x) {
+    return 0.594689181 * (0.298222773 * std::sqrt(x) - 0.127125232 * x - 0.357907906 * x * x +
+                          0.291984971 * x * x * x - 0.105174606 * x * x * x * x);
+  };
+  const std::size_t n = original.points.size();
+  double curve_error = 0.0, polygon_error = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    EXPECT_EQ(split.points[2 * i], original.points[i]);
+    const Vec2 q = split.points[2 * i + 1];
+    const Vec2 mid = 0.5 * (original.points[i] + original.points[(i + 1) % n]);
+    curve_error = std::max(curve_error, std::abs(std::abs(q.y) - thickness(std::clamp(q.x, 0.0, 1.0))));
+    polygon_error = std::max(polygon_error, std::abs(std::abs(mid.y) - thickness(std::clamp(mid.x, 0.0, 1.0))));
+  }
+  EXPECT_LT(curve_error, 0.02 * polygon_error) << curve_error << " " << polygon_error;
+  EXPECT_EQ(loop_corners(split.points, 30.0)[0], 1);  // the trailing-edge point (1, 0)
+  fs::remove_all(dir);
 }

@@ -126,3 +126,60 @@ TEST(CflCeiling, WithTheEndGameOffItNeverMoves) {
   EXPECT_EQ(c.ceiling(), 300.0);
   EXPECT_FALSE(c.probing());
 }
+
+namespace {
+
+// A ceiling brought down to its floor by stalls, as the frozen phase of a solve (floor 5, top 300).
+struct AtFloor {
+  CflCeiling c{5.0, 300.0, 25};
+  double r = 1.0;
+  AtFloor() {
+    c.reset(r);
+    while (c.ceiling() > 5.0) r = stall(c, r);
+  }
+};
+
+// Iterations of a residual falling `rate` orders per iteration until creeping_at_floor() fires
+// (-1 if not within n).
+int iterations_until_creep(CflCeiling& c, double res, double rate, int n) {
+  for (int i = 1; i <= n; ++i) {
+    res *= std::pow(10.0, -rate);
+    c.update(res, c.ceiling());
+    if (c.creeping_at_floor()) return i;
+  }
+  return -1;
+}
+
+}  // namespace
+
+TEST(CflCeiling, ReportsAResidualCreepingAtTheFloor) {
+  // The sharp NACA 0012 cycle 3: ~0.0002 orders per iteration at CFL 5 (0.0185 -> 0.0146 in 2500).
+  // The probe gets its window first (doubled after 50 iterations, undone after 100: no faster),
+  // then a full window at the floor.
+  AtFloor f;
+  const int first = iterations_until_creep(f.c, f.r, 0.0002, 400);
+  EXPECT_GE(first, CflCeiling::kFloorWindow);
+  EXPECT_LE(first, 2 * CflCeiling::kFloorWindow);
+  EXPECT_EQ(f.c.ceiling(), 5.0);
+  // Reported once per window, not on every iteration after.
+  EXPECT_EQ(iterations_until_creep(f.c, f.r, 0.0002, CflCeiling::kFloorWindow - 2), -1);
+}
+
+TEST(CflCeiling, ANormalDropAtTheFloorIsNoCreep) {
+  // 0.01 orders per iteration (a converging frozen solve at CFL 5) in 400 iterations: never.
+  AtFloor f;
+  EXPECT_EQ(iterations_until_creep(f.c, f.r, 0.01, 400), -1);
+}
+
+TEST(CflCeiling, NoCreepAboveTheFloorOrWithoutRoom) {
+  // A slow residual that keeps reaching new minima never brings the ceiling down: it stays at
+  // the top and is not reported (the ceiling's own rules have not run out).
+  CflCeiling c(5.0, 300.0, 25);
+  c.reset(1.0);
+  EXPECT_EQ(iterations_until_creep(c, 1.0, 0.0002, 400), -1);
+  EXPECT_EQ(c.ceiling(), 300.0);
+  // A fixed CFL number (floor == top) that converges slowly is not a stale limiter.
+  CflCeiling fixed(5.0, 5.0, 25);
+  fixed.reset(1.0);
+  EXPECT_EQ(iterations_until_creep(fixed, 1.0, 0.0002, 400), -1);
+}

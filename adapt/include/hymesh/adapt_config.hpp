@@ -16,6 +16,9 @@
 //   farfield_floor = true      # no finer spacing next to a characteristic far field than its
 //                              # edges, rising inward (metric_field.hpp farfield_spacing_floor)
 //   wall_distance_floor = 0    # spacing at least this times the distance from the walls (0: off)
+//   wall_curve = "polygon"     # new wall points on the polygon, or "spline": on a curve through
+//                              # its vertices (loop_curve.hpp), the uniform levels' too
+//   wall_corner_deg = 30       # with "spline": vertices turning more than this stay corners
 //
 // Unknown keys and values out of range are InputErrors naming file and line.
 #include <filesystem>

@@ -38,10 +38,17 @@
 
 namespace hymesh {
 
+// Turning angle above which a wall vertex is a corner of its curve (wall_corner_deg): the sharp
+// NACA 0012's trailing edge turns by 164 degrees, its leading-edge vertices by 8 at most.
+inline constexpr double kDefaultWallCornerDeg = 30.0;
+
 struct SurfaceSpacingOptions {
   double gradation = 1.5;     // > 1: largest ratio of neighbouring piece lengths along a loop
   Index max_pieces = 100000;  // per segment; more is an error (a metric gone wrong), not clamped
   bool outer = true;          // split the outer boundary's segments too (surface_refined_case)
+  // > 0: the bodies' new points lie on their loop's curve (loop_curve.hpp), corners above this
+  // turning angle kept; 0: on the polygon. The outer loop always splits on its polygon.
+  double curve_corner_deg = 0.0;
 };
 
 // The metric seen along one closed loop's segments.
@@ -53,8 +60,10 @@ struct SegmentMetric {
 // Segment i joins loop[i] -> loop[(i + 1) % n]. `metric` holds one tensor per cell of `mesh`. A
 // boundary edge of the mesh belongs to a segment when both its ends lie on it (to 1e-9 of the
 // segment's length; the mesher's points on a segment are computed, not exact).
+// With corner_deg > 0 the edges may lie on the loop's curve instead (a previous cycle split on
+// it): the tolerance grows to 1.5 times the curve's largest distance from each chord.
 SegmentMetric measure_segments(const Mesh& mesh, std::span<const Metric> metric,
-                               std::span<const Vec2> loop);
+                               std::span<const Vec2> loop, double corner_deg = 0.0);
 
 // Pieces per segment (step 2 and 3 above; a NaN metric length keeps the segment whole). For
 // neighbours i, j with pieces of length h = L / n and r = max(gradation, L_j / L_i):

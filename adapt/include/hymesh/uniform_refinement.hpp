@@ -32,7 +32,9 @@ namespace hymesh {
 // InputError otherwise, or for a case with [[spacing_mesh]] entries.
 // Body and outer loop files are written split into `dir` (created if needed) as
 // `<stem>_x<m>.dat` and the returned case points at them; the base case is unchanged.
-Case uniformly_refined_case(const Case& base, int m, const std::filesystem::path& dir);
+// corner_deg > 0: the new wall points lie on the loop's curve (loop_curve.hpp) with corners
+// above that turning angle kept; 0: on the polygon.
+Case uniformly_refined_case(const Case& base, int m, const std::filesystem::path& dir, double corner_deg = 0.0);
 
 // Each segment of a closed loop split into m equal pieces, in loop order (the closing segment
 // too): m times the points, the originals at every m-th position.
@@ -45,8 +47,9 @@ std::vector<Vec2> split_loop_segments(const std::vector<Vec2>& points, std::span
 // comment. A name on an original point names the segment starting there; the inserted points
 // carry none, so they take the segment's name by the reader's rule (geometry_io.hpp).
 // InputError if the file holds more than one loop or `pieces` does not match it.
+// corner_deg as for uniformly_refined_case.
 void write_split_loop_file(const std::filesystem::path& source, std::span<const Index> pieces,
-                           const std::filesystem::path& out, std::string_view how);
+                           const std::filesystem::path& out, std::string_view how, double corner_deg = 0.0);
 
 // The implied metric (metric.hpp) of every non-viscous cell of `base` with all spacings
 // multiplied by `factor` (> 0), each over the cell's bounding box. Cells whose implied metric is

@@ -16,6 +16,12 @@
 // better ceiling on that N 512 grid (three probes to 600, all undone) and none for the drag
 // studies' big transferred solves (CFL 10 worse than 5 there: their limiter was frozen too
 // early); it gave the main job's cycle 2 6.1 orders in its 400 iterations instead of 5.4.
+//
+// At the floor the ceiling has nothing left to try. A residual whose best falls less than
+// kFloorRate per iteration over kFloorWindow iterations there is reported (creeping_at_floor):
+// the frozen solve of the sharp NACA 0012 loop's 85k-cell cycle 3 crept 0.0185 -> 0.0146 in 2500
+// iterations at CFL 5 (its limiter frozen 80 iterations into a transferred start), while the
+// same state with the limiter recomputed converged in 477. The solver then refreshes the limiter.
 namespace hymesh {
 
 class CflCeiling {
@@ -23,6 +29,8 @@ class CflCeiling {
   static constexpr int kWindow = 50;
   static constexpr int kBackoff = 4;
   static constexpr double kSlowRate = 0.01;  // orders of residual drop per iteration
+  static constexpr int kFloorWindow = 100;
+  static constexpr double kFloorRate = 0.002;  // orders per iteration
 
   // Requires floor <= top and stall_iterations >= 1.
   CflCeiling(double floor, double top, int stall_iterations);
@@ -34,10 +42,17 @@ class CflCeiling {
   double update(double res, double cfl);
 
   double ceiling() const { return cap_; }
+  double floor() const { return floor_; }
   bool probing() const { return probing_; }
+  // True right after an update that completed kFloorWindow iterations at the floor with the best
+  // residual falling less than kFloorRate per iteration (never when floor == top: a fixed CFL
+  // number that converges slowly is no stall).
+  bool creeping_at_floor() const { return creeping_; }
   int stall_iterations() const { return stall_iterations_; }
 
  private:
+  void step_ceiling(double res, double cfl);
+  void watch_floor();
   void start_window();
   void fail_probe();
 
@@ -46,6 +61,9 @@ class CflCeiling {
   double best_ = 0.0, window_best_ = 0.0;
   int stall_ = 0, window_its_ = 0, wait_ = 0;
   bool probing_ = false;
+  int floor_its_ = 0;
+  double floor_best_ = 0.0;
+  bool creeping_ = false;
   double rate_before_ = 0.0, cap_before_ = 0.0;
 };
 

@@ -62,6 +62,9 @@ struct SolverOptions {
   // (0, 1]. Unblended (w = 1) the state and the limiter keep overshooting each other: a coarse
   // M 3 ramp frozen early does not settle in 10 refreshes (forces still changing 1.2e-4); with
   // w 0.5 it settles in 9 (tests/solver/test_steady_solver.cpp).
+  // A refresh also comes, unblended, when a frozen solve before the end game creeps at its floor
+  // CFL number (the best residual falling less than 0.2 orders in 100 iterations there): the
+  // limiter was frozen in a transient the state has left (steady_solver.cpp).
   int limiter_refreshes = 0;
   double limiter_refresh_orders = 4.0;
   double refresh_force_tolerance = 1e-4;
@@ -122,6 +125,7 @@ struct SolveResult {
   // or CM between the last two refresh points (-1: fewer than two); settled when it was within
   // refresh_force_tolerance.
   int limiter_refreshes = 0;
+  int stall_refreshes = 0;  // of those, the ones for a frozen solve creeping at its floor CFL
   double refresh_force_change = -1.0;
   bool limiter_settled = false;
   std::vector<Forces> refresh_points;  // the forces at each refresh point, before its refresh
