@@ -53,8 +53,13 @@ void write_split_loop_file(const std::filesystem::path& source, std::span<const 
     if (pieces[i] < 1)
       throw InputError(file_line(source.string(), loop.lines[i]),
                        fmt::format("segment split into {} pieces", pieces[i]));
-  const std::vector<Vec2> split = corner_deg > 0.0 ? split_loop_on_curve(loop.points, pieces, corner_deg)
-                                                   : split_loop_segments(loop.points, pieces);
+  std::vector<Vec2> split;
+  try {
+    split = corner_deg > 0.0 ? split_loop_on_curve(loop.points, pieces, corner_deg)
+                             : split_loop_segments(loop.points, pieces);
+  } catch (const InputError& e) {
+    throw InputError(source.string(), e.what());  // the curve's complaint, named by its file
+  }
   write_file_atomically(out, [&](std::ostream& os) {
     os << fmt::format("# {} {}\n", source.filename().string(), how);
     std::size_t k = 0;

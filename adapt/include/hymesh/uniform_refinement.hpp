@@ -3,9 +3,11 @@
 // judged against (issue 8: "uniformly refined meshes of the same kind"). Level m is the case
 // meshed by the same pipeline with every spacing divided by m:
 //
-//  - every geometry segment split into m equal pieces (the loop files are rewritten; the polygon
-//    stays the same one, so both sequences converge to the solution on the same discrete
-//    geometry), the generated outer circle or box with m times the segments;
+//  - every geometry segment split into m equal pieces (the loop files are rewritten), the new
+//    points on the polygon or, with corner_deg > 0, on a curve through its vertices
+//    (loop_curve.hpp; the adapted cycles' wall splits take the same choice, so both sequences
+//    converge to one geometry: on the polygon that is the polygon's, corners and all), the
+//    generated outer circle or box with m times the segments;
 //  - viscous layers: first height h0 / m and growth rate r / m. Along a stack the spacing grows
 //    as h(d) ~ h0 + r d (thesis eq. 5.1 for small r), so both together divide the spacing at
 //    every wall distance by m; the layer cap grows by m to leave the stacks their height;
