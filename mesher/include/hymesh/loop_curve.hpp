@@ -1,17 +1,18 @@
 #pragma once
 // A smooth curve through a closed polygon's vertices, for refining bodies whose polygon samples a
 // smooth shape (an airfoil's .dat file). Split on the polygon, a refined wall keeps the polygon's
-// corners: every vertex of a 256-segment NACA 0012 turns the flow by up to 8 degrees, and the
+// corners: the vertices of a 256-segment NACA 0012 turn the wall by up to 8 degrees, and the
 // entropy those corners make next to the wall did not fall from uniform level 1 to 4 of our
-// hybrid meshes, where the O-grids (points on the analytic airfoil) lost a factor ~6 per level
+// hybrid meshes, where the O-grids (points on the analytic airfoil) lost 6-10x per level
 // (docs/adapt/README.md, session 8). Split on this curve, both the adapted and the uniformly
 // refined walls converge to one smooth shape.
 //
 // The curve is a cubic Hermite spline in chord length, C1 between corners: at a smooth vertex
-// the tangent is Bessel's (the derivative of the parabola through the vertex and its two
-// neighbours); a corner (the polygon turns by more than corner_deg there: a trailing edge, a
-// blunt base's corners) is kept, and the segments beside it take the end tangent that makes the
-// cubic a parabola (m = 2 chord / d - m_other). A segment between two corners stays straight.
+// the tangent has Bessel's direction (the derivative of the parabola through the vertex and its
+// two neighbours) and unit length; a corner (the polygon turns by more than corner_deg there: a
+// trailing edge, a blunt base's corners) is kept, and the segments beside it take a parabola's
+// end tangent (along 2 chord / d - m_other, at unit length). A segment between two corners stays
+// straight.
 #include <span>
 #include <vector>
 
