@@ -7,8 +7,10 @@ Inviscid flow ahead of the shocks is isentropic (s = 0 in the cases' free stream
 p = 1 / gamma), so whatever entropy lies along the wall between x0 and x1 (ahead of both shock
 feet at M 0.8, alpha 1.25) was made by the discretization, mostly at the leading edge, and lowers
 the total pressure the suction side expands from. Cells are taken by their vertex-mean centre and
-its height above the TMR sharp-trailing-edge NACA 0012 thickness (the formula, not the
-polygon: the bands start above 1e-4 of the wall).
+its height above the NACA 0012 thickness formula with the closed-trailing-edge coefficient
+(-0.1036), not above the polygon. Between x 0.2 and 0.45 that formula lies 4e-4 to 6.5e-4 chord
+above the TMR definition the sharp case samples, so there the thinnest band holds the cells from
+about 5e-4 to 2.5e-3 above the wall: the same cells for every mesh compared, not the first layers.
 """
 import argparse
 import sys

@@ -42,7 +42,6 @@ class CflCeiling {
   double update(double res, double cfl);
 
   double ceiling() const { return cap_; }
-  double floor() const { return floor_; }
   bool probing() const { return probing_; }
   // True right after an update that completed kFloorWindow iterations at the floor with the best
   // residual falling less than kFloorRate per iteration (never when floor == top: a fixed CFL
