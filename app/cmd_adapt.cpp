@@ -22,7 +22,10 @@
 // (solves, outputs, report) is the same, so both sequences compare one to one.
 // Adapted cycles split the bodies' segments where the previous solution's metric asks
 // (adapt/surface_spacing.hpp; --surface-spacing geometry or [adapt] surface_spacing = "geometry"
-// keeps the case's polygon); the viscous layers follow the finer surface.
+// keeps the case's polygon); the viscous layers follow the finer surface. On a curved wall
+// ([adapt] wall_curve = "spline") --wall-turn-deg D or [adapt] wall_turn_deg also splits them
+// until the curve turns by at most D degrees per piece at complexity wall_turn_complexity, less
+// at higher ones (AdaptOptions::wall_turn_deg): the Hessian does not see the polygon's corners.
 // --surface-level M (adapted loops) meshes every cycle with the geometry's segments and the
 // viscous layers of uniform level M (the uniform stopgap that showed the wall held the adapted
 // sequence back, docs/adapt/README.md); the metric's splitting applies on top of it.
@@ -82,6 +85,7 @@ struct AdaptArgs {
   std::vector<int> uniform_levels;
   int surface_level = 1;
   std::string surface_spacing;  // "metric" or "geometry"; empty: the [adapt] table's
+  std::optional<double> wall_turn_deg;
   bool pictures = true;
 };
 
@@ -139,6 +143,13 @@ void run_adapt(const AdaptArgs& a) {
       throw InputError("--surface-spacing",
                        fmt::format("'{}': use metric or geometry", a.surface_spacing));
     options.surface_from_metric = a.surface_spacing == "metric";
+  }
+  if (a.wall_turn_deg) {
+    if (!(*a.wall_turn_deg >= 0.0) || !std::isfinite(*a.wall_turn_deg))
+      throw InputError("--wall-turn-deg", fmt::format("{} must be 0 or more", *a.wall_turn_deg));
+    if (*a.wall_turn_deg > 0.0 && !(options.surface.curve_corner_deg > 0.0))
+      throw InputError("--wall-turn-deg", "needs [adapt] wall_curve = \"spline\"");
+    options.wall_turn_deg = *a.wall_turn_deg;
   }
   // The split-tree cannot build cells more anisotropic than its aspect-ratio limit: where the
   // metric asks for more it splits the long side too, so the cells come out at the fine spacing
@@ -199,14 +210,17 @@ void run_adapt(const AdaptArgs& a) {
       // level.
       if (options.surface_from_metric && request.previous_mesh) {
         SurfaceSpacingStats st;
-        cycle_case = surface_refined_case(cycle_case, *request.previous_mesh, request.metric,
-                                          options.surface,
+        SurfaceSpacingOptions so = options.surface;
+        so.max_turn_deg = wall_turn_limit(options, request.complexity);
+        cycle_case = surface_refined_case(cycle_case, *request.previous_mesh, request.metric, so,
                                           out / "geometry" / fmt::format("cycle-{}", cycle), &st);
         surface_extra[cycle] = {{"segments", st.segments},
                                 {"pieces", st.pieces},
                                 {"split_segments", st.split_segments},
                                 {"graded_segments", st.graded_segments},
                                 {"unmeasured_segments", st.unmeasured_segments},
+                                {"turn_segments", st.turn_segments},
+                                {"max_turn_deg", so.max_turn_deg},
                                 {"max_pieces_per_segment", st.max_pieces_per_segment},
                                 {"gradation", options.surface.gradation},
                                 {"metric_normal_spacing_min", st.min_normal_spacing},
@@ -484,6 +498,10 @@ void register_adapt(CLI::App& app) {
                   "adapted cycles: 'metric' splits the bodies' segments where the solution's "
                   "metric asks (the default), 'geometry' keeps the case's polygon (overrides "
                   "[adapt] surface_spacing)");
+  cmd->add_option("--wall-turn-deg", a->wall_turn_deg,
+                  "adapted cycles on a curved wall: its pieces turn by at most this at complexity "
+                  "[adapt] wall_turn_complexity, scaled by its ratio to each cycle's ^1/2 "
+                  "(overrides [adapt] wall_turn_deg; 0: off)");
   cmd->add_flag("!--no-pictures", a->pictures, "skip the PNG pictures");
   cmd->callback([a] { run_adapt(*a); });
 }

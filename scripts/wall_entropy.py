@@ -1,7 +1,9 @@
 #!/usr/bin/python3
 """Mean entropy s = gamma p / rho^gamma - 1 next to a NACA 0012 wall, by distance band.
 
-    /usr/bin/python3 scripts/wall_entropy.py [--x0 0.2 --x1 0.45] SOLUTION.h5 ...
+    /usr/bin/python3 scripts/wall_entropy.py [--x0 0.2 --x1 0.45] SOLUTION.h5|DIR ...
+
+(DIR: a folder holding solution.h5, such as a cycle of hymesh adapt.)
 
 Inviscid flow ahead of the shocks is isentropic (s = 0 in the cases' free stream, rho = 1,
 p = 1 / gamma), so whatever entropy lies along the wall between x0 and x1 (ahead of both shock
@@ -13,6 +15,7 @@ above the TMR definition the sharp case samples, so there the thinnest band hold
 about 5e-4 to 2.5e-3 above the wall: the same cells for every mesh compared, not the first layers.
 """
 import argparse
+import os
 import sys
 
 import h5py
@@ -28,7 +31,15 @@ def half_thickness(x):
 
 
 def band_means(path, x0, x1):
-    with h5py.File(path, "r") as f:
+    if os.path.isdir(path):  # a cycle folder of hymesh adapt, or hymesh solve's output folder
+        path = os.path.join(path, "solution.h5")
+    if not os.path.isfile(path):
+        sys.exit(f"wall_entropy: {path}: no such file")
+    try:
+        f = h5py.File(path, "r")
+    except OSError as e:
+        sys.exit(f"wall_entropy: {path}: not an HDF5 file ({e})")
+    with f:
         for key in ("fields/p", "fields/rho", "mesh/points", "mesh/cell_offsets", "mesh/cell_nodes"):
             if key not in f:
                 sys.exit(f"wall_entropy: {path} has no {key} (not a hymesh solution file)")

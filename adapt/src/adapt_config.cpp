@@ -41,7 +41,8 @@ AdaptOptions parse_adapt_config(const std::string& text, const std::string& file
   TomlReader{file}.allow(*t,
                          {"complexities", "cycles", "force_tolerance", "p", "h_min", "h_max",
                           "max_aspect", "gradation", "surface_spacing", "surface_gradation",
-                          "farfield_floor", "wall_distance_floor", "wall_curve", "wall_corner_deg"},
+                          "farfield_floor", "wall_distance_floor", "wall_curve", "wall_corner_deg",
+                          "wall_turn_deg", "wall_turn_complexity", "split_layers"},
                          "[adapt]");
   if (const toml::node* n = t->get("complexities")) {
     const toml::array* a = n->as_array();
@@ -93,6 +94,17 @@ AdaptOptions parse_adapt_config(const std::string& text, const std::string& file
   if (corner >= 180.0)
     throw InputError(at(file, *t->get("wall_corner_deg")), "'wall_corner_deg' must be below 180");
   o.surface.curve_corner_deg = spline ? corner : 0.0;
+  o.wall_turn_deg = number(file, *t, "wall_turn_deg", o.wall_turn_deg, 0.0, true);
+  if (o.wall_turn_deg > 0.0 && !spline)
+    throw InputError(at(file, *t->get("wall_turn_deg")),
+                     "'wall_turn_deg' needs wall_curve = \"spline\" (split on its polygon, a wall "
+                     "keeps every corner)");
+  if (const toml::node* n = t->get("split_layers")) {
+    const auto v = n->value<bool>();
+    if (!n->is_boolean() || !v) throw InputError(at(file, *n), "'split_layers' must be true or false");
+    o.surface.split_layers = *v;
+  }
+  o.wall_turn_complexity = number(file, *t, "wall_turn_complexity", o.wall_turn_complexity, 0.0, false);
   return o;
 }
 

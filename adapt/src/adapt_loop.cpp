@@ -53,6 +53,13 @@ std::vector<char> adapted_cells(const Mesh& mesh) {
   return adapted;
 }
 
+double wall_turn_limit(const AdaptOptions& options, double complexity) {
+  if (!(complexity > 0.0))
+    throw InputError("adapt", fmt::format("complexity {} must be positive", complexity));
+  if (options.wall_turn_deg <= 0.0) return 0.0;
+  return options.wall_turn_deg * std::sqrt(options.wall_turn_complexity / complexity);
+}
+
 AdaptResult run_adaptation(const AdaptOptions& options, const AdaptCallbacks& cb) {
   if (options.complexities.empty()) throw InputError("adapt", "the complexity schedule is empty");
   for (double n : options.complexities)
@@ -76,7 +83,7 @@ AdaptResult run_adaptation(const AdaptOptions& options, const AdaptCallbacks& cb
 
     auto t = std::chrono::steady_clock::now();
     MeshRequest request;
-    if (k > 0) request = {sources, &previous_mesh, previous_metric};
+    if (k > 0) request = {sources, &previous_mesh, previous_metric, rec.complexity};
     Mesh mesh = cb.make_mesh(k, request);
     rec.mesh_s = seconds_since(t);
     rec.cells = mesh.num_cells();

@@ -169,6 +169,19 @@ std::vector<Index> segment_pieces(std::span<const Vec2> loop, std::span<const do
   return pieces;
 }
 
+std::vector<double> turn_pieces(std::span<const Vec2> loop, double corner_deg, double max_turn_deg) {
+  if (!(max_turn_deg > 0.0) || !std::isfinite(max_turn_deg))
+    throw InputError("surface spacing", fmt::format("turning limit {} deg must be positive", max_turn_deg));
+  const std::size_t n = loop.size();
+  std::vector<double> turn = loop_turning_deg(loop);
+  const std::vector<char> corners = loop_corners(loop, corner_deg);
+  for (std::size_t i = 0; i < n; ++i)
+    if (corners[i]) turn[i] = 0.0;
+  std::vector<double> out(n);
+  for (std::size_t i = 0; i < n; ++i) out[i] = 0.5 * (turn[i] + turn[(i + 1) % n]) / max_turn_deg;
+  return out;
+}
+
 Case surface_refined_case(const Case& base, const Mesh& mesh, std::span<const Metric> metric,
                           const SurfaceSpacingOptions& options, const std::filesystem::path& dir,
                           SurfaceSpacingStats* stats) {
@@ -184,8 +197,9 @@ Case surface_refined_case(const Case& base, const Mesh& mesh, std::span<const Me
                        fmt::format("metric surface spacing needs one loop per body file, found {}",
                                    f.loops.size()));
     const std::vector<Vec2> placed = placed_points(b, f.loops.front().points);
-    const SegmentMetric sm = measure_segments(mesh, metric, placed, options.curve_corner_deg);
+    SegmentMetric sm = measure_segments(mesh, metric, placed, options.curve_corner_deg);
     std::vector<Index> first(placed.size(), 1);
+    std::vector<char> turned(placed.size(), 0);
     for (std::size_t i = 0; i < placed.size(); ++i) {
       const double l = sm.metric_length[i];
       if (std::isnan(l)) {
@@ -195,12 +209,27 @@ Case surface_refined_case(const Case& base, const Mesh& mesh, std::span<const Me
       first[i] = static_cast<Index>(std::max(1.0, std::ceil(l - kCeilSlack)));
       normal.push_back(sm.normal_spacing[i]);
     }
+    if (options.max_turn_deg > 0.0) {
+      if (!(options.curve_corner_deg > 0.0))
+        throw InputError("surface spacing", "a turning limit needs the wall split on its curve "
+                                            "(on the polygon, splitting keeps every corner)");
+      const std::vector<double> turn = turn_pieces(placed, options.curve_corner_deg, options.max_turn_deg);
+      for (std::size_t i = 0; i < placed.size(); ++i) {
+        double& l = sm.metric_length[i];
+        const double metric_pieces = std::isnan(l) ? 1.0 : std::max(1.0, std::ceil(l - kCeilSlack));
+        if (std::ceil(turn[i] - kCeilSlack) > metric_pieces) {
+          turned[i] = 1;
+          ++st.turn_segments;
+        }
+        l = std::isnan(l) ? turn[i] : std::max(l, turn[i]);
+      }
+    }
     const std::vector<Index> pieces = segment_pieces(placed, sm.metric_length, options);
     st.segments += static_cast<Index>(placed.size());
     for (std::size_t i = 0; i < pieces.size(); ++i) {
       st.pieces += pieces[i];
       if (first[i] > 1) ++st.split_segments;
-      else if (pieces[i] > 1) ++st.graded_segments;
+      else if (pieces[i] > 1 && !turned[i]) ++st.graded_segments;
       st.max_pieces_per_segment = std::max(st.max_pieces_per_segment, static_cast<double>(pieces[i]));
     }
     std::filesystem::create_directories(dir);
@@ -211,6 +240,15 @@ Case surface_refined_case(const Case& base, const Mesh& mesh, std::span<const Me
                               : "with its segments split by the solution's metric (hymesh adapt)",
                           options.curve_corner_deg);
     b.file = out;
+    b.layer_scale.clear();
+    if (options.split_layers) {
+      const std::size_t n = pieces.size();
+      for (std::size_t i = 0; i < n; ++i) {
+        const double at_vertex = static_cast<double>(std::max(pieces[i], pieces[(i + n - 1) % n]));
+        b.layer_scale.push_back(1.0 / at_vertex);
+        for (Index j = 1; j < pieces[i]; ++j) b.layer_scale.push_back(1.0 / static_cast<double>(pieces[i]));
+      }
+    }
   }
   if (options.outer) {
     // The outer loop too: where the metric reaches it (the wake at the far field, the ramp's

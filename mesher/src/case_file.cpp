@@ -330,6 +330,13 @@ Geometry build_geometry(const Case& c) {
       }
       l.first_height = b.first_height;
       l.growth = b.growth;
+      if (!b.layer_scale.empty()) {
+        if (f.loops.size() != 1 || b.layer_scale.size() != l.points.size())
+          throw InputError(b.file.string(),
+                           fmt::format("{} layer factors for a file of {} loop(s), {} points",
+                                       b.layer_scale.size(), f.loops.size(), l.points.size()));
+        l.layer_scale = b.layer_scale;
+      }
       bodies.push_back(std::move(l));
     }
   }

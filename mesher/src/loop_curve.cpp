@@ -25,16 +25,22 @@ Vec2 bessel_tangent(std::span<const Vec2> p, std::size_t i) {
 
 }  // namespace
 
+std::vector<double> loop_turning_deg(std::span<const Vec2> points) {
+  const std::size_t n = points.size();
+  std::vector<double> turn(n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 a = points[i] - points[prev(i, n)], b = points[next(i, n)] - points[i];
+    turn[i] = std::abs(std::atan2(cross(a, b), dot(a, b))) * (180.0 / std::numbers::pi);
+  }
+  return turn;
+}
+
 std::vector<char> loop_corners(std::span<const Vec2> points, double corner_deg) {
   if (!(corner_deg > 0.0 && corner_deg < 180.0))
     throw InputError("loop curve", fmt::format("corner angle must be in (0, 180) degrees, got {}", corner_deg));
-  const std::size_t n = points.size();
-  std::vector<char> corner(n, 0);
-  const double limit = corner_deg * std::numbers::pi / 180.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec2 a = points[i] - points[prev(i, n)], b = points[next(i, n)] - points[i];
-    corner[i] = std::abs(std::atan2(cross(a, b), dot(a, b))) > limit ? 1 : 0;
-  }
+  const std::vector<double> turn = loop_turning_deg(points);
+  std::vector<char> corner(turn.size(), 0);
+  for (std::size_t i = 0; i < turn.size(); ++i) corner[i] = turn[i] > corner_deg ? 1 : 0;
   return corner;
 }
 

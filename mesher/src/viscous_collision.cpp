@@ -92,8 +92,7 @@ void reduce_by_test_vectors(Plan& plan, const Geometry& geometry, const SegmentT
 void resolve_front_conflicts(Plan& plan, const Geometry& geometry, const SegmentTree& geometry_tree,
                              const ViscousOptions& options) {
   const Index ns = plan.num_stacks();
-  NodeKey levels = 1;  // L + 1
-  for (const Body& b : plan.bodies) levels = std::max<NodeKey>(levels, NodeKey(b.offsets.size()));
+  const NodeKey levels = NodeKey(plan.levels());  // L + 1
   const NodeKey stack_keys = plan.num_wall_nodes;
   auto key = [&](Index s, int level) -> NodeKey {
     return level == 0 ? NodeKey(plan.wall_node[s]) : stack_keys + NodeKey(s) * levels + level;

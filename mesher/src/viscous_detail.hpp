@@ -27,7 +27,6 @@ struct Body {
   Index num_stacks = 0;
   Index first_node = 0;  // id of the loop's point 0
   double h0 = 0.0;
-  std::vector<double> offsets;  // offsets[k] = h0 ((1 + r)^k - 1) / r, k = 0 .. max_layers
 };
 
 struct Plan {
@@ -39,6 +38,11 @@ struct Plan {
   std::vector<Vec2> base;
   std::vector<Vec2> dir;        // unit
   std::vector<double> spacing;  // local surface spacing at the base
+  // Node offsets along each stack, levels() per stack: offsets[s * levels() + k] =
+  // h0 ((1 + r)^k - 1) / r, k = 0 .. max_layers, h0 and r those of the stack's loop point.
+  std::vector<double> offsets;
+  std::vector<int> layer_cap;  // most layers of the stack: options.max_layers / its layer factor
+  int max_layers = 0;          // the largest layer_cap
   std::vector<std::uint8_t> in_fan;
   std::vector<int> raw_aspect_layers;  // layers wanted by the aspect-ratio rule alone
   std::vector<int> aspect_layers;      // the same after grading along the loop
@@ -64,8 +68,11 @@ struct Plan {
     const Body& b = bodies[body[s]];
     return s > b.first_stack ? s - 1 : b.first_stack + b.num_stacks - 1;
   }
-  Vec2 node_at(Index s, int k) const { return base[s] + bodies[body[s]].offsets[k] * dir[s]; }
-  double height(Index s, int k) const { return bodies[body[s]].offsets[k]; }
+  int levels() const { return max_layers + 1; }
+  double height(Index s, int k) const {
+    return offsets[static_cast<std::size_t>(s) * static_cast<std::size_t>(levels()) + static_cast<std::size_t>(k)];
+  }
+  Vec2 node_at(Index s, int k) const { return base[s] + height(s, k) * dir[s]; }
   // Largest layer count whose total height is at most `h` on stack s.
   int layers_within(Index s, double h) const;
 };

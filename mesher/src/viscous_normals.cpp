@@ -1,5 +1,6 @@
 // Stacks and their directions: bisector normals, fans at sharp convex corners, blended normals
 // near concave corners.
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -83,18 +84,29 @@ void blend_concave(Plan& plan, Index b, const std::vector<double>& turn,
   plan.stats.blended_nodes += blended;
 }
 
+// max_layers / f, whole, at most 1000 (the bound on max_layers itself).
+int layer_cap_for(int max_layers, double f) {
+  return static_cast<int>(std::min(1000.0, std::ceil(static_cast<double>(max_layers) / f - 1e-9)));
+}
+
 }  // namespace
 
 int Plan::layers_within(Index s, double h) const {
-  const std::vector<double>& off = bodies[body[s]].offsets;
   int k = 0;
-  while (k + 1 < static_cast<int>(off.size()) && off[k + 1] <= h) ++k;
+  while (k + 1 < levels() && height(s, k + 1) <= h) ++k;
   return k;
 }
 
 Plan plan_stacks(const Geometry& geometry, const ViscousOptions& options) {
   Plan plan;
   plan.max_layer_step = options.max_layer_step;
+  // Every stack's offsets are stored to the largest cap of all (a layer factor f raises a
+  // stack's cap to max_layers / f, as uniform level 1 / f raises it for all).
+  plan.max_layers = options.max_layers;
+  for (const Loop& loop : geometry.loops)
+    if (!loop.is_outer && loop.first_height > 0.0)
+      for (double f : loop.layer_scale)
+        plan.max_layers = std::max(plan.max_layers, layer_cap_for(options.max_layers, f));
   const double fan_threshold = radians(options.fan_threshold_deg);
   const double fan_step = radians(options.fan_max_angle_deg);
   for (Index li = 0; li < static_cast<Index>(geometry.loops.size()); ++li) {
@@ -106,15 +118,6 @@ Plan plan_stacks(const Geometry& geometry, const ViscousOptions& options) {
     body.first_stack = plan.num_stacks();
     body.first_node = plan.num_wall_nodes;
     body.h0 = loop.first_height;
-    // Node offsets by summing the layer heights h0 (1 + r)^k (eq. 5.1), so that consecutive
-    // differences reproduce the heights to round-off.
-    body.offsets.resize(static_cast<std::size_t>(options.max_layers) + 1);
-    body.offsets[0] = 0.0;
-    double h = body.h0;
-    for (int k = 1; k <= options.max_layers; ++k) {
-      body.offsets[k] = body.offsets[k - 1] + h;
-      h *= 1.0 + loop.growth;
-    }
     const Index b = static_cast<Index>(plan.bodies.size());
     plan.bodies.push_back(std::move(body));
 
@@ -148,6 +151,20 @@ Plan plan_stacks(const Geometry& geometry, const ViscousOptions& options) {
       }
     }
     plan.bodies[b].num_stacks = plan.num_stacks() - plan.bodies[b].first_stack;
+    // Node offsets by summing the layer heights h0 (1 + r)^k (eq. 5.1), so that consecutive
+    // differences reproduce the heights to round-off; h0 and r per stack from its loop point.
+    for (Index s = plan.bodies[b].first_stack; s < plan.num_stacks(); ++s) {
+      const double f = loop.layer_scale.empty() ? 1.0 : loop.layer_scale[plan.loop_point[s]];
+      const double r = loop.growth * f;
+      double off = 0.0, h = loop.first_height * f;
+      plan.layer_cap.push_back(layer_cap_for(options.max_layers, f));
+      plan.offsets.push_back(0.0);
+      for (int k = 1; k <= plan.max_layers; ++k) {
+        off += h;
+        plan.offsets.push_back(off);
+        h *= 1.0 + r;
+      }
+    }
     plan.num_wall_nodes += n;
     blend_concave(plan, b, turn, seg_normal, options);
   }

@@ -45,13 +45,12 @@ void choose_heights(Plan& plan, const ViscousOptions& options) {
   const Index ns = plan.num_stacks();
   plan.aspect_layers.assign(ns, 0);
   for (Index s = 0; s < ns; ++s) {
-    const std::vector<double>& off = plan.bodies[plan.body[s]].offsets;
     // Add layers until the outermost one is at least spacing / (1 + tol) high: its aspect ratio
     // (surface spacing over height) is then at most 1 + tol, and the layer below it was still
     // flatter than that, so the stack ends at the first near-unit cell.
     const double target = plan.spacing[s] / (1.0 + options.aspect_tolerance);
     int n = 1;
-    while (n < options.max_layers && off[n] - off[n - 1] < target) ++n;
+    while (n < plan.layer_cap[s] && plan.height(s, n) - plan.height(s, n - 1) < target) ++n;
     plan.aspect_layers[s] = n;
   }
   plan.raw_aspect_layers = plan.aspect_layers;

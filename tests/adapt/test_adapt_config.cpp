@@ -27,6 +27,9 @@ farfield_floor = false
 wall_distance_floor = 0.005
 wall_curve = "spline"
 wall_corner_deg = 45
+wall_turn_deg = 1.5
+wall_turn_complexity = 2000
+split_layers = true
 )",
                                             "case.toml");
   EXPECT_EQ(o.complexities, (std::vector<double>{1000.0, 2000.5}));
@@ -49,6 +52,16 @@ wall_corner_deg = 45
   EXPECT_EQ(parse_adapt_config("[adapt]\nwall_curve = \"spline\"\n", "c.toml").surface.curve_corner_deg,
             kDefaultWallCornerDeg);
   EXPECT_EQ(parse_adapt_config("[adapt]\nwall_corner_deg = 45\n", "c.toml").surface.curve_corner_deg, 0.0);
+  EXPECT_EQ(o.wall_turn_deg, 1.5);
+  EXPECT_EQ(o.wall_turn_complexity, 2000.0);
+  EXPECT_EQ(AdaptOptions{}.wall_turn_deg, 0.0);  // the metric alone unless asked
+  EXPECT_TRUE(o.surface.split_layers);
+  EXPECT_FALSE(AdaptOptions{}.surface.split_layers);
+  // The limit falls like the metric's spacings: a quarter at 16 times the complexity.
+  EXPECT_DOUBLE_EQ(wall_turn_limit(o, 2000.0), 1.5);
+  EXPECT_DOUBLE_EQ(wall_turn_limit(o, 32000.0), 1.5 / 4.0);
+  EXPECT_EQ(wall_turn_limit(AdaptOptions{}, 8000.0), 0.0);
+  EXPECT_THROW(wall_turn_limit(o, 0.0), InputError);
 }
 
 TEST(AdaptConfig, ErrorsNameFileAndLine) {
@@ -75,4 +88,10 @@ TEST(AdaptConfig, ErrorsNameFileAndLine) {
   EXPECT_NE(message("[adapt]\nwall_curve = \"bezier\"\n").find("c.toml:2"), std::string::npos);
   EXPECT_NE(message("[adapt]\nwall_corner_deg = 180\n").find("c.toml:2"), std::string::npos);
   EXPECT_NE(message("[adapt]\nwall_corner_deg = 0\n").find("c.toml:2"), std::string::npos);
+  // A turning limit on the polygon would split without removing a corner.
+  EXPECT_NE(message("[adapt]\nwall_turn_deg = 1\n").find("c.toml:2"), std::string::npos);
+  EXPECT_NE(message("[adapt]\nwall_curve = \"spline\"\nwall_turn_deg = -1\n").find("c.toml:3"),
+            std::string::npos);
+  EXPECT_NE(message("[adapt]\nwall_turn_complexity = 0\n").find("c.toml:2"), std::string::npos);
+  EXPECT_NE(message("[adapt]\nsplit_layers = 1\n").find("c.toml:2"), std::string::npos);
 }

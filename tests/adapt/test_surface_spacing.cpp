@@ -12,6 +12,7 @@
 #include "hymesh/case_file.hpp"
 #include "hymesh/error.hpp"
 #include "hymesh/geometry_io.hpp"
+#include "hymesh/loop_curve.hpp"
 #include "hymesh/mesh_families.hpp"
 #include "hymesh/pipeline.hpp"
 #include "hymesh/surface_spacing.hpp"
@@ -316,5 +317,93 @@ TEST(SurfaceSpacing, CurveSplitLeavesThePolygonAndIsMeasuredOnTheNextCycle) {
   EXPECT_EQ(unmeasured_curve, 0);
   // Metric spacing 1: the lengths add up to the wall's length (the blunt NACA 0012's ~2.04).
   EXPECT_NEAR(total, 2.04, 0.02);
+  fs::remove_all(dir);
+}
+
+// A regular 24-gon turns by 15 degrees at every vertex: a 5-degree limit asks three pieces of
+// every segment, and the square's corners (90 degrees, kept by the curve) ask for none.
+TEST(SurfaceSpacing, TurnPiecesFollowTheTurningAndSkipCorners) {
+  std::vector<Vec2> circle;
+  for (int k = 0; k < 24; ++k) {
+    const double t = 2.0 * std::numbers::pi * k / 24.0;
+    circle.push_back({std::cos(t), std::sin(t)});
+  }
+  for (double l : turn_pieces(circle, kDefaultWallCornerDeg, 5.0)) EXPECT_NEAR(l, 3.0, 1e-9);
+  const std::vector<Vec2> square{{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  for (double l : turn_pieces(square, kDefaultWallCornerDeg, 1.0)) EXPECT_EQ(l, 0.0);
+  EXPECT_THROW(turn_pieces(circle, kDefaultWallCornerDeg, 0.0), InputError);
+}
+
+// On the sharp NACA 0012 with a metric that asks for nothing finer than the wall (spacing 10),
+// the turning limit alone splits the leading edge, where the 256-gon turns by up to 8 degrees, and
+// leaves the flat middle of the chord alone; after the split no vertex but the trailing edge turns
+// by much more than the limit. Without the limit the same metric splits nothing.
+TEST(SurfaceSpacing, TurningLimitRemovesTheLeadingEdgeCorners) {
+  const Case base = read_case(fs::path(HYMESH_SOURCE_DIR) / "cases/naca0012_sharp");
+  const Mesh m = run_pipeline(base, Stage::full).mesh;
+  const std::vector<Metric> metric(m.num_cells(), isotropic_metric(10.0));
+  SurfaceSpacingOptions opt;
+  opt.curve_corner_deg = kDefaultWallCornerDeg;
+  opt.outer = false;
+  const fs::path dir = fresh_dir("turn");
+  SurfaceSpacingStats plain, turned;
+  surface_refined_case(base, m, metric, opt, dir / "plain", &plain);
+  EXPECT_EQ(plain.pieces, plain.segments);
+  opt.max_turn_deg = 1.0;
+  const Case refined = surface_refined_case(base, m, metric, opt, dir / "turn", &turned);
+  EXPECT_GT(turned.turn_segments, 20);
+  EXPECT_EQ(turned.split_segments, 0);
+  EXPECT_GT(turned.pieces, turned.segments + 50);
+  EXPECT_LT(turned.pieces, 2 * turned.segments);  // the flat middle stays whole
+
+  const RawLoop split = read_loop_file(refined.bodies[0].file).loops.at(0);
+  const std::vector<double> turn = loop_turning_deg(split.points);
+  double largest = 0.0;
+  int above = 0;
+  for (double t : turn)
+    if (t < kDefaultWallCornerDeg) {
+      largest = std::max(largest, t);
+      above += t > 1.0 * 1.25;
+    }
+  const std::vector<double> before = loop_turning_deg(read_loop_file(base.bodies[0].file).loops.at(0).points);
+  double largest_before = 0.0;
+  for (double t : before)
+    if (t < kDefaultWallCornerDeg) largest_before = std::max(largest_before, t);
+  EXPECT_GT(largest_before, 7.0);
+  EXPECT_LT(largest, 1.5);
+  EXPECT_EQ(above, 0) << "largest smooth turn " << largest;
+
+  const Mesh next = run_pipeline(refined, Stage::full).mesh;
+  const ValidityReport v = check_mesh(next);
+  EXPECT_TRUE(v.ok()) << (v.problems.empty() ? "" : v.problems.front());
+  EXPECT_TRUE(refined.bodies[0].layer_scale.empty());  // the case's layers unless asked
+
+  // With split layers the stacks on the split leading edge keep about the height of the unsplit
+  // wall's, where the case's layers thin to unit aspect ratio against the finer pieces.
+  auto leading_edge_height = [](const Mesh& mesh) {
+    double top = 0.0;
+    for (Index c = 0; c < mesh.num_cells(); ++c) {
+      if (mesh.cell_region[c] != Region::viscous) continue;
+      for (Index node : mesh.cell(c)) {
+        const Vec2 q = mesh.points[node];
+        if (q.x < 0.0 && std::abs(q.y) < 0.003) top = std::max(top, -q.x);
+      }
+    }
+    return top;
+  };
+  opt.split_layers = true;
+  const Case layered = surface_refined_case(base, m, metric, opt, dir / "layers");
+  ASSERT_EQ(layered.bodies[0].layer_scale.size(), split.points.size());
+  EXPECT_LT(*std::min_element(layered.bodies[0].layer_scale.begin(), layered.bodies[0].layer_scale.end()), 0.2);
+  const Mesh with_layers = run_pipeline(layered, Stage::full).mesh;
+  const ValidityReport vl = check_mesh(with_layers);
+  EXPECT_TRUE(vl.ok()) << (vl.problems.empty() ? "" : vl.problems.front());
+  const double h_base = leading_edge_height(m), h_thin = leading_edge_height(next),
+               h_split = leading_edge_height(with_layers);
+  EXPECT_LT(h_thin, 0.6 * h_base);
+  EXPECT_GT(h_split, 0.7 * h_base) << h_thin << " " << h_base;
+
+  opt.curve_corner_deg = 0.0;
+  EXPECT_THROW(surface_refined_case(base, m, metric, opt, dir / "polygon"), InputError);
   fs::remove_all(dir);
 }

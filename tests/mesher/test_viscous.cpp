@@ -97,18 +97,28 @@ void expect_valid_layers(const Geometry& g, const ViscousResult& r, const std::s
     if (closed.markers[e.marker] == "front") ++open;
   EXPECT_EQ(open, front_cell_edges) << "front edges and open cell edges differ";
 
-  // Every layer: first height h0, then ratio 1 + r, along every stack (truncated or not).
+  // Every layer: first height h0 f, then ratio 1 + r f, along every stack (truncated or not), f
+  // the stack's point's layer factor (1 without any). Wall node ids run over the layered loops'
+  // points in loop order.
+  std::map<Index, Index> first_wall_node;
+  for (Index l = 0, id = 0; l < static_cast<Index>(g.loops.size()); ++l)
+    if (!g.loops[l].is_outer && g.loops[l].first_height > 0.0) {
+      first_wall_node[l] = id;
+      id += static_cast<Index>(g.loops[l].points.size());
+    }
   double worst_first = 0.0, worst_ratio = 0.0;
   for (std::size_t s = 0; s + 1 < r.stack_offsets.size(); ++s) {
     const hymesh::Loop& loop = g.loops[r.stack_loop[s]];
     const Index b = r.stack_offsets[s], e = r.stack_offsets[s + 1];
+    const Index point = r.stack_nodes[b] - first_wall_node.at(r.stack_loop[s]);
+    const double f = loop.layer_scale.empty() ? 1.0 : loop.layer_scale[static_cast<std::size_t>(point)];
     for (Index k = b + 1; k < e; ++k) {
       const double h = norm(m.points[r.stack_nodes[k]] - m.points[r.stack_nodes[k - 1]]);
       if (k == b + 1) {
-        worst_first = std::max(worst_first, std::abs(h / loop.first_height - 1.0));
+        worst_first = std::max(worst_first, std::abs(h / (loop.first_height * f) - 1.0));
       } else {
         const double prev = norm(m.points[r.stack_nodes[k - 1]] - m.points[r.stack_nodes[k - 2]]);
-        worst_ratio = std::max(worst_ratio, std::abs(h / prev / (1.0 + loop.growth) - 1.0));
+        worst_ratio = std::max(worst_ratio, std::abs(h / prev / (1.0 + loop.growth * f) - 1.0));
       }
     }
   }
@@ -294,6 +304,45 @@ TEST(Viscous, StacksStopNearUnitAspectRatio) {
     ++checked;
   }
   EXPECT_GT(checked, 100);
+}
+
+// Per-point layer factors: every stack has first layer h0 f and ratio 1 + r f, f its point's
+// factor (expect_valid_layers checks every layer of every stack against that).
+TEST(Viscous, LayerScaleSetsEachStacksHeights) {
+  Geometry g = viscous_cases::naca0012(kData, 5e-5);
+  hymesh::Loop& body = g.loops[0].is_outer ? g.loops[1] : g.loops[0];
+  const std::size_t n = body.points.size();
+  body.layer_scale.assign(n, 1.0);
+  int slow = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (body.points[i].x > 0.3 && body.points[i].x < 0.7) body.layer_scale[i] = 0.25, ++slow;
+  ASSERT_GT(slow, 10);
+  const ViscousResult r = hymesh::extrude_layers(g, ViscousOptions{});
+  expect_valid_layers(g, r, "layer_scale");
+  const auto& p = r.layers.points;
+  int seen = 0;
+  Index most = 0, most_unscaled = 0;
+  for (std::size_t s = 0; s + 1 < r.stack_offsets.size(); ++s) {
+    const Index b = r.stack_offsets[s], e = r.stack_offsets[s + 1];
+    if (body.layer_scale[static_cast<std::size_t>(r.stack_nodes[b])] == 1.0) {
+      most_unscaled = std::max(most_unscaled, e - b - 1);
+      continue;
+    }
+    if (e - b < 2) continue;
+    EXPECT_NEAR(norm(p[r.stack_nodes[b + 1]] - p[r.stack_nodes[b]]), 0.25 * 5e-5, 1e-12);
+    EXPECT_LE(e - b - 1, 4 * ViscousOptions{}.max_layers);
+    most = std::max(most, e - b - 1);
+    ++seen;
+  }
+  EXPECT_GT(seen, 10);
+  // Finer first layers and slower growth take more layers to the same aspect ratio.
+  EXPECT_GT(most, most_unscaled + 10);
+
+  body.layer_scale.assign(n - 1, 1.0);
+  EXPECT_THROW(hymesh::extrude_layers(g, ViscousOptions{}), hymesh::InputError);
+  body.layer_scale.assign(n, 1.0);
+  body.layer_scale[3] = 0.0;
+  EXPECT_THROW(hymesh::extrude_layers(g, ViscousOptions{}), hymesh::InputError);
 }
 
 TEST(Viscous, BadParametersAreRefused) {

@@ -19,6 +19,10 @@
 //   wall_curve = "polygon"     # new wall points on the polygon, or "spline": on a curve through
 //                              # its vertices (loop_curve.hpp), the uniform levels' too
 //   wall_corner_deg = 30       # with "spline": vertices turning more than this stay corners
+//   wall_turn_deg = 0          # with "spline", > 0: the wall's pieces turn by at most this at
+//   wall_turn_complexity = 8000  # this complexity, times sqrt(8000 / N) at complexity N
+//   split_layers = false       # the layers of a wall segment split in m: first height and growth
+//                              # divided by m (SurfaceSpacingOptions::split_layers)
 //
 // Unknown keys and values out of range are InputErrors naming file and line.
 #include <filesystem>

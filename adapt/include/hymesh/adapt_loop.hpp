@@ -34,6 +34,13 @@ struct AdaptOptions {
   // the wall keeps the geometry's polygon whatever the metric asks. Used by the mesh callback.
   bool surface_from_metric = true;
   SurfaceSpacingOptions surface;
+  // > 0 (a curved wall, surface.curve_corner_deg > 0): the wall's pieces turn by at most
+  // wall_turn_deg at complexity wall_turn_complexity, and by that times
+  // sqrt(wall_turn_complexity / N) at complexity N (wall_turn_limit): the polygon's corners make
+  // entropy the density Hessian does not see (docs/adapt/README.md, session 9), and a limit that
+  // falls like the metric's spacings, N^(-1/2), refines the wall as the field. 0: off.
+  double wall_turn_deg = 0.0;
+  double wall_turn_complexity = 8000.0;
   // Boundary markers of characteristic far fields (hymesh adapt takes them from the flow's
   // boundary conditions) and whether the metric's spacing is floored next to them
   // (farfield_spacing_floor, growth ln(gradation), ln 1.5 without gradation).
@@ -71,7 +78,12 @@ struct MeshRequest {
   const Mesh* previous_mesh = nullptr;    // the previous cycle's mesh
   std::span<const Metric> metric;         // the metric field on it, one tensor per cell (what
                                           // the surface spacing is measured in)
+  double complexity = 0.0;                // the metric's target complexity
 };
+
+// The turning limit of the wall's pieces at complexity N (AdaptOptions::wall_turn_deg), 0 when
+// off. InputError for a non-positive complexity.
+double wall_turn_limit(const AdaptOptions& options, double complexity);
 
 struct AdaptCallbacks {
   std::function<Mesh(int cycle, const MeshRequest& request)> make_mesh;

@@ -49,6 +49,16 @@ struct SurfaceSpacingOptions {
   // > 0: the bodies' new points lie on their loop's curve (loop_curve.hpp), corners above this
   // turning angle kept; 0: on the polygon. The outer loop always splits on its polygon.
   double curve_corner_deg = 0.0;
+  // > 0 (needs curve_corner_deg > 0): the bodies' segments are also split until the curve turns
+  // by about this many degrees at most from one piece to the next, so a wall that the metric
+  // leaves alone still loses its polygon's corners (turn_pieces). 0: the metric alone.
+  double max_turn_deg = 0.0;
+  // The bodies' viscous stacks on a segment split into m pieces take the first height and growth
+  // rate divided by m (CaseBody::layer_scale; an original vertex the larger m of its two
+  // segments), as uniform level m has them: the stacks keep the height the unsplit wall gave
+  // instead of thinning to unit aspect ratio against the finer pieces, and their normal spacing
+  // at every wall distance is divided by m. Off: the case's layers on every piece.
+  bool split_layers = false;
 };
 
 // The metric seen along one closed loop's segments.
@@ -73,12 +83,20 @@ SegmentMetric measure_segments(const Mesh& mesh, std::span<const Metric> metric,
 std::vector<Index> segment_pieces(std::span<const Vec2> loop, std::span<const double> metric_length,
                                   const SurfaceSpacingOptions& options);
 
+// The metric length a curve-split segment needs for its pieces to turn by at most max_turn_deg:
+// (tau_i + tau_{i+1}) / (2 max_turn_deg), tau the polygon's turning at the segment's ends (0 at
+// corners, which the curve keeps). Split into n pieces on the curve, a segment turns by about
+// (tau_i + tau_{i+1}) / 2 along its length, so its new vertices turn by about that over n, and an
+// original vertex by tau / 2 over each neighbour's n. InputError if max_turn_deg <= 0.
+std::vector<double> turn_pieces(std::span<const Vec2> loop, double corner_deg, double max_turn_deg);
+
 struct SurfaceSpacingStats {
   Index segments = 0;            // of all bodies
   Index pieces = 0;              // segments after splitting
   Index split_segments = 0;      // segments the metric split
   Index graded_segments = 0;     // segments split further only by the gradation
   Index unmeasured_segments = 0; // no wall edge of the previous mesh on them (kept whole)
+  Index turn_segments = 0;       // segments the turning limit split further than the metric
   double max_pieces_per_segment = 0.0;
   // The metric's normal spacing at the wall: smallest and median over segments, and the smallest
   // first-layer height of the bodies, to compare (layers finer than the metric there already).
@@ -88,7 +106,9 @@ struct SurfaceSpacingStats {
 
 // The case with every body's loop file rewritten into `dir` (created if needed) as
 // `<stem>_surface.dat`, its segments split by segment_pieces on the metric `metric` of `mesh`
-// (the previous cycle's mesh and the metric its solution asks for). Bodies without a loop on the
+// (the previous cycle's mesh and the metric its solution asks for), each body segment's metric
+// length raised to turn_pieces when options.max_turn_deg > 0, and each body's layer_scale set
+// when options.split_layers. Bodies without a loop on the
 // mesh's boundary, or with no wall edges matched, keep their segments. With options.outer the
 // outer boundary's segments are split the same way, its loop (generated or read) written to
 // `dir/outer_surface.dat` with its boundary names and the case's outer made that file (kept as it

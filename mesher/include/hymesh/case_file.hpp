@@ -27,6 +27,11 @@ struct CaseBody {
   std::string boundary = "wall";  // marker of its segments where the file names none
   double first_height = 0.0;   // viscous first-layer height (0: no layers)
   double growth = 0.2;         // viscous growth rate
+  // Not a case.toml key: set in memory by the adaptation loop (surface_spacing.hpp). Per point of
+  // the file's loop, in file order (closure marker excluded), the factor of the first height and
+  // the growth rate at that point's stack (Loop::layer_scale); empty: 1. build_geometry throws InputError when the file
+  // holds more than one loop or another number of points.
+  std::vector<double> layer_scale;
 };
 
 struct OuterBoundary {

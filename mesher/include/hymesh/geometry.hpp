@@ -22,6 +22,13 @@ struct Loop {
   bool is_outer = false;
   double first_height = 0.0;     // viscous first-layer height h0 for bodies (0: no layers)
   double growth = 0.2;           // viscous growth rate r of equation 5.1, h = h0 (1 + r)^n
+  // Per point (empty: 1 everywhere): the stack at point i has first height first_height * f,
+  // rate growth * f and at most max_layers / f layers, f = layer_scale[i] (in (0, 1] in use): the
+  // stack of uniform level 1 / f. An adapted wall split
+  // into m pieces takes f = 1 / m there, as a uniform level does everywhere, so that its stacks
+  // keep the height and the normal spacing per wall distance grows finer with the wall
+  // (adapt/surface_spacing.hpp).
+  std::vector<double> layer_scale;
   // Where the points came from, for messages: the file (empty when generated in code) and the
   // file line of each point (empty, or one per point).
   std::string source;

@@ -21,6 +21,9 @@
 
 namespace hymesh {
 
+// The angle, in degrees from 0 to 180, by which the closed polygon turns at each vertex.
+std::vector<double> loop_turning_deg(std::span<const Vec2> points);
+
 // 1 where the closed polygon turns by more than corner_deg (0 < corner_deg < 180) at a vertex.
 std::vector<char> loop_corners(std::span<const Vec2> points, double corner_deg);
 

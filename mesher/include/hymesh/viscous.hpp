@@ -42,12 +42,13 @@
 //     largest angle is below the quad's. No node is added, so stacks, fronts and exposed
 //     segments are those of the unsplit layers (except strips that now go higher).
 //
-// Per body (Loop): first_height h0 (0: no layers) and growth r. Everything else is in
-// ViscousOptions, shared by all bodies.
+// Per body (Loop): first_height h0 (0: no layers) and growth r, with an optional factor of both
+// per loop point (Loop::layer_scale). Everything else is in ViscousOptions, shared by all bodies.
 //
 // Layer heights are measured along the stack's unit direction: node k of a stack sits at
 // base + direction * h0 ((1 + r)^k - 1) / r. Layers are only ever truncated, never stretched:
-// every stack, reduced or not, has first layer h0 and ratio 1 + r between consecutive layers.
+// every stack, reduced or not, has first layer h0 and ratio 1 + r between consecutive layers (both
+// times its point's layer factor).
 #include <string>
 #include <vector>
 
