@@ -15,6 +15,8 @@
 //                          Mach number and of the spacing h1 the solution asks for (log scale)
 //   report.json            the cycle's record
 // and DIR/report.json lists every cycle (cells, cl, cd, cm, time_s and each stage's time).
+// A cycle whose solve diverges stops the loop with an error and leaves DIR/cycle-K-failed/
+// (mesh.h5 and residual.csv up to the divergence) for a look.
 //
 // --uniform 1,2,3 replaces the adaptation by the reference sequence of uniformly refined meshes
 // of the same kind (adapt/uniform_refinement.hpp): cycle K is the case with every spacing divided
@@ -243,7 +245,26 @@ void run_adapt(const AdaptArgs& a) {
   std::vector<std::string> last_markers;
   double transfer_orders = 0.0;  // how far below a free-stream start the transferred state began
   bool frozen_restart = false;   // the adapted cycle's solve continued with a frozen limiter
-  cb.solve = [&](int, const Mesh& mesh, std::vector<Conserved>& state) {
+  // A cycle whose solve diverges leaves what is needed to look at it: its mesh (which exists
+  // nowhere else: an adapted cycle's geometry may hold in-memory layer factors) and the
+  // iterations up to the divergence, in DIR/cycle-K-failed/, never in DIR/cycle-K/.
+  const auto write_failed_cycle = [&](int cycle, const Mesh& mesh) {
+    const fs::path dir = out / fmt::format("cycle-{}-failed", cycle);
+    fs::create_directories(dir);
+    MeshData mesh_only;
+    mesh_only.mesh = mesh;
+    mesh_only.metadata = {{"program", "hymesh adapt"}, {"cycle", std::to_string(cycle)},
+                          {"failed", last_solve.message}};
+    write_mesh_file(dir / "mesh.h5", mesh_only);
+    write_file_atomically(dir / "residual.csv", [&](std::ostream& os) {
+      os << "iteration,residual,cl,cd,cm,cfl,linear_iterations,time_s\n";
+      for (const IterationRecord& h : last_solve.history)
+        os << fmt::format("{},{:.10g},{:.10g},{:.10g},{:.10g},{:.6g},{},{:.6g}\n", h.iteration,
+                          h.residual, h.cl, h.cd, h.cm, h.cfl, h.linear_iterations, h.time_s);
+    });
+    return dir;
+  };
+  cb.solve = [&](int cycle, const Mesh& mesh, std::vector<Conserved>& state) {
     FvGeometry g = build_fv_geometry(mesh);
     const EulerProblem problem = make_problem(flow, g);
     SolverOptions so = flow.solver;
@@ -307,8 +328,11 @@ void run_adapt(const AdaptArgs& a) {
       }
     }
     last_geometry = std::move(g);
-    if (last_solve.diverged)
-      throw std::runtime_error(fmt::format("the solution diverged: {}", last_solve.message));
+    if (last_solve.diverged) {
+      const fs::path dir = write_failed_cycle(cycle, mesh);
+      throw std::runtime_error(fmt::format("cycle {}: the solution diverged: {} (its mesh and "
+                                           "iterations: {})", cycle, last_solve.message, dir.string()));
+    }
     SolveOutcome o;
     o.cl = last_solve.forces.cl;
     o.cd = last_solve.forces.cd;
@@ -499,8 +523,8 @@ void register_adapt(CLI::App& app) {
                   "metric asks (the default), 'geometry' keeps the case's polygon (overrides "
                   "[adapt] surface_spacing)");
   cmd->add_option("--wall-turn-deg", a->wall_turn_deg,
-                  "adapted cycles on a curved wall: its pieces turn by at most this at complexity "
-                  "[adapt] wall_turn_complexity, scaled by its ratio to each cycle's ^1/2 "
+                  "adapted cycles on a curved wall: its pieces turn by at most this many degrees "
+                  "at complexity [adapt] wall_turn_complexity C, times sqrt(C / N) at complexity N "
                   "(overrides [adapt] wall_turn_deg; 0: off)");
   cmd->add_flag("!--no-pictures", a->pictures, "skip the PNG pictures");
   cmd->callback([a] { run_adapt(*a); });

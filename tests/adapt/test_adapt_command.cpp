@@ -10,7 +10,9 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
+#include <utility>
 
 #include "hymesh/io.hpp"
 #include "hymesh/validity.hpp"
@@ -129,5 +131,36 @@ TEST(AdaptCommand, BadScheduleFailsWithoutReport) {
   EXPECT_FALSE(fs::exists(out / "report.json"));
   EXPECT_NE(run(ramp + " -o " + out.string() + " --output-form hexagons --no-pictures"), 0);
   EXPECT_FALSE(fs::exists(out / "report.json"));
+  fs::remove_all(out);
+}
+
+// A solve that diverges (explicit steps at CFL 50) stops the loop with an error, writes no report
+// and no cycle folder, and leaves the cycle's mesh and iterations in cycle-0-failed/ for a look.
+TEST(AdaptCommand, DivergedCycleLeavesItsMeshAside) {
+  const fs::path out = fresh_dir("diverged");
+  const std::string ramp = std::string(HYMESH_SOURCE_DIR) + "/cases/ramp30";
+  std::ifstream in(ramp + "/case.toml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string flow = text.str();
+  for (const auto& [from, to] : {std::pair<std::string, std::string>{"scheme = \"implicit\"", "scheme = \"explicit\""},
+                                 {"cfl = 5.0", "cfl = 50.0"}}) {
+    const auto at = flow.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    flow.replace(at, from.size(), to);
+  }
+  fs::create_directories(out);
+  const fs::path flow_file = out / "diverging.toml";
+  std::ofstream(flow_file) << flow;
+  const fs::path loop = out / "loop";
+  EXPECT_NE(run(ramp + " --flow " + flow_file.string() + " -o " + loop.string() +
+                " --cycles 1 --iterations 20 --threads 1 --no-pictures"),
+            0);
+  EXPECT_FALSE(fs::exists(loop / "report.json"));
+  EXPECT_FALSE(fs::exists(loop / "cycle-0"));
+  const hymesh::MeshData failed = hymesh::read_mesh_file(loop / "cycle-0-failed" / "mesh.h5");
+  EXPECT_GT(failed.mesh.num_cells(), 100);
+  EXPECT_TRUE(hymesh::check_mesh(failed.mesh).ok());
+  EXPECT_TRUE(fs::exists(loop / "cycle-0-failed" / "residual.csv"));
   fs::remove_all(out);
 }
