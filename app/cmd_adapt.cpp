@@ -43,7 +43,10 @@
 #include <array>
 #include <fstream>
 #include <map>
+#include <span>
 #include <sstream>
+#include <utility>
+#include <vector>
 #include <toml++/toml.h>
 #include <nlohmann/json.hpp>
 #include <numbers>
@@ -90,6 +93,25 @@ struct AdaptArgs {
   std::optional<double> wall_turn_deg;
   bool pictures = true;
 };
+
+// A cycle's mesh alone (mesh.h5 of DIR/cycle-K/ and of a failed cycle's folder).
+void write_cycle_mesh(const fs::path& path, const Mesh& mesh, int cycle,
+                      std::vector<std::pair<std::string, std::string>> extra = {}) {
+  MeshData data;
+  data.mesh = mesh;
+  data.metadata = {{"program", "hymesh adapt"}, {"cycle", std::to_string(cycle)}};
+  data.metadata.insert(data.metadata.end(), extra.begin(), extra.end());
+  write_mesh_file(path, data);
+}
+
+void write_residual_csv(const fs::path& path, std::span<const IterationRecord> history) {
+  write_file_atomically(path, [&](std::ostream& os) {
+    os << "iteration,residual,cl,cd,cm,cfl,linear_iterations,time_s\n";
+    for (const IterationRecord& h : history)
+      os << fmt::format("{},{:.10g},{:.10g},{:.10g},{:.10g},{:.6g},{},{:.6g}\n", h.iteration,
+                        h.residual, h.cl, h.cd, h.cm, h.cfl, h.linear_iterations, h.time_s);
+  });
+}
 
 nlohmann::json cycle_json(const CycleRecord& r) {
   return {{"cycle", r.cycle},
@@ -251,17 +273,8 @@ void run_adapt(const AdaptArgs& a) {
   const auto write_failed_cycle = [&](int cycle, const Mesh& mesh) {
     const fs::path dir = out / fmt::format("cycle-{}-failed", cycle);
     fs::create_directories(dir);
-    MeshData mesh_only;
-    mesh_only.mesh = mesh;
-    mesh_only.metadata = {{"program", "hymesh adapt"}, {"cycle", std::to_string(cycle)},
-                          {"failed", last_solve.message}};
-    write_mesh_file(dir / "mesh.h5", mesh_only);
-    write_file_atomically(dir / "residual.csv", [&](std::ostream& os) {
-      os << "iteration,residual,cl,cd,cm,cfl,linear_iterations,time_s\n";
-      for (const IterationRecord& h : last_solve.history)
-        os << fmt::format("{},{:.10g},{:.10g},{:.10g},{:.10g},{:.6g},{},{:.6g}\n", h.iteration,
-                          h.residual, h.cl, h.cd, h.cm, h.cfl, h.linear_iterations, h.time_s);
-    });
+    write_cycle_mesh(dir / "mesh.h5", mesh, cycle, {{"failed", last_solve.message}});
+    write_residual_csv(dir / "residual.csv", last_solve.history);
     return dir;
   };
   cb.solve = [&](int cycle, const Mesh& mesh, std::vector<Conserved>& state) {
@@ -346,10 +359,7 @@ void run_adapt(const AdaptArgs& a) {
                        std::span<const Metric> metric) {
     const fs::path dir = out / fmt::format("cycle-{}", r.cycle);
     fs::create_directories(dir);
-    MeshData mesh_only;
-    mesh_only.mesh = mesh;
-    mesh_only.metadata = {{"program", "hymesh adapt"}, {"cycle", std::to_string(r.cycle)}};
-    write_mesh_file(dir / "mesh.h5", mesh_only);
+    write_cycle_mesh(dir / "mesh.h5", mesh, r.cycle);
     MeshData data = solution_mesh_data(mesh, state);
     data.metadata = {{"solver", "hymesh adapt"},
                      {"cycle", std::to_string(r.cycle)},
@@ -362,7 +372,7 @@ void run_adapt(const AdaptArgs& a) {
     write_mesh_file(dir / "solution.vtu", data);
     if (!metric.empty()) {
       MeshData md;
-      md.mesh = std::move(mesh_only.mesh);
+      md.mesh = mesh;
       CellField m11{"metric_m11", 1, {}}, m12{"metric_m12", 1, {}}, m22{"metric_m22", 1, {}};
       CellField h1{"metric_h1", 1, {}}, h2{"metric_h2", 1, {}}, angle{"metric_angle_deg", 1, {}};
       for (const Metric& m : metric) {
@@ -386,12 +396,7 @@ void run_adapt(const AdaptArgs& a) {
         os << fmt::format("{},{},{:.10g},{:.10g},{:.10g}\n", last_geometry.markers[w.marker],
                           w.face, w.x.x, w.x.y, w.cp);
     });
-    write_file_atomically(dir / "residual.csv", [&](std::ostream& os) {
-      os << "iteration,residual,cl,cd,cm,cfl,linear_iterations,time_s\n";
-      for (const IterationRecord& h : last_solve.history)
-        os << fmt::format("{},{:.10g},{:.10g},{:.10g},{:.10g},{:.6g},{},{:.6g}\n", h.iteration,
-                          h.residual, h.cl, h.cd, h.cm, h.cfl, h.linear_iterations, h.time_s);
-    });
+    write_residual_csv(dir / "residual.csv", last_solve.history);
     nlohmann::json j = cycle_json(r);
     j["transfer_residual_orders"] = transfer_orders;
     j["frozen_limiter_restart"] = frozen_restart;
