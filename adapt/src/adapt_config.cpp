@@ -42,7 +42,7 @@ AdaptOptions parse_adapt_config(const std::string& text, const std::string& file
                          {"complexities", "cycles", "force_tolerance", "p", "h_min", "h_max",
                           "max_aspect", "gradation", "surface_spacing", "surface_gradation",
                           "farfield_floor", "wall_distance_floor", "wall_curve", "wall_corner_deg",
-                          "wall_turn_deg", "wall_turn_complexity", "split_layers"},
+                          "wall_turn_deg", "wall_turn_complexity", "split_layers", "split_layers_gradation"},
                          "[adapt]");
   if (const toml::node* n = t->get("complexities")) {
     const toml::array* a = n->as_array();
@@ -105,6 +105,8 @@ AdaptOptions parse_adapt_config(const std::string& text, const std::string& file
     o.surface.split_layers = *v;
   }
   o.wall_turn_complexity = number(file, *t, "wall_turn_complexity", o.wall_turn_complexity, 0.0, false);
+  o.surface.layer_factor_gradation =
+      number(file, *t, "split_layers_gradation", o.surface.layer_factor_gradation, 1.0, false);
   return o;
 }
 

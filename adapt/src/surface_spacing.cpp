@@ -182,6 +182,27 @@ std::vector<double> turn_pieces(std::span<const Vec2> loop, double corner_deg, d
   return out;
 }
 
+void grade_layer_factors(std::vector<double>& factors, double ratio) {
+  if (!(ratio > 1.0) || !std::isfinite(ratio))
+    throw InputError("surface spacing", fmt::format("the layer factor gradation must be > 1, got {}", ratio));
+  const std::size_t n = factors.size();
+  if (n < 2) return;
+  // Forward then backward around the loop twice over: a factor spreads at most once around.
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (std::size_t k = 1; k <= 2 * n; ++k) {
+      double& f = factors[k % n];
+      const double limit = ratio * factors[(k - 1) % n];
+      if (f > limit) f = limit, changed = true;
+    }
+    for (std::size_t k = 2 * n; k-- > 0;) {
+      double& f = factors[k % n];
+      const double limit = ratio * factors[(k + 1) % n];
+      if (f > limit) f = limit, changed = true;
+    }
+  }
+}
+
 Case surface_refined_case(const Case& base, const Mesh& mesh, std::span<const Metric> metric,
                           const SurfaceSpacingOptions& options, const std::filesystem::path& dir,
                           SurfaceSpacingStats* stats) {
@@ -248,6 +269,7 @@ Case surface_refined_case(const Case& base, const Mesh& mesh, std::span<const Me
         b.layer_scale.push_back(1.0 / at_vertex);
         for (Index j = 1; j < pieces[i]; ++j) b.layer_scale.push_back(1.0 / static_cast<double>(pieces[i]));
       }
+      grade_layer_factors(b.layer_scale, options.layer_factor_gradation);
     }
   }
   if (options.outer) {

@@ -125,21 +125,24 @@ void settle(Plan& plan) {
         std::min({plan.wanted[s], plan.wanted[plan.next_stack(s)], plan.strip_cap[s]});
 
   // Neighbouring strips differ by at most max_layer_step layers, also after collisions cut
-  // some of them: lower the taller one (cyclic sweeps until nothing changes).
+  // some of them: lower the taller one (cyclic sweeps until nothing changes). Both strips count
+  // the levels of the stack they share (strip k joins stacks k and k + 1), whose layer factor
+  // turns the step into its own layers (Plan::layer_step).
   if (plan.max_layer_step >= 0) {
     for (const Body& b : plan.bodies) {
       const Index first = b.first_stack, count = b.num_stacks;
-      auto at = [&](Index k) -> int& {
-        return plan.strip_layers[first + ((k % count) + count) % count];
-      };
+      auto stack = [&](Index k) { return first + ((k % count) + count) % count; };
+      auto at = [&](Index k) -> int& { return plan.strip_layers[stack(k)]; };
       for (bool changed = true; changed;) {
         changed = false;
-        for (Index k = 0; k < 2 * count; ++k)
-          if (at(k) > at(k - 1) + plan.max_layer_step)
-            at(k) = at(k - 1) + plan.max_layer_step, changed = true;
-        for (Index k = 2 * count; k > 0; --k)
-          if (at(k) > at(k + 1) + plan.max_layer_step)
-            at(k) = at(k + 1) + plan.max_layer_step, changed = true;
+        for (Index k = 0; k < 2 * count; ++k) {
+          const int limit = at(k - 1) + plan.layer_step(stack(k), plan.max_layer_step);
+          if (at(k) > limit) at(k) = limit, changed = true;
+        }
+        for (Index k = 2 * count; k > 0; --k) {
+          const int limit = at(k + 1) + plan.layer_step(stack(k + 1), plan.max_layer_step);
+          if (at(k) > limit) at(k) = limit, changed = true;
+        }
       }
     }
   }

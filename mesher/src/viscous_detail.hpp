@@ -41,6 +41,7 @@ struct Plan {
   // Node offsets along each stack, levels() per stack: offsets[s * levels() + k] =
   // h0 ((1 + r)^k - 1) / r, k = 0 .. max_layers, h0 and r those of the stack's loop point.
   std::vector<double> offsets;
+  std::vector<double> layer_factor;  // the stack's loop point's factor f of h0 and r (1: none)
   std::vector<int> layer_cap;  // most layers of the stack: options.max_layers / its layer factor
   int max_layers = 0;          // the largest layer_cap
   std::vector<std::uint8_t> in_fan;
@@ -75,6 +76,9 @@ struct Plan {
   Vec2 node_at(Index s, int k) const { return base[s] + height(s, k) * dir[s]; }
   // Largest layer count whose total height is at most `h` on stack s.
   int layers_within(Index s, double h) const;
+  // The grading step `step` (layers at factor 1) in stack s's own layers: step / f, whole. A
+  // stack whose layers are f times as thin moves by as much height with 1 / f times the layers.
+  int layer_step(Index s, int step) const;
 };
 
 // Stage 1: stacks, normals, fans and blends for every layered loop (viscous_normals.cpp).

@@ -92,9 +92,14 @@ int layer_cap_for(int max_layers, double f) {
 }  // namespace
 
 int Plan::layers_within(Index s, double h) const {
-  int k = 0;
-  while (k + 1 < levels() && height(s, k + 1) <= h) ++k;
-  return k;
+  // Offsets increase along the stack: the count is the number of levels 1.. at or below h.
+  const auto first = offsets.begin() + static_cast<std::ptrdiff_t>(s) * levels();
+  return static_cast<int>(std::upper_bound(first + 1, first + levels(), h) - (first + 1));
+}
+
+int Plan::layer_step(Index s, int step) const {
+  if (step <= 0 || layer_factor[s] == 1.0) return step;
+  return static_cast<int>(std::min(1000.0, std::ceil(static_cast<double>(step) / layer_factor[s] - 1e-9)));
 }
 
 Plan plan_stacks(const Geometry& geometry, const ViscousOptions& options) {
@@ -157,6 +162,7 @@ Plan plan_stacks(const Geometry& geometry, const ViscousOptions& options) {
       const double f = loop.layer_scale.empty() ? 1.0 : loop.layer_scale[plan.loop_point[s]];
       const double r = loop.growth * f;
       double off = 0.0, h = loop.first_height * f;
+      plan.layer_factor.push_back(f);
       plan.layer_cap.push_back(layer_cap_for(options.max_layers, f));
       plan.offsets.push_back(0.0);
       for (int k = 1; k <= plan.max_layers; ++k) {

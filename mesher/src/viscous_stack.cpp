@@ -13,27 +13,38 @@ namespace {
 // neighbours, whose sides form a deep slot that the stitching triangles cannot fill well.
 // Raise each local minimum to the lower of its neighbours, then limit the difference between
 // neighbours to `step` layers by lowering the taller one (forward and backward sweeps around the
-// loop until nothing changes).
+// loop until nothing changes). Both compare heights, not counts: beside a stack with layer factor
+// f (its layers f times as thin, layer_scale) the same height takes 1 / f times the layers, and a
+// count rule would cut the finer stacks to a fraction of their neighbours' height (the split
+// shock foot of docs/adapt, session 9). Without factors every stack has the same offsets and the
+// rule is the count rule exactly.
 void grade_layers(Plan& plan, int step) {
   if (step < 0) return;
   std::vector<int>& n = plan.aspect_layers;
   for (const Body& b : plan.bodies) {
     const Index first = b.first_stack, count = b.num_stacks;
     if (count < 3) continue;
-    auto at = [&](Index k) -> int& { return n[first + ((k % count) + count) % count]; };
+    auto stack = [&](Index k) { return first + ((k % count) + count) % count; };
+    // Layers of stack k reaching at most the current height of stack j.
+    auto level_with = [&](Index k, Index j) {
+      return plan.layers_within(stack(k), plan.height(stack(j), n[stack(j)]));
+    };
     for (Index k = 0; k < count; ++k) {
-      const int low = std::min(at(k - 1), at(k + 1));
-      if (at(k) < low) at(k) = low;
+      const Index s = stack(k);
+      const int low = std::min({level_with(k, k - 1), level_with(k, k + 1), plan.layer_cap[s]});
+      if (n[s] < low) n[s] = low;
     }
     for (bool changed = true; changed;) {
       changed = false;
       for (Index k = 0; k < 2 * count; ++k) {
-        const int limit = at(k - 1) + step;
-        if (at(k) > limit) at(k) = limit, changed = true;
+        const Index s = stack(k);
+        const int limit = level_with(k, k - 1) + plan.layer_step(s, step);
+        if (n[s] > limit) n[s] = limit, changed = true;
       }
       for (Index k = 2 * count; k > 0; --k) {
-        const int limit = at(k + 1) + step;
-        if (at(k) > limit) at(k) = limit, changed = true;
+        const Index s = stack(k);
+        const int limit = level_with(k, k + 1) + plan.layer_step(s, step);
+        if (n[s] > limit) n[s] = limit, changed = true;
       }
     }
   }

@@ -30,6 +30,7 @@ wall_corner_deg = 45
 wall_turn_deg = 1.5
 wall_turn_complexity = 2000
 split_layers = true
+split_layers_gradation = 1.1
 )",
                                             "case.toml");
   EXPECT_EQ(o.complexities, (std::vector<double>{1000.0, 2000.5}));
@@ -57,6 +58,8 @@ split_layers = true
   EXPECT_EQ(AdaptOptions{}.wall_turn_deg, 0.0);  // the metric alone unless asked
   EXPECT_TRUE(o.surface.split_layers);
   EXPECT_FALSE(AdaptOptions{}.surface.split_layers);
+  EXPECT_EQ(o.surface.layer_factor_gradation, 1.1);
+  EXPECT_EQ(AdaptOptions{}.surface.layer_factor_gradation, 1.04);
   // The limit falls like the metric's spacings: a quarter at 16 times the complexity.
   EXPECT_DOUBLE_EQ(wall_turn_limit(o, 2000.0), 1.5);
   EXPECT_DOUBLE_EQ(wall_turn_limit(o, 32000.0), 1.5 / 4.0);
@@ -94,4 +97,5 @@ TEST(AdaptConfig, ErrorsNameFileAndLine) {
             std::string::npos);
   EXPECT_NE(message("[adapt]\nwall_turn_complexity = 0\n").find("c.toml:2"), std::string::npos);
   EXPECT_NE(message("[adapt]\nsplit_layers = 1\n").find("c.toml:2"), std::string::npos);
+  EXPECT_NE(message("[adapt]\nsplit_layers_gradation = 1\n").find("c.toml:2"), std::string::npos);
 }

@@ -338,6 +338,26 @@ TEST(SurfaceSpacing, TurnPiecesFollowTheTurningAndSkipCorners) {
 // the turning limit alone splits the leading edge, where the 256-gon turns by up to 8 degrees, and
 // leaves the flat middle of the chord alone; after the split no vertex but the trailing edge turns
 // by much more than the limit. Without the limit the same metric splits nothing.
+TEST(SurfaceSpacing, LayerFactorsSpreadTheSmallerOneAroundTheLoop) {
+  std::vector<double> f(20, 1.0);
+  f[1] = 0.25;  // near the loop's start: the spread wraps round to its end
+  f[10] = 0.5;
+  hymesh::grade_layer_factors(f, 1.5);
+  EXPECT_DOUBLE_EQ(f[1], 0.25);  // the split points keep their factors
+  EXPECT_DOUBLE_EQ(f[10], 0.5);
+  EXPECT_DOUBLE_EQ(f[0], 0.375);
+  EXPECT_DOUBLE_EQ(f[19], 0.5625);
+  EXPECT_DOUBLE_EQ(f[4], 0.84375);
+  EXPECT_DOUBLE_EQ(f[9], 0.75);
+  EXPECT_DOUBLE_EQ(f[15], 1.0);  // 0.5 * 1.5^5 and 0.25 * 1.5^6 are both above 1
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    EXPECT_LE(f[i], 1.5 * f[(i + 19) % 20]);
+    EXPECT_LE(f[i], 1.5 * f[(i + 1) % 20]);
+  }
+  for (double bad : {1.0, 0.5, std::nan("")})
+    EXPECT_THROW(hymesh::grade_layer_factors(f, bad), InputError);
+}
+
 TEST(SurfaceSpacing, TurningLimitRemovesTheLeadingEdgeCorners) {
   const Case base = read_case(fs::path(HYMESH_SOURCE_DIR) / "cases/naca0012_sharp");
   const Mesh m = run_pipeline(base, Stage::full).mesh;
@@ -394,7 +414,10 @@ TEST(SurfaceSpacing, TurningLimitRemovesTheLeadingEdgeCorners) {
   opt.split_layers = true;
   const Case layered = surface_refined_case(base, m, metric, opt, dir / "layers");
   ASSERT_EQ(layered.bodies[0].layer_scale.size(), split.points.size());
-  EXPECT_LT(*std::min_element(layered.bodies[0].layer_scale.begin(), layered.bodies[0].layer_scale.end()), 0.2);
+  const std::vector<double>& f = layered.bodies[0].layer_scale;
+  EXPECT_LT(*std::min_element(f.begin(), f.end()), 0.2);
+  for (std::size_t i = 0; i < f.size(); ++i)  // graded along the loop (grade_layer_factors)
+    EXPECT_LE(f[i], opt.layer_factor_gradation * f[(i + f.size() - 1) % f.size()] * (1 + 1e-12)) << i;
   const Mesh with_layers = run_pipeline(layered, Stage::full).mesh;
   const ValidityReport vl = check_mesh(with_layers);
   EXPECT_TRUE(vl.ok()) << (vl.problems.empty() ? "" : vl.problems.front());

@@ -345,6 +345,81 @@ TEST(Viscous, LayerScaleSetsEachStacksHeights) {
   EXPECT_THROW(hymesh::extrude_layers(g, ViscousOptions{}), hymesh::InputError);
 }
 
+namespace {
+
+// Heights of the layers when the NACA 0012's segments between x 0.4 and 0.6 are split in m
+// with layer factor 1 / m on them, the factors rising outwards by `ratio` per point up to 1 (as
+// split_layers and grade_layer_factors make them around a shock foot): the lowest and highest
+// stack between x 0.1 and 0.9 on the split segments and where the factor is 1.
+struct SplitHeights {
+  double lowest_split = 1e300, highest_split = 0.0, lowest_unscaled = 1e300, highest_unscaled = 0.0;
+};
+SplitHeights split_layer_heights(int m, double ratio) {
+  Geometry g = viscous_cases::naca0012(kData, 5e-5);
+  hymesh::Loop& body = g.loops[0].is_outer ? g.loops[1] : g.loops[0];
+  std::vector<Vec2> points;
+  std::vector<char> split;
+  const std::size_t n0 = body.points.size();
+  for (std::size_t i = 0; i < n0; ++i) {
+    const Vec2 a = body.points[i], b = body.points[(i + 1) % n0];
+    const bool cut = a.x > 0.4 && a.x < 0.6 && b.x > 0.4 && b.x < 0.6;
+    for (int j = 0; j < (cut ? m : 1); ++j) {
+      points.push_back(a + (static_cast<double>(j) / m) * (b - a));
+      split.push_back(cut ? 1 : 0);
+    }
+  }
+  const Index n = static_cast<Index>(points.size());
+  std::vector<double> factors(points.size(), 1.0);
+  for (Index i = 0; i < n; ++i) {
+    Index d = n;  // points to the nearest split one, around the loop
+    for (Index j = 0; j < n; ++j)
+      if (split[j]) d = std::min({d, std::abs(i - j), n - std::abs(i - j)});
+    factors[i] = std::min(1.0, std::pow(ratio, static_cast<double>(d)) / m);
+  }
+  body.points = points;
+  body.layer_scale = factors;
+  const ViscousResult r = hymesh::extrude_layers(g, ViscousOptions{});
+  expect_valid_layers(g, r, fmt::format("split in {}, factors graded by {}", m, ratio));
+  const auto& p = r.layers.points;
+  SplitHeights h;
+  int in_split = 0;
+  for (std::size_t s = 0; s + 1 < r.stack_offsets.size(); ++s) {
+    const Index b = r.stack_offsets[s], e = r.stack_offsets[s + 1];
+    const Index i = r.stack_nodes[b];  // the wall node is its loop point (one layered loop)
+    if (points[i].x < 0.1 || points[i].x > 0.9) continue;
+    const double height = norm(p[r.stack_nodes[e - 1]] - p[i]);
+    if (split[i] && split[(i + n - 1) % n]) {
+      h.lowest_split = std::min(h.lowest_split, height);
+      h.highest_split = std::max(h.highest_split, height);
+      ++in_split;
+    } else if (factors[i] == 1.0) {
+      h.lowest_unscaled = std::min(h.lowest_unscaled, height);
+      h.highest_unscaled = std::max(h.highest_unscaled, height);
+    }
+  }
+  EXPECT_GT(in_split, 30);
+  return h;
+}
+
+}  // namespace
+
+// With the first height and growth divided by m against 1 / m of the spacing, the aspect-ratio
+// rule ends the split stacks at the height of their unsplit neighbours; the grading along the
+// loop must keep that height. Graded in layer counts (m times the layers reach the same height
+// there) it cut the split stacks down where the factors change fast: at m = 4 and ratio 1.1 to
+// a tenth of the unsplit stacks' height (0.004 against 0.041), the step that the stitch of the
+// session-9 shock foot filled with slivers; graded in height, to 0.4 (the strips' cells at the
+// top of the fastest change still end at their angle limit). At the loop's gradation (1.04)
+// the split stacks stand as high as the unsplit ones.
+TEST(Viscous, SplitLayerFactorsKeepTheirNeighboursHeight) {
+  const SplitHeights graded = split_layer_heights(2, 1.04);
+  EXPECT_GT(graded.lowest_split, 0.8 * graded.lowest_unscaled);
+  EXPECT_LT(graded.highest_split, 1.5 * graded.highest_unscaled);
+  const SplitHeights steep = split_layer_heights(4, 1.1);
+  EXPECT_GT(steep.lowest_split, 0.25 * steep.lowest_unscaled);
+  EXPECT_LT(steep.highest_split, 1.5 * steep.highest_unscaled);
+}
+
 TEST(Viscous, BadParametersAreRefused) {
   const Geometry g = viscous_cases::naca0012(kData, 5e-5);
   auto refused = [&](Geometry geo, ViscousOptions o, const std::string& words) {

@@ -23,6 +23,7 @@
 //   wall_turn_complexity = 8000  # this complexity, times sqrt(8000 / N) at complexity N
 //   split_layers = false       # the layers of a wall segment split in m: first height and growth
 //                              # divided by m (SurfaceSpacingOptions::split_layers)
+//   split_layers_gradation = 1.04  # largest ratio of neighbouring wall points' layer factors
 //
 // Unknown keys and values out of range are InputErrors naming file and line.
 #include <filesystem>

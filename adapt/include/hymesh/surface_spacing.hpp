@@ -59,7 +59,17 @@ struct SurfaceSpacingOptions {
   // instead of thinning to unit aspect ratio against the finer pieces, and their normal spacing
   // at every wall distance is divided by m. Off: the case's layers on every piece.
   bool split_layers = false;
+  // > 1: largest ratio of the layer factors of neighbouring wall points (grade_layer_factors).
+  double layer_factor_gradation = 1.04;
 };
+
+// Neighbouring viscous stacks pair their levels one to one in a strip, so a factor jumping from
+// 1 to 1/4 between two points puts the finer stack's level k at a fraction of the coarser one's
+// height: a slanted strip top and a deep step in the front, which the stitch fills with slivers.
+// Lowers factors until neighbours along the closed loop differ by at most `ratio`, the smaller
+// spreading: the unsplit side gets finer layers, the split side keeps the ones its pieces ask
+// for. Throws InputError unless ratio > 1.
+void grade_layer_factors(std::vector<double>& factors, double ratio);
 
 // The metric seen along one closed loop's segments.
 struct SegmentMetric {

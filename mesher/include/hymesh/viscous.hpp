@@ -15,6 +15,8 @@
 //     (mean length of the node's two segments) is at most 1 + aspect_tolerance; these counts are
 //     graded along the loop (a stack lower than both neighbours is raised to the lower of them,
 //     then neighbours differ by at most `max_layer_step`), so the front has no deep notches;
+//     with layer factors the grading compares heights, and a stack with factor f may stand
+//     max_layer_step / f of its own layers above its neighbour's height;
 //     where neighbouring normals converge, a stack is capped at half the distance to their
 //     crossing.
 //  3. collisions (viscous_collision.cpp): a test vector `test_vector_factor` (3) times the stack
