@@ -454,6 +454,20 @@ void run_adapt(const AdaptArgs& a) {
   report["metric_max_aspect_asked"] = asked_aspect;
   report["mode"] = uniform ? "uniform" : "adapt";
   report["surface_spacing"] = !uniform && options.surface_from_metric ? "metric" : "geometry";
+  // The settings that shape the adapted cycles, so that a report says what made its meshes.
+  report["adapt"] = {{"p", options.metric.p},
+                     {"h_min", options.metric.h_min},
+                     {"h_max", options.metric.h_max},
+                     {"max_aspect", options.metric.max_aspect},
+                     {"gradation", options.metric.gradation},
+                     {"farfield_floor", options.farfield_floor},
+                     {"wall_distance_floor", options.wall_distance_floor},
+                     {"surface_gradation", options.surface.gradation},
+                     {"wall_corner_deg", options.surface.curve_corner_deg},
+                     {"wall_turn_deg", options.wall_turn_deg},
+                     {"wall_turn_complexity", options.wall_turn_complexity},
+                     {"split_layers", options.surface.split_layers},
+                     {"split_layers_gradation", options.surface.layer_factor_gradation}};
   if (uniform) report["uniform_levels"] = a.uniform_levels;
   else report["complexities"] = options.complexities;
   report["flow"] = flow_file.string();

@@ -54,6 +54,13 @@ TEST(AdaptCommand, RampLoopWritesEveryCycle) {
   }
   EXPECT_NE(report["cycles"][0]["cells"], report["cycles"][1]["cells"]);
   EXPECT_LE(report["metric_max_aspect"].get<double>(), 4.0);  // capped at the tree's limit
+  // The [adapt] settings that made the meshes: the case's own, the defaults elsewhere.
+  ASSERT_TRUE(report.contains("adapt"));
+  EXPECT_EQ(report["adapt"]["h_min"].get<double>(), 2.0e-3);
+  EXPECT_EQ(report["adapt"]["h_max"].get<double>(), 0.2);
+  EXPECT_EQ(report["adapt"]["p"].get<double>(), 2.0);
+  EXPECT_EQ(report["adapt"]["wall_distance_floor"].get<double>(), 0.0);
+  EXPECT_FALSE(report["adapt"]["split_layers"].get<bool>());
 
   for (int k = 0; k < 2; ++k) {
     const fs::path d = out / ("cycle-" + std::to_string(k));
