@@ -187,7 +187,8 @@ void grade_layer_factors(std::vector<double>& factors, double ratio) {
     throw InputError("surface spacing", fmt::format("the layer factor gradation must be > 1, got {}", ratio));
   const std::size_t n = factors.size();
   if (n < 2) return;
-  // Forward then backward around the loop twice over: a factor spreads at most once around.
+  // Each sweep goes twice round the closed loop, so a small factor spreads across the wrap from
+  // the last point to the first; factors only fall, so the passes end.
   for (bool changed = true; changed;) {
     changed = false;
     for (std::size_t k = 1; k <= 2 * n; ++k) {
