@@ -55,6 +55,7 @@
 
 #include "commands.hpp"
 #include "hymesh/adapt_config.hpp"
+#include "hymesh/adjoint.hpp"
 #include "hymesh/adapt_loop.hpp"
 #include "hymesh/atomic_file.hpp"
 #include "hymesh/case_file.hpp"
@@ -91,6 +92,7 @@ struct AdaptArgs {
   int surface_level = 1;
   std::string surface_spacing;  // "metric" or "geometry"; empty: the [adapt] table's
   std::optional<double> wall_turn_deg;
+  std::string goal;  // "density" or "drag"; empty: the [adapt] table's
   bool pictures = true;
 };
 
@@ -123,12 +125,15 @@ nlohmann::json cycle_json(const CycleRecord& r) {
           {"iterations", r.iterations},
           {"converged", r.converged},
           {"residual_drop_orders", r.residual_drop_orders},
+          {"adjoint", {{"time_s", r.adjoint_s}, {"drop_orders", r.adjoint_drop_orders},
+                       {"converged", r.adjoint_converged}}},
           {"metric_complexity", r.complexity},
           {"time_s", r.time_s},
           {"stage_time_s",
            {{"mesh", r.mesh_s},
             {"transfer", r.transfer_s},
             {"solve", r.solve_s},
+            {"adjoint", r.adjoint_s},
             {"metric", r.metric_s},
             {"write", r.write_s}}},
           {"next_metric",
@@ -167,6 +172,11 @@ void run_adapt(const AdaptArgs& a) {
       throw InputError("--surface-spacing",
                        fmt::format("'{}': use metric or geometry", a.surface_spacing));
     options.surface_from_metric = a.surface_spacing == "metric";
+  }
+  if (!a.goal.empty()) {
+    if (a.goal != "density" && a.goal != "drag")
+      throw InputError("--goal", fmt::format("'{}': use density or drag", a.goal));
+    options.goal = a.goal == "drag" ? MetricGoal::drag : MetricGoal::density;
   }
   if (a.wall_turn_deg) {
     if (!(*a.wall_turn_deg >= 0.0) || !std::isfinite(*a.wall_turn_deg))
@@ -216,6 +226,8 @@ void run_adapt(const AdaptArgs& a) {
   // Uniform mode: the base (level 1) mesh whose cells' spacing every level divides.
   Mesh uniform_base;
   if (uniform) uniform_base = std::move(run_pipeline(c, Stage::full).mesh);
+  // Uniform levels make no use of the metric: no adjoint solves for them.
+  if (uniform) options.goal = MetricGoal::density;
   cb.make_mesh = [&](int cycle, const MeshRequest& request) {
     PipelineOptions po;
     Case cycle_case = c;
@@ -263,6 +275,7 @@ void run_adapt(const AdaptArgs& a) {
     return std::move(pr.mesh);
   };
   SolveResult last_solve;
+  std::vector<Conserved> last_adjoint;  // the drag goal's, for the cycle's files
   FvGeometry last_geometry;
   std::vector<std::string> last_markers;
   double transfer_orders = 0.0;  // how far below a free-stream start the transferred state began
@@ -353,6 +366,22 @@ void run_adapt(const AdaptArgs& a) {
     o.iterations = last_solve.iterations;
     o.converged = last_solve.converged;
     o.residual_drop_orders = last_solve.drop_orders + transfer_orders;
+    last_adjoint.clear();
+    if (options.goal == MetricGoal::drag) {
+      EulerProblem on_kept = problem;  // g has moved to last_geometry
+      on_kept.geometry = &last_geometry;
+      const auto dcd = force_coefficient_gradient(on_kept, state, drag_direction(on_kept.reference),
+                                                  flow.reference);
+      AdjointResult adj = solve_adjoint(on_kept, state, dcd);
+      o.adjoint_s = adj.time_s;
+      o.adjoint_drop_orders = adj.drop_orders;
+      o.adjoint_converged = adj.converged;
+      if (!adj.converged)
+        fmt::print("cycle {}: the drag adjoint reached {:.1f} orders ({} GMRES iterations); its "
+                   "metric uses it as it is\n", cycle, adj.drop_orders, adj.linear_iterations);
+      last_adjoint = adj.psi;
+      o.adjoint = std::move(adj.psi);
+    }
     return o;
   };
   cb.write_cycle = [&](const CycleRecord& r, const Mesh& mesh, std::span<const Conserved> state,
@@ -385,6 +414,15 @@ void run_adapt(const AdaptArgs& a) {
         angle.values.push_back(std::atan2(e.e1.y, e.e1.x) * 180.0 / std::numbers::pi);
       }
       for (CellField* f : {&m11, &m12, &m22, &h1, &h2, &angle}) md.fields.push_back(std::move(*f));
+      if (last_adjoint.size() == metric.size()) {
+        // The drag adjoint that weighted this metric, one field per conservation equation.
+        const char* names[4] = {"adjoint_rho", "adjoint_rhou", "adjoint_rhov", "adjoint_rhoE"};
+        for (int k = 0; k < 4; ++k) {
+          CellField f{names[k], 1, {}};
+          for (const Conserved& psi : last_adjoint) f.values.push_back(psi[k]);
+          md.fields.push_back(std::move(f));
+        }
+      }
       md.metadata = {{"program", "hymesh adapt"},
                      {"cycle", std::to_string(r.cycle)},
                      {"complexity", fmt::format("{}", r.metric_stats.complexity)}};
@@ -444,6 +482,13 @@ void run_adapt(const AdaptArgs& a) {
         for (const Metric& m : metric) ph.scalar.push_back(-0.5 * std::log10(eigen(m).l1));
         write_mesh_png(dir / fmt::format("metric_{}.png", z.name), mesh, ph);
       }
+      if (last_adjoint.size() == static_cast<std::size_t>(mesh.num_cells())) {
+        PlotOptions pa = pm;
+        pa.scalar_name = "drag adjoint (continuity)";
+        pa.scalar.clear();
+        for (const Conserved& psi : last_adjoint) pa.scalar.push_back(psi[0]);
+        write_mesh_png(dir / fmt::format("adjoint_{}.png", z.name), mesh, pa);
+      }
     }
   };
   nlohmann::json report;
@@ -455,7 +500,8 @@ void run_adapt(const AdaptArgs& a) {
   report["mode"] = uniform ? "uniform" : "adapt";
   report["surface_spacing"] = !uniform && options.surface_from_metric ? "metric" : "geometry";
   // The settings that shape the adapted cycles, so that a report says what made its meshes.
-  report["adapt"] = {{"p", options.metric.p},
+  report["adapt"] = {{"goal", options.goal == MetricGoal::drag ? "drag" : "density"},
+                     {"p", options.metric.p},
                      {"h_min", options.metric.h_min},
                      {"h_max", options.metric.h_max},
                      {"max_aspect", options.metric.max_aspect},
@@ -484,12 +530,16 @@ void run_adapt(const AdaptArgs& a) {
                  : fmt::format(" (outer {} segments from {})", count("outer_pieces"), count("outer_segments"));
     }
     fmt::print("cycle {}: {} cells{}, CL {:.6f} CD {:.6f} CM {:.6f}, {} iterations ({}, {:.1f} "
-               "orders{}), {:.1f} s (mesh {:.1f}, transfer {:.1f}, solve {:.1f}, metric {:.1f}, "
+               "orders{}), {:.1f} s (mesh {:.1f}, transfer {:.1f}, solve {:.1f}{}, metric {:.1f}, "
                "write {:.1f})\n",
                r.cycle, r.cells, wall, r.cl, r.cd, r.cm, r.iterations,
                r.converged ? "converged" : "not converged", r.residual_drop_orders,
                r.cycle > 0 ? fmt::format(", {:.1f} from the transfer", transfer_orders) : "",
-               r.time_s, r.mesh_s, r.transfer_s, r.solve_s, r.metric_s, r.write_s);
+               r.time_s, r.mesh_s, r.transfer_s, r.solve_s,
+               options.goal == MetricGoal::drag
+                   ? fmt::format(", adjoint {:.1f} ({:.1f} orders)", r.adjoint_s, r.adjoint_drop_orders)
+                   : "",
+               r.metric_s, r.write_s);
     std::fflush(stdout);
   };
   (void)tty;
@@ -545,6 +595,9 @@ void register_adapt(CLI::App& app) {
                   "adapted cycles on a curved wall: its pieces turn by at most this many degrees "
                   "at complexity [adapt] wall_turn_complexity C, times sqrt(C / N) at complexity N "
                   "(overrides [adapt] wall_turn_deg; 0: off)");
+  cmd->add_option("--goal", a->goal,
+                  "adapted cycles: the metric from the density Hessian ('density') or from the "
+                  "flux Hessians weighted by the drag adjoint ('drag'; overrides [adapt] goal)");
   cmd->add_flag("!--no-pictures", a->pictures, "skip the PNG pictures");
   cmd->callback([a] { run_adapt(*a); });
 }

@@ -42,7 +42,8 @@ AdaptOptions parse_adapt_config(const std::string& text, const std::string& file
                          {"complexities", "cycles", "force_tolerance", "p", "h_min", "h_max",
                           "max_aspect", "gradation", "surface_spacing", "surface_gradation",
                           "farfield_floor", "wall_distance_floor", "wall_curve", "wall_corner_deg",
-                          "wall_turn_deg", "wall_turn_complexity", "split_layers", "split_layers_gradation"},
+                          "wall_turn_deg", "wall_turn_complexity", "split_layers", "split_layers_gradation",
+                          "goal"},
                          "[adapt]");
   if (const toml::node* n = t->get("complexities")) {
     const toml::array* a = n->as_array();
@@ -61,6 +62,12 @@ AdaptOptions parse_adapt_config(const std::string& text, const std::string& file
     if (!n->is_integer() || !v || *v < 1 || *v > 100)
       throw InputError(at(file, *n), "'cycles' must be an integer from 1 to 100");
     o.max_cycles = static_cast<int>(*v);
+  }
+  if (const toml::node* n = t->get("goal")) {
+    const auto v = n->value<std::string>();
+    if (!n->is_string() || (*v != "density" && *v != "drag"))
+      throw InputError(at(file, *n), "'goal' must be \"density\" or \"drag\"");
+    o.goal = *v == "drag" ? MetricGoal::drag : MetricGoal::density;
   }
   o.force_tolerance = number(file, *t, "force_tolerance", o.force_tolerance, 0.0, true);
   o.metric.p = number(file, *t, "p", o.metric.p, 1.0, true);

@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "hymesh/error.hpp"
+#include "hymesh/goal_metric.hpp"
 #include "hymesh/solution_transfer.hpp"
 
 namespace hymesh {
@@ -18,10 +19,15 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 std::vector<Metric> solution_metric(const Mesh& mesh, std::span<const Conserved> state,
                                     const AdaptOptions& options, double complexity,
-                                    MetricFieldStats* stats) {
-  std::vector<double> rho(state.size());
-  for (std::size_t c = 0; c < state.size(); ++c) rho[c] = state[c][0];
-  const auto hessian = recover_hessian(mesh, rho, options.hessian);
+                                    MetricFieldStats* stats, std::span<const Conserved> adjoint) {
+  std::vector<Hessian> hessian;
+  if (!adjoint.empty()) {
+    hessian = goal_oriented_hessian(mesh, state, adjoint, options.hessian);
+  } else {
+    std::vector<double> rho(state.size());
+    for (std::size_t c = 0; c < state.size(); ++c) rho[c] = state[c][0];
+    hessian = recover_hessian(mesh, rho, options.hessian);
+  }
   MetricFieldOptions mo = options.metric;
   mo.complexity = complexity;
   const std::vector<char> adapted = adapted_cells(mesh);
@@ -121,6 +127,12 @@ AdaptResult run_adaptation(const AdaptOptions& options, const AdaptCallbacks& cb
     rec.iterations = out.iterations;
     rec.converged = out.converged;
     rec.residual_drop_orders = out.residual_drop_orders;
+    rec.adjoint_s = out.adjoint_s;
+    rec.adjoint_drop_orders = out.adjoint_drop_orders;
+    rec.adjoint_converged = out.adjoint_converged;
+    if (options.goal == MetricGoal::drag && out.adjoint.size() != state.size())
+      throw std::logic_error(fmt::format("cycle {}: the drag goal needs the solve's adjoint ({} values "
+                                         "for {} cells)", k, out.adjoint.size(), state.size()));
 
     // The metric for the next cycle (also written with this one, to show what drove the next).
     // The last cycle's too: what its solution asks for at the schedule's last complexity.
@@ -128,7 +140,9 @@ AdaptResult run_adaptation(const AdaptOptions& options, const AdaptCallbacks& cb
     const std::size_t next = std::min<std::size_t>(static_cast<std::size_t>(k),
                                                    options.complexities.size() - 1);
     std::vector<Metric> metric =
-        solution_metric(mesh, state, options, options.complexities[next], &rec.metric_stats);
+        solution_metric(mesh, state, options, options.complexities[next], &rec.metric_stats,
+                        options.goal == MetricGoal::drag ? std::span<const Conserved>(out.adjoint)
+                                                         : std::span<const Conserved>());
     if (k + 1 < cycles) sources = sources_from_metric_field(mesh, metric, adapted_cells(mesh));
     rec.metric_s = seconds_since(t);
     rec.time_s = seconds_since(t_cycle);

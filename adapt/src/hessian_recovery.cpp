@@ -32,12 +32,19 @@ Hessian cell_area_covariance(const Mesh& mesh, Index c) {
 
 std::vector<Hessian> recover_hessian(const Mesh& mesh, std::span<const double> cell_values,
                                      const HessianOptions& options) {
+  return recover_derivatives(mesh, cell_values, 1, options).hessian;
+}
+
+CellDerivatives recover_derivatives(const Mesh& mesh, std::span<const double> cell_values, int fields,
+                                    const HessianOptions& options) {
   const Index nc = mesh.num_cells();
-  if (static_cast<Index>(cell_values.size()) != nc)
+  if (fields < 1) throw InputError("recover_hessian", fmt::format("{} fields", fields));
+  const std::size_t nf = static_cast<std::size_t>(fields);
+  if (cell_values.size() != nf * static_cast<std::size_t>(nc))
     throw InputError("recover_hessian", fmt::format("{} values for {} cells", cell_values.size(), nc));
-  for (Index c = 0; c < nc; ++c)
-    if (!std::isfinite(cell_values[c]))
-      throw InputError(fmt::format("cell {}", c), "field value is not finite");
+  for (std::size_t i = 0; i < cell_values.size(); ++i)
+    if (!std::isfinite(cell_values[i]))
+      throw InputError(fmt::format("cell {}", i / nf), "field value is not finite");
 
   const NodeCells n2c = node_to_cells(mesh);
 
@@ -48,7 +55,9 @@ std::vector<Hessian> recover_hessian(const Mesh& mesh, std::span<const double> c
     covariance[c] = cell_area_covariance(mesh, c);
   }
 
-  std::vector<Hessian> result(nc);
+  CellDerivatives result;
+  result.gradient.assign(nf * static_cast<std::size_t>(nc), Vec2{});
+  result.hessian.assign(nf * static_cast<std::size_t>(nc), Hessian{});
 #pragma omp parallel
   {
     std::vector<Index> hood, next;
@@ -83,7 +92,7 @@ std::vector<Hessian> recover_hessian(const Mesh& mesh, std::span<const double> c
 
       const int m = static_cast<int>(hood.size());
       Eigen::MatrixXd a(m, 6);
-      Eigen::VectorXd rhs(m);
+      Eigen::MatrixXd rhs(m, fields);
       for (int r = 0; r < m; ++r) {
         const Index j = hood[r];
         const Vec2 d = (centroid[j] - centroid[i]) / scale;
@@ -99,15 +108,18 @@ std::vector<Hessian> recover_hessian(const Mesh& mesh, std::span<const double> c
         a(r, 3) = sw * 0.5 * (d.x * d.x + sxx);
         a(r, 4) = sw * (d.x * d.y + sxy);
         a(r, 5) = sw * 0.5 * (d.y * d.y + syy);
-        rhs(r) = sw * cell_values[j];
+        for (int k = 0; k < fields; ++k) rhs(r, k) = sw * cell_values[static_cast<std::size_t>(j) * nf + k];
       }
-      Eigen::VectorXd x = a.colPivHouseholderQr().solve(rhs);
-      if (m < 6 || !x.allFinite()) {
-        result[i] = {};  // not enough data for curvature: treat the field as locally linear
-        continue;
+      // Not enough data for curvature: the field is treated as locally flat (zero derivatives).
+      if (m < 6) continue;
+      const Eigen::MatrixXd x = a.colPivHouseholderQr().solve(rhs);
+      const double inv = 1.0 / scale, inv2 = inv * inv;
+      for (int k = 0; k < fields; ++k) {
+        if (!x.col(k).allFinite()) continue;
+        const std::size_t out = static_cast<std::size_t>(i) * nf + k;
+        result.gradient[out] = {x(1, k) * inv, x(2, k) * inv};
+        result.hessian[out] = {x(3, k) * inv2, x(4, k) * inv2, x(5, k) * inv2};
       }
-      const double inv2 = 1.0 / (scale * scale);
-      result[i] = {x(3) * inv2, x(4) * inv2, x(5) * inv2};
     }
   }
   return result;

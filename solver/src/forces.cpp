@@ -10,6 +10,11 @@ double dynamic_pressure(const Primitive& ref) {
 }
 }  // namespace
 
+Vec2 drag_direction(const Primitive& s) {
+  const double speed = std::hypot(s.u, s.v);
+  return speed > 0.0 ? Vec2{s.u / speed, s.v / speed} : Vec2{1.0, 0.0};
+}
+
 Forces compute_forces(const EulerProblem& problem, const ResidualWorkspace& ws, const ForceReference& ref) {
   const FvGeometry& g = *problem.geometry;
   const Primitive& s = problem.reference;
@@ -22,8 +27,7 @@ Forces compute_forces(const EulerProblem& problem, const ResidualWorkspace& ws, 
     moment += cross(g.face_center[f] - ref.moment_center, df);
   }
   const double q = dynamic_pressure(s);
-  const double speed = std::hypot(s.u, s.v);
-  const Vec2 drag_dir = speed > 0.0 ? Vec2{s.u / speed, s.v / speed} : Vec2{1.0, 0.0};
+  const Vec2 drag_dir = drag_direction(s);
   const Vec2 lift_dir = perp(drag_dir);
   Forces out;
   if (!(q > 0.0)) return out;

@@ -59,6 +59,7 @@ TEST(AdaptCommand, RampLoopWritesEveryCycle) {
   EXPECT_EQ(report["adapt"]["h_min"].get<double>(), 2.0e-3);
   EXPECT_EQ(report["adapt"]["h_max"].get<double>(), 0.2);
   EXPECT_EQ(report["adapt"]["p"].get<double>(), 2.0);
+  EXPECT_EQ(report["adapt"]["goal"], "density");
   EXPECT_EQ(report["adapt"]["wall_distance_floor"].get<double>(), 0.0);
   EXPECT_FALSE(report["adapt"]["split_layers"].get<bool>());
 
@@ -89,6 +90,39 @@ TEST(AdaptCommand, RampLoopWritesEveryCycle) {
       EXPECT_TRUE(cycle["stage_time_s"].contains(stage)) << stage;
   }
   fs::remove_all(out);
+}
+
+// The drag goal: each cycle solves the drag's adjoint (reported, converged) and writes it with
+// the metric it weighted.
+TEST(AdaptCommand, DragGoalSolvesAndWritesTheAdjoint) {
+  const fs::path out = fresh_dir("ramp_goal");
+  const std::string ramp = std::string(HYMESH_SOURCE_DIR) + "/cases/ramp30";
+  ASSERT_EQ(run(ramp + " -o " + out.string() +
+                " --goal drag --cycles 2 --complexity 400 --iterations 25 --threads 1 --no-pictures"),
+            0);
+  const nlohmann::json report = nlohmann::json::parse(std::ifstream(out / "report.json"));
+  EXPECT_EQ(report["adapt"]["goal"], "drag");
+  ASSERT_EQ(report["cycles"].size(), 2u);
+  for (int k = 0; k < 2; ++k) {
+    const auto& c = report["cycles"][k];
+    EXPECT_TRUE(c["adjoint"]["converged"].get<bool>()) << "cycle " << k;
+    EXPECT_GE(c["adjoint"]["drop_orders"].get<double>(), 6.0) << "cycle " << k;
+    EXPECT_GT(c["stage_time_s"]["adjoint"].get<double>(), 0.0) << "cycle " << k;
+    const hymesh::MeshData metric =
+        hymesh::read_mesh_file(out / ("cycle-" + std::to_string(k)) / "metric.h5");
+    double largest = 0.0;
+    bool found = false;
+    for (const auto& f : metric.fields)
+      if (f.name == "adjoint_rho") {
+        found = true;
+        for (double v : f.values) largest = std::max(largest, std::abs(v));
+      }
+    EXPECT_TRUE(found) << "cycle " << k;
+    EXPECT_GT(largest, 0.0) << "cycle " << k;  // the ramp's drag depends on the flow
+  }
+  fs::remove_all(out);
+  EXPECT_NE(run(ramp + " -o " + out.string() + " --goal lift --cycles 1 --no-pictures"), 0);
+  EXPECT_FALSE(fs::exists(out / "report.json"));
 }
 
 // The uniform reference sequence: each level has about four times the cells of the one before

@@ -9,6 +9,7 @@ TEST(AdaptConfig, DefaultsWithoutTable) {
   const AdaptOptions o = parse_adapt_config("[flow]\nmach = 0.8\n", "case.toml");
   EXPECT_EQ(o.complexities, AdaptOptions{}.complexities);
   EXPECT_EQ(o.max_cycles, AdaptOptions{}.max_cycles);
+  EXPECT_EQ(o.goal, MetricGoal::density);
 }
 
 TEST(AdaptConfig, ReadsEveryKey) {
@@ -31,10 +32,12 @@ wall_turn_deg = 1.5
 wall_turn_complexity = 2000
 split_layers = true
 split_layers_gradation = 1.1
+goal = "drag"
 )",
                                             "case.toml");
   EXPECT_EQ(o.complexities, (std::vector<double>{1000.0, 2000.5}));
   EXPECT_EQ(o.max_cycles, 3);
+  EXPECT_EQ(o.goal, MetricGoal::drag);
   EXPECT_EQ(o.force_tolerance, 0.0);
   EXPECT_EQ(o.metric.p, 4.0);
   EXPECT_EQ(o.metric.h_min, 1e-4);
@@ -97,5 +100,7 @@ TEST(AdaptConfig, ErrorsNameFileAndLine) {
             std::string::npos);
   EXPECT_NE(message("[adapt]\nwall_turn_complexity = 0\n").find("c.toml:2"), std::string::npos);
   EXPECT_NE(message("[adapt]\nsplit_layers = 1\n").find("c.toml:2"), std::string::npos);
+  EXPECT_NE(message("[adapt]\ngoal = \"lift\"\n").find("c.toml:2"), std::string::npos);
+  EXPECT_NE(message("[adapt]\ngoal = 1\n").find("c.toml:2"), std::string::npos);
   EXPECT_NE(message("[adapt]\nsplit_layers_gradation = 1\n").find("c.toml:2"), std::string::npos);
 }

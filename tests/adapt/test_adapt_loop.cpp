@@ -135,6 +135,18 @@ TEST(AdaptLoop, StopsWhenForcesSettle) {
   EXPECT_LT(r.cycles.size(), 5u);
 }
 
+// The drag goal's metric needs the adjoint from the solve: a solver that does not return one is
+// a programming error, not silently a density metric.
+TEST(AdaptLoop, DragGoalWithoutAnAdjointIsALogicError) {
+  Harness h;
+  AdaptOptions o;
+  o.goal = MetricGoal::drag;
+  o.complexities = {500.0};
+  o.metric.h_min = 1e-3;
+  o.metric.h_max = 0.25;
+  EXPECT_THROW(run_adaptation(o, h.callbacks), std::logic_error);
+}
+
 TEST(AdaptLoop, RejectsBadSchedules) {
   Harness h;
   AdaptOptions o;

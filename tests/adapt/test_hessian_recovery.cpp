@@ -5,28 +5,11 @@
 #include "hymesh/error.hpp"
 #include "hymesh/hessian_recovery.hpp"
 #include "hymesh/mesh_families.hpp"
+#include "adapt_test_fields.hpp"
 
 using namespace hymesh;
 
-namespace {
-
-// Exact cell average of f by a fan of triangles from the first node with the edge-midpoint rule,
-// which integrates quadratics exactly (independent of the recovery's own covariance formula).
-template <class F>
-double cell_average_quadratic(const Mesh& m, Index c, F f) {
-  const auto n = m.cell(c);
-  const Vec2 p0 = m.points[n[0]];
-  double area = 0.0, integral = 0.0;
-  for (std::size_t k = 1; k + 1 < n.size(); ++k) {
-    const Vec2 p1 = m.points[n[k]], p2 = m.points[n[k + 1]];
-    const double a = 0.5 * cross(p1 - p0, p2 - p0);
-    integral += a / 3.0 * (f(0.5 * (p0 + p1)) + f(0.5 * (p1 + p2)) + f(0.5 * (p2 + p0)));
-    area += a;
-  }
-  return integral / area;
-}
-
-}  // namespace
+using test::cell_average_quadratic;
 
 class HessianOnFamily : public ::testing::TestWithParam<MeshFamily> {};
 
@@ -48,6 +31,38 @@ TEST_P(HessianOnFamily, QuadraticIsRecoveredExactly) {
     EXPECT_NEAR(h[c].xx, hxx, 1e-7) << "cell " << c;
     EXPECT_NEAR(h[c].xy, hxy, 1e-7) << "cell " << c;
     EXPECT_NEAR(h[c].yy, hyy, 1e-7) << "cell " << c;
+  }
+}
+
+// Several fields at once: each one's gradient and Hessian exact for quadratics, as one at a time.
+TEST_P(HessianOnFamily, DerivativesOfSeveralQuadraticsAtOnce) {
+  FamilyOptions fo;
+  fo.base = 8;
+  const Mesh m = family_mesh(GetParam(), 1, fo);
+  // q_k = k + a_k x + b_k y + x^2 (k + 1) / 2 - k x y + y^2 / 2, k = 0, 1, 2
+  auto q = [](int k, Vec2 p) {
+    return k + (0.7 - k) * p.x + (0.3 * k - 1.1) * p.y + 0.5 * (k + 1) * p.x * p.x - k * p.x * p.y +
+           0.5 * p.y * p.y;
+  };
+  const Index nc = m.num_cells();
+  std::vector<double> values(3 * static_cast<std::size_t>(nc)), first(nc);
+  for (Index c = 0; c < nc; ++c)
+    for (int k = 0; k < 3; ++k)
+      values[3 * c + k] = cell_average_quadratic(m, c, [&](Vec2 p) { return q(k, p); });
+  for (Index c = 0; c < nc; ++c) first[c] = values[3 * c + 1];
+  const CellDerivatives d = recover_derivatives(m, values, 3);
+  const auto single = recover_hessian(m, first);
+  for (Index c = 0; c < nc; ++c) {
+    const Vec2 x = cell_centroid(m, c);
+    for (int k = 0; k < 3; ++k) {
+      const Vec2 g = d.gradient[3 * c + k];
+      EXPECT_NEAR(g.x, (0.7 - k) + (k + 1) * x.x - k * x.y, 1e-7) << "cell " << c << " field " << k;
+      EXPECT_NEAR(g.y, (0.3 * k - 1.1) - k * x.x + x.y, 1e-7) << "cell " << c << " field " << k;
+      EXPECT_NEAR(d.hessian[3 * c + k].xx, k + 1.0, 1e-7);
+      EXPECT_NEAR(d.hessian[3 * c + k].xy, -1.0 * k, 1e-7);
+      EXPECT_NEAR(d.hessian[3 * c + k].yy, 1.0, 1e-7);
+    }
+    EXPECT_NEAR(single[c].xy, d.hessian[3 * c + 1].xy, 1e-9);
   }
 }
 
@@ -122,4 +137,6 @@ TEST(HessianRecovery, RejectsBadValues) {
                InputError);
   values[3] = std::nan("");
   EXPECT_THROW(recover_hessian(m, values), InputError);
+  EXPECT_THROW(recover_derivatives(m, values, 0), InputError);
+  EXPECT_THROW(recover_derivatives(m, values, 2), InputError);  // half the values two fields need
 }

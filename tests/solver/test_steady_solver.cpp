@@ -6,43 +6,11 @@
 #include "hymesh/error.hpp"
 #include "hymesh/mesh_generators.hpp"
 #include "hymesh/steady_solver.hpp"
+#include "solver_test_problems.hpp"
 
 using namespace hymesh;
 
-namespace {
-
-struct RampCase {
-  FvGeometry geometry;
-  EulerProblem problem;
-};
-
-// A coarse M 3 ramp channel: supersonic inflow left, outflow right, wall below, free stream above.
-std::unique_ptr<RampCase> ramp_case(int nx, int ny, int order) {
-  RampChannelOptions ro;
-  ro.nx = nx;
-  ro.ny = ny;
-  auto rc = std::make_unique<RampCase>();
-  rc->geometry = build_fv_geometry(ramp_channel(ro));
-  EulerProblem& p = rc->problem;
-  p.geometry = &rc->geometry;
-  p.disc.order = order;
-  const Primitive inf = freestream_state(3.0, 0.0);
-  p.reference = inf;
-  p.boundary.resize(rc->geometry.markers.size());
-  for (std::size_t m = 0; m < rc->geometry.markers.size(); ++m) {
-    const std::string& name = rc->geometry.markers[m];
-    BoundaryCondition bc;
-    bc.state = inf;
-    bc.kind = name == "wall" ? BcKind::slip_wall
-              : name == "inflow" ? BcKind::supersonic_inflow
-              : name == "outflow" ? BcKind::supersonic_outflow
-                                  : BcKind::farfield;
-    p.boundary[m] = bc;
-  }
-  return rc;
-}
-
-}  // namespace
+using test::ramp_case;
 
 TEST(SteadySolver, ImplicitConvergesTheRampAndFindsTheShock) {
   auto rc = ramp_case(36, 24, 2);

@@ -5,7 +5,9 @@
 //   complexities = [4000, 8000, 16000, 32000]  # target complexity of each adapted cycle
 //   cycles = 5                 # at most this many cycles, the case's own mesh being cycle 0
 //   force_tolerance = 1e-4     # stop when |dCL| and |dCD| both fall below (0: never)
-//   p = 2                      # Lp norm of the metric
+//   goal = "density"           # the metric from density's Hessian, or "drag": from the fluxes'
+//                              # Hessians weighted by the drag adjoint's gradient (goal_metric.hpp)
+//   p = 2                      # Lp norm of the metric (the drag goal's error estimate is L1: p = 1)
 //   h_min = 1e-5               # spacing bounds of the metric
 //   h_max = 20.0
 //   max_aspect = 1000.0        # anisotropy cap of the metric

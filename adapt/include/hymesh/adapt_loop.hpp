@@ -20,7 +20,12 @@
 
 namespace hymesh {
 
+// What the metric is made from: density's Hessian (feature-based), or the Hessians of the fluxes
+// weighted by the drag's adjoint (goal_metric.hpp; the solve callback then returns the adjoint).
+enum class MetricGoal { density, drag };
+
 struct AdaptOptions {
+  MetricGoal goal = MetricGoal::density;
   // Target complexity of each adapted cycle (cycle 0 is the case's own mesh); the loop runs at
   // most complexities.size() + 1 cycles, the last complexity repeating if max_cycles is larger.
   std::vector<double> complexities{4e3, 8e3, 16e3, 32e3};
@@ -57,6 +62,11 @@ struct SolveOutcome {
   int iterations = 0;
   bool converged = false;
   double residual_drop_orders = 0.0;
+  // With MetricGoal::drag: the drag's adjoint on the mesh, one per cell, and how its solve went.
+  std::vector<Conserved> adjoint;
+  double adjoint_s = 0.0;
+  double adjoint_drop_orders = 0.0;
+  bool adjoint_converged = false;
 };
 
 struct CycleRecord {
@@ -67,6 +77,9 @@ struct CycleRecord {
   int iterations = 0;
   bool converged = false;
   double residual_drop_orders = 0.0;
+  double adjoint_s = 0.0;              // the drag adjoint's solve (MetricGoal::drag), 0 otherwise
+  double adjoint_drop_orders = 0.0;
+  bool adjoint_converged = false;
   double mesh_s = 0.0, transfer_s = 0.0, solve_s = 0.0, metric_s = 0.0, write_s = 0.0;
   double time_s = 0.0;
   MetricFieldStats metric_stats;  // of the metric made from this cycle's solution
@@ -89,6 +102,7 @@ struct AdaptCallbacks {
   std::function<Mesh(int cycle, const MeshRequest& request)> make_mesh;
   // Solves on `mesh`; `state` holds one Conserved per cell: the transferred solution (or, in
   // cycle 0, empty: the solver starts from its free stream) on entry, the solution on exit.
+  // With MetricGoal::drag it also returns the drag's adjoint (a missing one is a logic_error).
   std::function<SolveOutcome(int cycle, const Mesh& mesh, std::vector<Conserved>& state)> solve;
   // Writes a cycle's mesh, solution and metric field (may be empty).
   std::function<void(const CycleRecord& record, const Mesh& mesh, std::span<const Conserved> state,
@@ -107,11 +121,13 @@ struct AdaptResult {
 // the geometry's first height and growth, whatever the solution asks).
 std::vector<char> adapted_cells(const Mesh& mesh);
 
-// The metric field of a solution: density's recovered Hessian through the Lp metric, normalised
-// over the adapted cells.
+// The metric field of a solution through the Lp metric, normalised over the adapted cells:
+// density's recovered Hessian, or with a non-empty `adjoint` the goal-oriented Hessian
+// (goal_metric.hpp).
 std::vector<Metric> solution_metric(const Mesh& mesh, std::span<const Conserved> state,
                                     const AdaptOptions& options, double complexity,
-                                    MetricFieldStats* stats = nullptr);
+                                    MetricFieldStats* stats = nullptr,
+                                    std::span<const Conserved> adjoint = {});
 
 // Throws InputError for an empty schedule, a non-positive complexity or max_cycles < 1.
 AdaptResult run_adaptation(const AdaptOptions& options, const AdaptCallbacks& callbacks);

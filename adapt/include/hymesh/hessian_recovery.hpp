@@ -34,6 +34,16 @@ struct HessianOptions {
 std::vector<Hessian> recover_hessian(const Mesh& mesh, std::span<const double> cell_values,
                                      const HessianOptions& options = {});
 
+// Gradient and Hessian of `fields` fields at once (one least-squares factorization per cell for
+// all of them): cell_values[c * fields + k] is field k in cell c, and so are the results'
+// entries. The gradient is the fit's linear term at the centroid (exact for quadratics too).
+struct CellDerivatives {
+  std::vector<Vec2> gradient;
+  std::vector<Hessian> hessian;
+};
+CellDerivatives recover_derivatives(const Mesh& mesh, std::span<const double> cell_values, int fields,
+                                    const HessianOptions& options = {});
+
 // Area covariance of cell c about its centroid: integral of (x - c)(x - c)^T dA divided by A,
 // returned as (xx, xy, yy).
 Hessian cell_area_covariance(const Mesh& mesh, Index c);

@@ -24,6 +24,9 @@ struct Forces {
   double cx = 0.0, cy = 0.0;  // body axes
 };
 
+// The free stream's direction (drag acts along it, lift along its left normal); +x at rest.
+Vec2 drag_direction(const Primitive& freestream);
+
 Forces compute_forces(const EulerProblem& problem, const ResidualWorkspace& ws, const ForceReference& ref);
 
 struct WallPoint {

@@ -1,0 +1,58 @@
+#pragma once
+// The discrete adjoint of a force coefficient, the weight of goal-oriented adaptation
+// (adapt/goal_metric.hpp).
+//
+// For an output C(U) of the steady solution of R(U) = 0 the adjoint psi solves
+//     (dR/dU)^T psi = -(dC/dU)^T,
+// and then dC/da = psi . dR/da for any parameter a of the residual (a boundary state, the mesh):
+// psi is how much a residual perturbation of each cell moves C. Here dR/dU is the FIRST-ORDER
+// Jacobian the implicit scheme already assembles (jacobian.hpp), linearised at the given
+// (second-order) state, and C's wall pressure is the wall cell's: the exact adjoint of the
+// first-order scheme with Rusanov fluxes, an approximate one with Roe's (frozen dissipation).
+// Goal-oriented metrics use psi's gradient, a smooth property of the continuous adjoint, which
+// this approximation keeps; it does not give the second-order scheme's output error.
+//
+// Solution: restarted GMRES on the transposed Jacobian, preconditioned by the block ILU(0) of
+// the transpose plus a pseudo-time diagonal A_c / dt_c at CFL number `cfl` (the plain transpose's
+// ILU(0) is too weak a preconditioner on stretched layers); each restart solves for the
+// correction of the current residual, until it has dropped `drop_orders` below |dC/dU|.
+#include <span>
+#include <vector>
+
+#include "hymesh/block_sparse.hpp"
+#include "hymesh/forces.hpp"
+#include "hymesh/residual.hpp"
+
+namespace hymesh {
+
+// dC/dU per cell for the force coefficient along `direction` (a unit vector):
+//   C = sum over slip-wall faces f of (p(U_c(f)) - p_inf) length_f (n_f . direction) / (q_inf chord)
+// with p the pressure of the face's cell. Drag: direction = drag_direction(problem.reference).
+std::vector<Conserved> force_coefficient_gradient(const EulerProblem& problem, std::span<const Conserved> U,
+                                                  Vec2 direction, const ForceReference& ref);
+
+// A^T of a matrix on the (symmetric) cell-graph pattern: the same pattern, block (i, j) of the
+// result the transpose of A's block (j, i).
+BlockCsr transpose_blocks(const BlockCsr& A);
+
+struct AdjointOptions {
+  double drop_orders = 6.0;   // of |(dR/dU)^T psi + dC/dU| below |dC/dU|
+  int max_restarts = 60;
+  double cfl = 1e3;           // of the preconditioner's pseudo-time diagonal
+  GmresOptions gmres{40, 80, 1e-2};
+};
+
+struct AdjointResult {
+  std::vector<Conserved> psi;  // one per cell
+  bool converged = false;
+  int restarts = 0;
+  int linear_iterations = 0;   // GMRES iterations in all
+  double drop_orders = 0.0;    // reached
+  double time_s = 0.0;
+};
+
+// InputError for a state or gradient of the wrong size (validate_problem's errors too).
+AdjointResult solve_adjoint(const EulerProblem& problem, std::span<const Conserved> U,
+                            std::span<const Conserved> output_gradient, const AdjointOptions& options = {});
+
+}  // namespace hymesh

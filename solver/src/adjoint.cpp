@@ -1,0 +1,123 @@
+#include "hymesh/adjoint.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+
+#include "hymesh/error.hpp"
+#include "hymesh/jacobian.hpp"
+#include "hymesh/steady_solver.hpp"
+
+namespace hymesh {
+namespace {
+// Serial: a fixed summation order keeps the stopping decision independent of the thread count.
+double norm2(std::span<const double> v) {
+  double s = 0.0;
+  for (double x : v) s += x * x;
+  return std::sqrt(s);
+}
+}  // namespace
+
+std::vector<Conserved> force_coefficient_gradient(const EulerProblem& problem, std::span<const Conserved> U,
+                                                  Vec2 direction, const ForceReference& ref) {
+  const FvGeometry& g = *problem.geometry;
+  if (static_cast<Index>(U.size()) != g.num_cells())
+    throw InputError("adjoint", fmt::format("{} states for {} cells", U.size(), g.num_cells()));
+  const Primitive& s = problem.reference;
+  const double q = 0.5 * s.rho * (s.u * s.u + s.v * s.v);
+  if (!(q > 0.0) || !(ref.chord > 0.0))
+    throw InputError("adjoint", "a force coefficient needs a moving free stream and a positive chord");
+  std::vector<Conserved> dc(U.size(), Conserved{0.0, 0.0, 0.0, 0.0});
+  for (Index f = g.faces.num_interior; f < g.num_faces(); ++f) {
+    if (problem.boundary[g.faces.marker[f]].kind != BcKind::slip_wall) continue;
+    const Index c = g.faces.left[f];
+    const Primitive w = to_primitive(U[c]);
+    const double k = g.length[f] * dot(g.normal[f], direction) / (q * ref.chord);
+    // p = (gamma - 1) (E - (m_x^2 + m_y^2) / (2 rho))
+    const double gm1 = kGamma - 1.0;
+    dc[c][0] += k * gm1 * 0.5 * (w.u * w.u + w.v * w.v);
+    dc[c][1] -= k * gm1 * w.u;
+    dc[c][2] -= k * gm1 * w.v;
+    dc[c][3] += k * gm1;
+  }
+  return dc;
+}
+
+BlockCsr transpose_blocks(const BlockCsr& A) {
+  BlockCsr T = A;
+  for (Index i = 0; i < A.rows(); ++i)
+    for (Index k = A.row_offsets[i]; k < A.row_offsets[i + 1]; ++k) {
+      const Index t = A.find(A.cols[k], i);
+      if (t < 0)
+        throw std::logic_error(fmt::format("transpose_blocks: block ({}, {}) has no mirror", i, A.cols[k]));
+      T.blocks[t] = A.blocks[k].transpose();
+    }
+  return T;
+}
+
+AdjointResult solve_adjoint(const EulerProblem& problem, std::span<const Conserved> U,
+                            std::span<const Conserved> output_gradient, const AdjointOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  validate_problem(problem);
+  const FvGeometry& g = *problem.geometry;
+  const Index nc = g.num_cells();
+  if (static_cast<Index>(U.size()) != nc)
+    throw InputError("adjoint", fmt::format("{} states for {} cells", U.size(), nc));
+  if (static_cast<Index>(output_gradient.size()) != nc)
+    throw InputError("adjoint", fmt::format("{} output derivatives for {} cells", output_gradient.size(), nc));
+  if (const Index bad = first_unphysical_cell(U); bad != kNoCell)
+    throw InputError("adjoint state", describe_bad_cell(g, U, bad));
+  if (!(opt.cfl > 0.0) || !(opt.drop_orders > 0.0) || opt.max_restarts < 1)
+    throw InputError("adjoint options", "cfl and drop_orders must be positive, max_restarts at least 1");
+
+  // One residual evaluation for the spectral radii of the pseudo-time diagonal.
+  ResidualWorkspace ws;
+  std::vector<Conserved> R(static_cast<std::size_t>(nc));
+  compute_residual(problem, U, R, ws);
+
+  BlockCsr J = cell_graph_pattern(g);
+  assemble_jacobian(problem, U, {}, J);
+  const BlockCsr T = transpose_blocks(J);
+  BlockCsr P = T;
+  for (Index c = 0; c < nc; ++c) P.blocks[P.diag[c]] += (ws.spectral[c] / opt.cfl) * Block4::Identity();
+  BlockIlu0 ilu;
+  factorize_ilu0(P, ilu);
+
+  const std::size_t n = 4 * static_cast<std::size_t>(nc);
+  std::vector<double> rhs(n), psi(n, 0.0), dpsi(n), tpsi(n);
+  for (Index c = 0; c < nc; ++c)
+    for (int k = 0; k < 4; ++k) rhs[4 * static_cast<std::size_t>(c) + k] = -output_gradient[c][k];
+  const double r0 = norm2(rhs);
+  AdjointResult result;
+  result.psi.assign(static_cast<std::size_t>(nc), Conserved{0.0, 0.0, 0.0, 0.0});
+  if (r0 == 0.0) {  // an output the state does not change: psi = 0
+    result.converged = true;
+    result.drop_orders = opt.drop_orders;
+    return result;
+  }
+  const double target = r0 * std::pow(10.0, -opt.drop_orders);
+  GmresWorkspace gws;
+  std::vector<double> r = rhs;
+  double rn = r0;
+  while (result.restarts < opt.max_restarts && rn > target) {
+    const GmresResult lin = gmres(T, ilu, r, dpsi, opt.gmres, gws);
+    ++result.restarts;
+    result.linear_iterations += lin.iterations;
+    for (std::size_t i = 0; i < n; ++i) psi[i] += dpsi[i];
+    multiply(T, psi, tpsi);
+    for (std::size_t i = 0; i < n; ++i) r[i] = rhs[i] - tpsi[i];
+    const double before = rn;
+    rn = norm2(r);
+    if (!std::isfinite(rn)) break;
+    // A restart that gains less than a tenth of an order: restarted GMRES has stagnated.
+    if (rn > 0.794 * before) break;
+  }
+  result.drop_orders = std::isfinite(rn) && rn > 0.0 ? std::log10(r0 / rn) : (rn == 0.0 ? opt.drop_orders : 0.0);
+  result.converged = std::isfinite(rn) && rn <= target;
+  for (Index c = 0; c < nc; ++c)
+    for (int k = 0; k < 4; ++k) result.psi[c][k] = psi[4 * static_cast<std::size_t>(c) + k];
+  result.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
+
+}  // namespace hymesh
