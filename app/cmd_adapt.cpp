@@ -126,7 +126,7 @@ nlohmann::json cycle_json(const CycleRecord& r) {
           {"converged", r.converged},
           {"residual_drop_orders", r.residual_drop_orders},
           {"adjoint", {{"time_s", r.adjoint_s}, {"drop_orders", r.adjoint_drop_orders},
-                       {"converged", r.adjoint_converged}}},
+                       {"converged", r.adjoint_converged}, {"gmres_iterations", r.adjoint_iterations}}},
           {"metric_complexity", r.complexity},
           {"time_s", r.time_s},
           {"stage_time_s",
@@ -376,6 +376,7 @@ void run_adapt(const AdaptArgs& a) {
       o.adjoint_s = adj.time_s;
       o.adjoint_drop_orders = adj.drop_orders;
       o.adjoint_converged = adj.converged;
+      o.adjoint_iterations = adj.linear_iterations;
       if (!adj.converged)
         fmt::print("cycle {}: the drag adjoint reached {:.1f} orders ({} GMRES iterations); its "
                    "metric uses it as it is\n", cycle, adj.drop_orders, adj.linear_iterations);

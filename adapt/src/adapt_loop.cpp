@@ -120,7 +120,7 @@ AdaptResult run_adaptation(const AdaptOptions& options, const AdaptCallbacks& cb
 
     t = std::chrono::steady_clock::now();
     const SolveOutcome out = cb.solve(k, mesh, state);
-    rec.solve_s = seconds_since(t);
+    rec.solve_s = seconds_since(t) - out.adjoint_s;  // the adjoint's solve counted on its own
     rec.cl = out.cl;
     rec.cd = out.cd;
     rec.cm = out.cm;
@@ -130,6 +130,7 @@ AdaptResult run_adaptation(const AdaptOptions& options, const AdaptCallbacks& cb
     rec.adjoint_s = out.adjoint_s;
     rec.adjoint_drop_orders = out.adjoint_drop_orders;
     rec.adjoint_converged = out.adjoint_converged;
+    rec.adjoint_iterations = out.adjoint_iterations;
     if (options.goal == MetricGoal::drag && out.adjoint.size() != state.size())
       throw std::logic_error(fmt::format("cycle {}: the drag goal needs the solve's adjoint ({} values "
                                          "for {} cells)", k, out.adjoint.size(), state.size()));

@@ -97,10 +97,11 @@ AdjointResult solve_adjoint(const EulerProblem& problem, std::span<const Conserv
   }
   const double target = r0 * std::pow(10.0, -opt.drop_orders);
   GmresWorkspace gws;
+  GmresOptions gopt = opt.gmres;
   std::vector<double> r = rhs;
   double rn = r0;
   while (result.restarts < opt.max_restarts && rn > target) {
-    const GmresResult lin = gmres(T, ilu, r, dpsi, opt.gmres, gws);
+    const GmresResult lin = gmres(T, ilu, r, dpsi, gopt, gws);
     ++result.restarts;
     result.linear_iterations += lin.iterations;
     for (std::size_t i = 0; i < n; ++i) psi[i] += dpsi[i];
@@ -110,7 +111,12 @@ AdjointResult solve_adjoint(const EulerProblem& problem, std::span<const Conserv
     rn = norm2(r);
     if (!std::isfinite(rn)) break;
     // A restart that gains less than a tenth of an order: restarted GMRES has stagnated.
-    if (rn > 0.794 * before) break;
+    if (rn > 0.794 * before) {
+      if (gopt.restart >= opt.max_restart_length) break;
+      gopt.restart = std::min(2 * gopt.restart, opt.max_restart_length);
+      gopt.max_iterations = std::max(gopt.max_iterations, 2 * gopt.restart);
+      ++result.krylov_growths;
+    }
   }
   result.drop_orders = std::isfinite(rn) && rn > 0.0 ? std::log10(r0 / rn) : (rn == 0.0 ? opt.drop_orders : 0.0);
   result.converged = std::isfinite(rn) && rn <= target;

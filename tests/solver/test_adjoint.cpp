@@ -136,6 +136,33 @@ TEST(Adjoint, PredictsTheDragChangeOfAnInflowMachChange) {
   EXPECT_NEAR(predicted, measured, 1e-3 * std::abs(measured));
 }
 
+// A Krylov space too small for the problem stagnates; doubling it on stagnation converges, and
+// the solution is the one the default settings find.
+TEST(Adjoint, StagnatingRestartsGrowTheKrylovSpace) {
+  auto rc = first_order_ramp();
+  const EulerProblem& p = rc->problem;
+  const std::vector<Conserved> U = converged_state(p);
+  const auto dc = force_coefficient_gradient(p, U, drag_direction(p.reference), ForceReference{});
+  const AdjointResult reference = solve_adjoint(p, U, dc);
+  AdjointOptions tight;
+  tight.gmres = {2, 4, 1e-2};
+  tight.max_restarts = 200;
+  const AdjointResult grown = solve_adjoint(p, U, dc, tight);
+  ASSERT_TRUE(grown.converged) << grown.drop_orders;
+  EXPECT_GT(grown.krylov_growths, 0);
+  double diff = 0.0, scale = 0.0;
+  for (std::size_t c = 0; c < U.size(); ++c)
+    for (int k = 0; k < 4; ++k) {
+      diff = std::max(diff, std::abs(grown.psi[c][k] - reference.psi[c][k]));
+      scale = std::max(scale, std::abs(reference.psi[c][k]));
+    }
+  EXPECT_LT(diff, 1e-4 * scale);
+  tight.max_restart_length = 2;  // no room to grow: stops unconverged, and says so
+  const AdjointResult stuck = solve_adjoint(p, U, dc, tight);
+  EXPECT_FALSE(stuck.converged);
+  EXPECT_EQ(stuck.krylov_growths, 0);
+}
+
 TEST(Adjoint, WrongSizesAreRejected) {
   auto rc = first_order_ramp();
   const EulerProblem& p = rc->problem;

@@ -67,6 +67,7 @@ struct SolveOutcome {
   double adjoint_s = 0.0;
   double adjoint_drop_orders = 0.0;
   bool adjoint_converged = false;
+  int adjoint_iterations = 0;  // GMRES iterations
 };
 
 struct CycleRecord {
@@ -77,9 +78,10 @@ struct CycleRecord {
   int iterations = 0;
   bool converged = false;
   double residual_drop_orders = 0.0;
-  double adjoint_s = 0.0;              // the drag adjoint's solve (MetricGoal::drag), 0 otherwise
+  double adjoint_s = 0.0;  // the drag adjoint's solve (MetricGoal::drag; not in solve_s), else 0
   double adjoint_drop_orders = 0.0;
   bool adjoint_converged = false;
+  int adjoint_iterations = 0;
   double mesh_s = 0.0, transfer_s = 0.0, solve_s = 0.0, metric_s = 0.0, write_s = 0.0;
   double time_s = 0.0;
   MetricFieldStats metric_stats;  // of the metric made from this cycle's solution

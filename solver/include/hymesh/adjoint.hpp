@@ -13,9 +13,15 @@
 // this approximation keeps; it does not give the second-order scheme's output error.
 //
 // Solution: restarted GMRES on the transposed Jacobian, preconditioned by the block ILU(0) of
-// the transpose plus a pseudo-time diagonal A_c / dt_c at CFL number `cfl` (the plain transpose's
-// ILU(0) is too weak a preconditioner on stretched layers); each restart solves for the
+// the transpose plus a pseudo-time diagonal A_c / dt_c at CFL number `cfl` (the diagonal keeps the
+// factorization's pivots away from singular, as in the implicit scheme's steps; the operator
+// GMRES inverts has none, so the solution is the steady adjoint); each restart solves for the
 // correction of the current residual, until it has dropped `drop_orders` below |dC/dU|.
+// Restarted GMRES stagnates on the transposed convection operator of fine meshes (the 72k-cell
+// NACA 0012 M 0.8 cycle: GMRES(40) gained 0.4 orders in 160 iterations, GMRES(150) converged 6.8
+// orders in 1050), so a stagnating restart doubles the Krylov space. Defect correction with the
+// preconditioner's matrix instead (pseudo-time steps at CFL 1000) needed 302 steps there, 9x the
+// time.
 #include <span>
 #include <vector>
 
@@ -40,6 +46,9 @@ struct AdjointOptions {
   int max_restarts = 60;
   double cfl = 1e3;           // of the preconditioner's pseudo-time diagonal
   GmresOptions gmres{40, 80, 1e-2};
+  // A restart that gains less than a tenth of an order doubles the Krylov space (restart and
+  // iterations per restart), up to this restart length; stagnating there ends the solve.
+  int max_restart_length = 320;
 };
 
 struct AdjointResult {
@@ -47,6 +56,7 @@ struct AdjointResult {
   bool converged = false;
   int restarts = 0;
   int linear_iterations = 0;   // GMRES iterations in all
+  int krylov_growths = 0;      // times a stagnating restart doubled the restart length
   double drop_orders = 0.0;    // reached
   double time_s = 0.0;
 };
