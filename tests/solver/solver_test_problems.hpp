@@ -2,6 +2,8 @@
 // Small Euler problems the solver's tests share.
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "hymesh/fv_geometry.hpp"
 #include "hymesh/mesh_generators.hpp"
@@ -38,6 +40,19 @@ inline std::unique_ptr<RampCase> ramp_case(int nx, int ny, int order, double mac
     p.boundary[m] = bc;
   }
   return rc;
+}
+
+// U + e V and U - e V, for central differences along V.
+inline std::pair<std::vector<Conserved>, std::vector<Conserved>> plus_minus(const std::vector<Conserved>& U,
+                                                                            const std::vector<Conserved>& V,
+                                                                            double e) {
+  std::pair<std::vector<Conserved>, std::vector<Conserved>> pm{U, U};
+  for (std::size_t c = 0; c < U.size(); ++c)
+    for (int k = 0; k < 4; ++k) {
+      pm.first[c][k] += e * V[c][k];
+      pm.second[c][k] -= e * V[c][k];
+    }
+  return pm;
 }
 
 }  // namespace hymesh::test

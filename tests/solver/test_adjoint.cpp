@@ -68,12 +68,7 @@ TEST(Adjoint, ForceGradientMatchesDifferencesOfTheForces) {
   for (std::size_t c = 0; c < U.size(); ++c)
     for (int k = 0; k < 4; ++k) predicted += dc[c][k] * V[c][k];
   const double e = 1e-6;
-  std::vector<Conserved> Up(U), Um(U);
-  for (std::size_t c = 0; c < U.size(); ++c)
-    for (int k = 0; k < 4; ++k) {
-      Up[c][k] += e * V[c][k];
-      Um[c][k] -= e * V[c][k];
-    }
+  const auto [Up, Um] = test::plus_minus(U, V, e);
   const double fd = (drag(p, Up) - drag(p, Um)) / (2.0 * e);
   ASSERT_GT(std::abs(fd), 1e-3);
   EXPECT_NEAR(predicted, fd, 1e-6 * std::abs(fd));

@@ -7,6 +7,7 @@
 #include "hymesh/jacobian.hpp"
 #include "hymesh/numerical_flux.hpp"
 #include "solver_test_meshes.hpp"
+#include "solver_test_problems.hpp"
 
 using namespace hymesh;
 
@@ -105,12 +106,7 @@ TEST(Jacobian, AssembledMatrixMatchesResidualDifferences) {
     for (int k = 0; k < 4; ++k) v[4 * c + k] = V[c][k];
   multiply(J, v, Jv);
   const double e = 1e-6;
-  std::vector<Conserved> Up(U), Um(U);
-  for (std::size_t c = 0; c < U.size(); ++c)
-    for (int k = 0; k < 4; ++k) {
-      Up[c][k] += e * V[c][k];
-      Um[c][k] -= e * V[c][k];
-    }
+  const auto [Up, Um] = test::plus_minus(U, V, e);
   const auto Rp = compute_residual(p, Up), Rm = compute_residual(p, Um);
   double err = 0.0, scale = 0.0;
   for (std::size_t c = 0; c < U.size(); ++c)
