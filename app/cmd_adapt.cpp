@@ -198,6 +198,9 @@ void run_adapt(const AdaptArgs& a) {
     if (b.bc.kind == BcKind::farfield) options.farfield_markers.push_back(b.marker);
     else if (b.bc.kind == BcKind::slip_wall) options.wall_markers.push_back(b.marker);
 
+  if (options.goal == MetricGoal::drag && options.wall_markers.empty())
+    throw InputError(flow_file.string(), "[adapt] goal = \"drag\" needs a slip_wall boundary, whose "
+                                         "pressure the drag integrates; this flow has none");
   const bool uniform = !a.uniform_levels.empty();
   if (a.surface_level < 1 || (a.surface_level & (a.surface_level - 1)) != 0)
     throw InputError("--surface-level", fmt::format("level {} must be a power of two", a.surface_level));
@@ -565,7 +568,8 @@ void run_adapt(const AdaptArgs& a) {
 void register_adapt(CLI::App& app) {
   auto a = std::make_shared<AdaptArgs>();
   CLI::App* cmd = app.add_subcommand(
-      "adapt", "closed adaptation loop: mesh, solve, metric from the density Hessian, remesh");
+      "adapt", "closed adaptation loop: mesh, solve, metric from the density Hessian (or the drag "
+      "adjoint's goal), remesh");
   cmd->add_option("case", a->case_path, "case folder (its case.toml)")->required();
   cmd->add_option("-o,--output", a->out, "output folder (cycle-K/ subfolders and report.json)")
       ->required();

@@ -123,6 +123,20 @@ TEST(AdaptCommand, DragGoalSolvesAndWritesTheAdjoint) {
   fs::remove_all(out);
   EXPECT_NE(run(ramp + " -o " + out.string() + " --goal lift --cycles 1 --no-pictures"), 0);
   EXPECT_FALSE(fs::exists(out / "report.json"));
+  // Without a slip wall there is no drag to aim at: the ramp's wall as a symmetry line.
+  std::stringstream text;
+  text << std::ifstream(ramp + "/case.toml").rdbuf();
+  std::string flow = text.str();
+  const std::size_t at = flow.find("type = \"slip_wall\"");
+  ASSERT_NE(at, std::string::npos);
+  flow.replace(at, std::string("type = \"slip_wall\"").size(), "type = \"symmetry\"");
+  const fs::path flow_file = fs::temp_directory_path() / "hymesh_test_adapt_goal_no_wall.toml";
+  std::ofstream(flow_file) << flow;
+  EXPECT_NE(run(ramp + " -o " + out.string() + " --flow " + flow_file.string() +
+                " --goal drag --cycles 1 --no-pictures"),
+            0);
+  EXPECT_FALSE(fs::exists(out / "report.json"));
+  fs::remove(flow_file);
 }
 
 // The uniform reference sequence: each level has about four times the cells of the one before
