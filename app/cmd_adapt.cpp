@@ -380,6 +380,11 @@ void run_adapt(const AdaptArgs& a) {
       o.adjoint_drop_orders = adj.drop_orders;
       o.adjoint_converged = adj.converged;
       o.adjoint_iterations = adj.linear_iterations;
+      for (const Conserved& psi : adj.psi)
+        for (double v : psi)
+          if (!std::isfinite(v))
+            throw std::runtime_error(fmt::format("cycle {}: the drag adjoint's solve diverged ({} "
+                                                 "GMRES iterations)", cycle, adj.linear_iterations));
       if (!adj.converged)
         fmt::print("cycle {}: the drag adjoint reached {:.1f} orders ({} GMRES iterations); its "
                    "metric uses it as it is\n", cycle, adj.drop_orders, adj.linear_iterations);
