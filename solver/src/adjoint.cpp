@@ -23,22 +23,16 @@ std::vector<Conserved> force_coefficient_gradient(const EulerProblem& problem, s
   const FvGeometry& g = *problem.geometry;
   if (static_cast<Index>(U.size()) != g.num_cells())
     throw InputError("adjoint", fmt::format("{} states for {} cells", U.size(), g.num_cells()));
-  const Primitive& s = problem.reference;
-  const double q = 0.5 * s.rho * (s.u * s.u + s.v * s.v);
+  const double q = dynamic_pressure(problem.reference);
   if (!(q > 0.0) || !(ref.chord > 0.0))
     throw InputError("adjoint", "a force coefficient needs a moving free stream and a positive chord");
   std::vector<Conserved> dc(U.size(), Conserved{0.0, 0.0, 0.0, 0.0});
   for (Index f = g.faces.num_interior; f < g.num_faces(); ++f) {
     if (problem.boundary[g.faces.marker[f]].kind != BcKind::slip_wall) continue;
     const Index c = g.faces.left[f];
-    const Primitive w = to_primitive(U[c]);
     const double k = g.length[f] * dot(g.normal[f], direction) / (q * ref.chord);
-    // p = (gamma - 1) (E - (m_x^2 + m_y^2) / (2 rho))
-    const double gm1 = kGamma - 1.0;
-    dc[c][0] += k * gm1 * 0.5 * (w.u * w.u + w.v * w.v);
-    dc[c][1] -= k * gm1 * w.u;
-    dc[c][2] -= k * gm1 * w.v;
-    dc[c][3] += k * gm1;
+    const std::array<double, 4> dp = pressure_gradient(U[c]);
+    for (int i = 0; i < 4; ++i) dc[c][i] += k * dp[i];
   }
   return dc;
 }

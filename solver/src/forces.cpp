@@ -4,11 +4,10 @@
 
 namespace hymesh {
 
-namespace {
-double dynamic_pressure(const Primitive& ref) {
-  return 0.5 * ref.rho * (ref.u * ref.u + ref.v * ref.v);
+double dynamic_pressure(const Primitive& freestream) {
+  const Primitive& s = freestream;
+  return 0.5 * s.rho * (s.u * s.u + s.v * s.v);
 }
-}  // namespace
 
 Vec2 drag_direction(const Primitive& s) {
   const double speed = std::hypot(s.u, s.v);

@@ -10,8 +10,8 @@ namespace {
 
 // d(F . n)/dU of the pressure-only wall flux (0, p n, 0).
 Block4 wall_flux_jacobian(const Conserved& U, Vec2 n) {
-  const double u = U[1] / U[0], v = U[2] / U[0];
-  const Eigen::Matrix<double, 1, 4> dp{0.5 * kGm1 * (u * u + v * v), -kGm1 * u, -kGm1 * v, kGm1};
+  const std::array<double, 4> g = pressure_gradient(U);
+  const Eigen::Matrix<double, 1, 4> dp{g[0], g[1], g[2], g[3]};
   Block4 J = Block4::Zero();
   J.row(1) = n.x * dp;
   J.row(2) = n.y * dp;

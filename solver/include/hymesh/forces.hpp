@@ -24,6 +24,9 @@ struct Forces {
   double cx = 0.0, cy = 0.0;  // body axes
 };
 
+// q_inf = rho |V|^2 / 2 of the free stream.
+double dynamic_pressure(const Primitive& freestream);
+
 // The free stream's direction (drag acts along it, lift along its left normal); +x at rest.
 Vec2 drag_direction(const Primitive& freestream);
 

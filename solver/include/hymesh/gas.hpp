@@ -39,6 +39,12 @@ inline double pressure(const Conserved& U) {
   return kGm1 * (U[3] - 0.5 * (U[1] * U[1] + U[2] * U[2]) / U[0]);
 }
 
+// dp/dU: the wall flux's Jacobian and a force coefficient's adjoint source both need it.
+inline std::array<double, 4> pressure_gradient(const Conserved& U) {
+  const double u = U[1] / U[0], v = U[2] / U[0];
+  return {0.5 * kGm1 * (u * u + v * v), -kGm1 * u, -kGm1 * v, kGm1};
+}
+
 inline double sound_speed(const Primitive& W) { return std::sqrt(kGamma * W.p / W.rho); }
 inline double mach_number(const Primitive& W) {
   return std::sqrt(W.u * W.u + W.v * W.v) / sound_speed(W);
