@@ -234,6 +234,11 @@ def main():
               "compare": {label: {"dir": d, "cycles": seq} for label, d, seq in compare},
               "richardson_cd": richardson([u["cells"] for u in uniform], [u["cd"] for u in uniform]),
               "richardson_cl": richardson([u["cells"] for u in uniform], [u["cl"] for u in uniform])}
+    # The estimate from every run of three consecutive levels: an order that changes from one
+    # triple to the next says the coarser levels are not in the asymptotic range.
+    pts = sorted((u["cells"], u["cd"]) for u in uniform)
+    result["richardson_cd_by_triple"] = [
+        richardson([n for n, _ in pts[k:k + 3]], [f for _, f in pts[k:k + 3]]) for k in range(len(pts) - 2)]
     rich = result["richardson_cd"]
     if rich:
         cd_star = rich["limit"]
@@ -283,6 +288,10 @@ def main():
                   f"cells): CD* = {rich['limit']:.6f}, observed order {rich['order']:.2f}"
                   + (" (above the scheme's 2: not asymptotic)" if rich["order"] > 2.5 else "")
                   + (f"; CL* = {rl['limit']:.5f}, order {rl['order']:.2f}" if rl else "; CL: not monotone"))
+        if len(result["richardson_cd_by_triple"]) > 1:
+            md.append("By three consecutive levels: " + "; ".join(
+                f"{', '.join(str(int(n)) for n in t['from_cells'])} cells: CD* {t['limit']:.6f}, order {t['order']:.2f}"
+                if t else "not monotone" for t in result["richardson_cd_by_triple"]))
         na = result["adapted_cells_at_one_count"]
         nu = result["uniform_cells_at_one_count"]
         md.append(f"Cells at a one-count CD error: uniform {nu:.3g} (Richardson model"
@@ -299,7 +308,7 @@ def main():
 
     fig, ax = plt.subplots(1, 3, figsize=(17, 4.8))
     ax[0].semilogx([u["cells"] for u in uniform], [u["cd"] for u in uniform], "o-",
-                   label="uniform hybrid (every spacing / 1, 2, 4)")
+                   label=f"uniform hybrid (every spacing / {', '.join(a.levels.split(','))})")
     ax[0].semilogx([c["cells"] for c in adapted], [c["cd"] for c in adapted], "s-", label="adapted hybrid")
     if unconverged["adapted"]:
         ax[0].semilogx([c["cells"] for c in unconverged["adapted"]], [c["cd"] for c in unconverged["adapted"]],
