@@ -5,8 +5,7 @@
 namespace hymesh {
 
 double dynamic_pressure(const Primitive& freestream) {
-  const Primitive& s = freestream;
-  return 0.5 * s.rho * (s.u * s.u + s.v * s.v);
+  return 0.5 * freestream.rho * (freestream.u * freestream.u + freestream.v * freestream.v);
 }
 
 Vec2 drag_direction(const Primitive& s) {
