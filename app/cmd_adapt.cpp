@@ -28,6 +28,11 @@
 // ([adapt] wall_curve = "spline") --wall-turn-deg D or [adapt] wall_turn_deg also splits them
 // until the curve turns by at most D degrees per piece at complexity wall_turn_complexity, less
 // at higher ones (AdaptOptions::wall_turn_deg): the Hessian does not see the polygon's corners.
+// --first-height metric or [adapt] first_height = "metric" starts the bodies' viscous stacks at
+// the metric's wall-normal spacing where it is coarser than the case's first height;
+// --farfield-merge or [adapt] farfield_merge = true also merges the outer loop's far-field
+// segments where the metric asks for coarser ones (both in surface_spacing.hpp; adapted cycles
+// only: the uniform sequence keeps the case's layers and outer polygon).
 // --surface-level M (adapted loops) meshes every cycle with the geometry's segments and the
 // viscous layers of uniform level M (the uniform stopgap that showed the wall held the adapted
 // sequence back, docs/adapt/README.md); the metric's splitting applies on top of it.
@@ -91,6 +96,8 @@ struct AdaptArgs {
   std::vector<int> uniform_levels;
   int surface_level = 1;
   std::string surface_spacing;  // "metric" or "geometry"; empty: the [adapt] table's
+  std::string first_height;     // "metric" or "case"; empty: the [adapt] table's
+  bool farfield_merge = false;  // on top of the [adapt] table's
   std::optional<double> wall_turn_deg;
   std::string goal;  // "density" or "drag"; empty: the [adapt] table's
   bool pictures = true;
@@ -173,6 +180,20 @@ void run_adapt(const AdaptArgs& a) {
                        fmt::format("'{}': use metric or geometry", a.surface_spacing));
     options.surface_from_metric = a.surface_spacing == "metric";
   }
+  if (!a.first_height.empty()) {
+    if (a.first_height != "metric" && a.first_height != "case")
+      throw InputError("--first-height", fmt::format("'{}': use metric or case", a.first_height));
+    options.surface.metric_first_height = a.first_height == "metric";
+  }
+  options.farfield_merge = options.farfield_merge || a.farfield_merge;
+  if (options.farfield_merge && !options.surface_from_metric)
+    throw InputError(a.farfield_merge ? "--farfield-merge" : "[adapt] farfield_merge",
+                     "needs the metric surface spacing (surface_spacing = \"metric\"): the outer "
+                     "loop is rebuilt where the wall is split");
+  if (options.surface.metric_first_height && !options.surface_from_metric)
+    throw InputError(a.first_height.empty() ? "[adapt] first_height" : "--first-height",
+                     "'metric' needs the metric surface spacing (surface_spacing = \"metric\"): the "
+                     "first heights are set where the wall is split");
   if (!a.goal.empty()) {
     if (a.goal != "density" && a.goal != "drag")
       throw InputError("--goal", fmt::format("'{}': use density or drag", a.goal));
@@ -251,6 +272,7 @@ void run_adapt(const AdaptArgs& a) {
         SurfaceSpacingStats st;
         SurfaceSpacingOptions so = options.surface;
         so.max_turn_deg = wall_turn_limit(options, request.complexity);
+        if (options.farfield_merge) so.merge_markers = options.farfield_markers;
         cycle_case = surface_refined_case(cycle_case, *request.previous_mesh, request.metric, so,
                                           out / "geometry" / fmt::format("cycle-{}", cycle), &st);
         surface_extra[cycle] = {{"segments", st.segments},
@@ -265,8 +287,12 @@ void run_adapt(const AdaptArgs& a) {
                                 {"metric_normal_spacing_min", st.min_normal_spacing},
                                 {"metric_normal_spacing_median", st.median_normal_spacing},
                                 {"first_height", st.first_height},
+                                {"first_height_factor_min", st.min_first_height_factor},
+                                {"first_height_factor_median", st.median_first_height_factor},
+                                {"first_height_factor_max", st.max_first_height_factor},
                                 {"outer_segments", st.outer_segments},
-                                {"outer_pieces", st.outer_pieces}};
+                                {"outer_pieces", st.outer_pieces},
+                                {"outer_merged", st.outer_merged}};
       }
     }
     PipelineResult pr = run_pipeline(cycle_case, Stage::full, po);
@@ -522,7 +548,10 @@ void run_adapt(const AdaptArgs& a) {
                      {"wall_turn_deg", options.wall_turn_deg},
                      {"wall_turn_complexity", options.wall_turn_complexity},
                      {"split_layers", options.surface.split_layers},
-                     {"split_layers_gradation", options.surface.layer_factor_gradation}};
+                     {"split_layers_gradation", options.surface.layer_factor_gradation},
+                     {"first_height", options.surface.metric_first_height ? "metric" : "case"},
+                     {"first_height_gradation", options.surface.first_height_gradation},
+                     {"farfield_merge", options.farfield_merge}};
   if (uniform) report["uniform_levels"] = a.uniform_levels;
   else report["complexities"] = options.complexities;
   report["flow"] = flow_file.string();
@@ -601,6 +630,13 @@ void register_adapt(CLI::App& app) {
                   "adapted cycles: 'metric' splits the bodies' segments where the solution's "
                   "metric asks (the default), 'geometry' keeps the case's polygon (overrides "
                   "[adapt] surface_spacing)");
+  cmd->add_option("--first-height", a->first_height,
+                  "adapted cycles: 'metric' starts the viscous layers at the metric's wall-normal "
+                  "spacing where it is coarser than the case's first height, 'case' keeps the "
+                  "case's (overrides [adapt] first_height)");
+  cmd->add_flag("--farfield-merge", a->farfield_merge,
+                  "adapted cycles: far-field segments of the outer loop also merge where the "
+                  "metric asks for coarser ones (as [adapt] farfield_merge = true)");
   cmd->add_option("--wall-turn-deg", a->wall_turn_deg,
                   "adapted cycles on a curved wall: its pieces turn by at most this many degrees "
                   "at complexity [adapt] wall_turn_complexity C, times sqrt(C / N) at complexity N "

@@ -43,7 +43,7 @@ AdaptOptions parse_adapt_config(const std::string& text, const std::string& file
                           "max_aspect", "gradation", "surface_spacing", "surface_gradation",
                           "farfield_floor", "wall_distance_floor", "wall_curve", "wall_corner_deg",
                           "wall_turn_deg", "wall_turn_complexity", "split_layers", "split_layers_gradation",
-                          "goal"},
+                          "first_height", "first_height_gradation", "farfield_merge", "goal"},
                          "[adapt]");
   if (const toml::node* n = t->get("complexities")) {
     const toml::array* a = n->as_array();
@@ -114,6 +114,19 @@ AdaptOptions parse_adapt_config(const std::string& text, const std::string& file
   o.wall_turn_complexity = number(file, *t, "wall_turn_complexity", o.wall_turn_complexity, 0.0, false);
   o.surface.layer_factor_gradation =
       number(file, *t, "split_layers_gradation", o.surface.layer_factor_gradation, 1.0, false);
+  if (const toml::node* n = t->get("first_height")) {
+    const auto v = n->value<std::string>();
+    if (!n->is_string() || (*v != "metric" && *v != "case"))
+      throw InputError(at(file, *n), "'first_height' must be \"metric\" or \"case\"");
+    o.surface.metric_first_height = *v == "metric";
+  }
+  if (const toml::node* n = t->get("farfield_merge")) {
+    const auto v = n->value<bool>();
+    if (!n->is_boolean() || !v) throw InputError(at(file, *n), "'farfield_merge' must be true or false");
+    o.farfield_merge = *v;
+  }
+  o.surface.first_height_gradation =
+      number(file, *t, "first_height_gradation", o.surface.first_height_gradation, 1.0, false);
   return o;
 }
 

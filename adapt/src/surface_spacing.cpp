@@ -46,7 +46,7 @@ std::vector<Vec2> placed_points(const CaseBody& b, const std::vector<Vec2>& raw)
 }  // namespace
 
 SegmentMetric measure_segments(const Mesh& mesh, std::span<const Metric> metric,
-                               std::span<const Vec2> loop, double corner_deg) {
+                               std::span<const Vec2> loop, double corner_deg, bool chords) {
   if (metric.size() != static_cast<std::size_t>(mesh.num_cells()))
     throw InputError("surface spacing", fmt::format("{} metrics for a mesh of {} cells",
                                                     metric.size(), mesh.num_cells()));
@@ -89,6 +89,7 @@ SegmentMetric measure_segments(const Mesh& mesh, std::span<const Metric> metric,
   auto inside = [](const Box& bx, Vec2 p) {
     return p.x >= bx.lo.x && p.x <= bx.hi.x && p.y >= bx.lo.y && p.y <= bx.hi.y;
   };
+  std::vector<char> matched(mesh.boundary.size(), 0);
   for (std::size_t e = 0; e < mesh.boundary.size(); ++e) {
     const Index c = cell_of[e];
     if (c == kNoCell) continue;
@@ -106,7 +107,39 @@ SegmentMetric measure_segments(const Mesh& mesh, std::span<const Metric> metric,
       total = std::isnan(total) ? l : total + l;
       const Vec2 t = normalized(q - p);
       out.normal_spacing[i] = std::min(out.normal_spacing[i], 1.0 / metric_length(m, {-t.y, t.x}));
+      matched[e] = 1;
       break;
+    }
+  }
+  if (!chords) return out;
+  // Edges from one loop vertex to another across several segments (a previous cycle merged
+  // them): each segment they span is measured, along its own direction, in the metric of the
+  // cell beside the chord. The shorter way round the loop is the spanned one.
+  const auto vertex_at = [&](Vec2 p) -> std::ptrdiff_t {
+    for (std::size_t i = 0; i < n; ++i)
+      if (norm(p - loop[i]) <= std::min(tol[i], tol[(i + n - 1) % n])) return static_cast<std::ptrdiff_t>(i);
+    return -1;
+  };
+  for (std::size_t e = 0; e < mesh.boundary.size(); ++e) {
+    const Index c = cell_of[e];
+    if (matched[e] || c == kNoCell) continue;
+    const std::ptrdiff_t ia = vertex_at(mesh.points[mesh.boundary[e].a]);
+    const std::ptrdiff_t ib = ia < 0 ? -1 : vertex_at(mesh.points[mesh.boundary[e].b]);
+    if (ib < 0 || ia == ib) continue;
+    const std::size_t forward = static_cast<std::size_t>((ib - ia + static_cast<std::ptrdiff_t>(n)) % static_cast<std::ptrdiff_t>(n));
+    const std::size_t span = std::min(forward, n - forward);
+    const std::size_t first = forward <= n - forward ? static_cast<std::size_t>(ia) : static_cast<std::size_t>(ib);
+    const Metric& m = metric[static_cast<std::size_t>(c)];
+    for (std::size_t k = 0; k < span; ++k) {
+      const std::size_t i = (first + k) % n;
+      const Vec2 d = loop[(i + 1) % n] - loop[i];
+      const double l = metric_length(m, d);
+      if (!std::isfinite(l))
+        throw InputError("surface spacing", fmt::format("cell {} has a non-finite metric at the boundary", c));
+      double& total = out.metric_length[i];
+      total = std::isnan(total) ? l : total + l;
+      const Vec2 t = normalized(d);
+      out.normal_spacing[i] = std::min(out.normal_spacing[i], 1.0 / metric_length(m, {-t.y, t.x}));
     }
   }
   return out;
@@ -182,6 +215,84 @@ std::vector<double> turn_pieces(std::span<const Vec2> loop, double corner_deg, d
   return out;
 }
 
+std::vector<double> metric_first_height_factors(std::span<const Vec2> loop, std::span<const Index> pieces,
+                                                std::span<const double> normal_spacing,
+                                                double first_height, double ratio) {
+  const std::size_t n = loop.size();
+  if (pieces.size() != n || normal_spacing.size() != n)
+    throw InputError("surface spacing", fmt::format("{} pieces and {} normal spacings for {} segments",
+                                                    pieces.size(), normal_spacing.size(), n));
+  if (!(first_height > 0.0) || !std::isfinite(first_height))
+    throw InputError("surface spacing",
+                     fmt::format("the first height must be a positive number, got {}", first_height));
+  std::vector<double> piece(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (pieces[i] < 1) throw InputError("surface spacing", fmt::format("segment {} has {} pieces", i, pieces[i]));
+    piece[i] = norm(loop[(i + 1) % n] - loop[i]) / static_cast<double>(pieces[i]);
+  }
+  // The factor a spacing s asks for where the wall's pieces are `along` long; 1 where the
+  // metric did not reach the segment (s infinite).
+  const auto factor = [&](double s, double along) {
+    if (!std::isfinite(s)) return 1.0;
+    return std::max(1.0, std::min(s, along) / first_height);
+  };
+  std::vector<double> g;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t im = (i + n - 1) % n;
+    g.push_back(factor(std::min(normal_spacing[im], normal_spacing[i]), std::min(piece[im], piece[i])));
+    for (Index j = 1; j < pieces[i]; ++j) g.push_back(factor(normal_spacing[i], piece[i]));
+  }
+  grade_layer_factors(g, ratio);
+  return g;
+}
+
+std::vector<Index> merged_outer_points(std::span<const Vec2> loop, std::span<const double> metric_length,
+                                       std::span<const char> mergeable, double corner_deg, double gradation) {
+  const std::size_t n = loop.size();
+  if (metric_length.size() != n || mergeable.size() != n)
+    throw InputError("surface spacing", fmt::format("{} metric lengths and {} merge flags for {} segments",
+                                                    metric_length.size(), mergeable.size(), n));
+  if (!(gradation > 1.0) || !std::isfinite(gradation))
+    throw InputError("surface spacing", fmt::format("the merge gradation must be > 1, got {}", gradation));
+  for (std::size_t i = 0; i < n; ++i)
+    if (metric_length[i] < 0.0)
+      throw InputError("surface spacing", fmt::format("segment {} has a negative metric length {}", i, metric_length[i]));
+  std::vector<Index> kept;
+  if (n < 3) {
+    for (std::size_t i = 0; i < n; ++i) kept.push_back(static_cast<Index>(i));
+    return kept;
+  }
+  const auto may_merge = [&](std::size_t i) { return mergeable[i] && !std::isnan(metric_length[i]); };
+  std::vector<char> fixed(n, 0);
+  fixed[0] = 1;
+  const std::vector<double> turn = loop_turning_deg(loop);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t im = (i + n - 1) % n;
+    if (!may_merge(im) || !may_merge(i) || turn[i] > corner_deg) fixed[i] = 1;
+  }
+  // Walk from each kept point to the next, grouping segments; a group never passes a kept point.
+  std::size_t i = 0;
+  double previous = 1.0;  // segments in the group before (1 after a kept point's single segment)
+  while (i < n) {
+    kept.push_back(static_cast<Index>(i));
+    if (!may_merge(i)) {
+      ++i;
+      previous = 1.0;
+      continue;
+    }
+    const double cap = std::ceil(gradation * previous - 1e-9);
+    double length = metric_length[i];
+    std::size_t k = 1;
+    while (i + k < n && !fixed[i + k] && static_cast<double>(k + 1) <= cap &&
+           length + metric_length[i + k] <= 1.0)
+      length += metric_length[i + k], ++k;
+    previous = static_cast<double>(k);
+    i += k;
+    if (i < n && fixed[i]) previous = 1.0;
+  }
+  return kept;
+}
+
 void grade_layer_factors(std::vector<double>& factors, double ratio) {
   if (!(ratio > 1.0) || !std::isfinite(ratio))
     throw InputError("surface spacing", fmt::format("the layer factor gradation must be > 1, got {}", ratio));
@@ -210,7 +321,7 @@ Case surface_refined_case(const Case& base, const Mesh& mesh, std::span<const Me
   Case c = base;
   SurfaceSpacingStats st;
   st.first_height = std::numeric_limits<double>::infinity();
-  std::vector<double> normal;
+  std::vector<double> normal, height_factors;
   for (CaseBody& b : c.bodies) {
     if (b.first_height > 0.0) st.first_height = std::min(st.first_height, b.first_height);
     const LoopFile f = read_loop_file(b.file);
@@ -272,6 +383,12 @@ Case surface_refined_case(const Case& base, const Mesh& mesh, std::span<const Me
       }
       grade_layer_factors(b.layer_scale, options.layer_factor_gradation);
     }
+    b.first_height_scale.clear();
+    if (options.metric_first_height && b.first_height > 0.0) {
+      b.first_height_scale = metric_first_height_factors(placed, pieces, sm.normal_spacing, b.first_height,
+                                                         options.first_height_gradation);
+      height_factors.insert(height_factors.end(), b.first_height_scale.begin(), b.first_height_scale.end());
+    }
   }
   if (options.outer) {
     // The outer loop too: where the metric reaches it (the wake at the far field, the ramp's
@@ -283,24 +400,63 @@ Case surface_refined_case(const Case& base, const Mesh& mesh, std::span<const Me
     const auto it = std::find_if(g.loops.begin(), g.loops.end(), [](const Loop& l) { return l.is_outer; });
     if (it != g.loops.end()) {
       const Loop& outer = *it;
-      const SegmentMetric sm = measure_segments(mesh, metric, outer.points);
+      // chords: a previous cycle's merged far-field segments are measured too.
+      const SegmentMetric sm = measure_segments(mesh, metric, outer.points, 0.0, !options.merge_markers.empty());
       const std::vector<Index> pieces = segment_pieces(outer.points, sm.metric_length, options);
-      st.outer_segments = static_cast<Index>(outer.points.size());
-      for (Index p : pieces) st.outer_pieces += p;
-      if (st.outer_pieces > st.outer_segments) {
+      const std::size_t n = outer.points.size();
+      st.outer_segments = static_cast<Index>(n);
+      // Segments the metric leaves whole on a merge marker may merge (merged_outer_points); the
+      // loop then starts a new segment only at the kept points.
+      std::vector<char> starts(n, 1);
+      if (!options.merge_markers.empty()) {
+        std::vector<char> mergeable(n, 0);
+        for (std::size_t i = 0; i < n; ++i) {
+          const std::string& name = g.markers[static_cast<std::size_t>(outer.segment_marker[i])];
+          mergeable[i] = pieces[i] == 1 && std::find(options.merge_markers.begin(), options.merge_markers.end(),
+                                                     name) != options.merge_markers.end();
+        }
+        std::fill(starts.begin(), starts.end(), 0);
+        for (Index k : merged_outer_points(outer.points, sm.metric_length, mergeable, kMergeCornerDeg,
+                                           options.gradation))
+          starts[static_cast<std::size_t>(k)] = 1;
+      }
+      for (std::size_t i = 0; i < n; ++i) {
+        if (starts[i]) st.outer_pieces += pieces[i];
+        else ++st.outer_merged;
+      }
+      if (st.outer_pieces != st.outer_segments) {
         const std::vector<Vec2> split = split_loop_segments(outer.points, pieces);
         std::filesystem::create_directories(dir);
         const std::filesystem::path out = dir / "outer_surface.dat";
         write_file_atomically(out, [&](std::ostream& os) {
-          os << "# the case's outer boundary with its segments split by the solution's metric (hymesh adapt)\n";
+          os << "# the case's outer boundary with its segments split (and far-field segments merged) by the "
+                "solution's metric (hymesh adapt)\n";
           std::size_t k = 0;
-          for (std::size_t i = 0; i < outer.points.size(); ++i)
+          for (std::size_t i = 0; i < n; ++i)
             for (Index j = 0; j < pieces[i]; ++j, ++k)
-              os << fmt::format("{:.17g} {:.17g} {}\n", split[k].x, split[k].y,
-                                g.markers[static_cast<std::size_t>(outer.segment_marker[i])]);
+              if (starts[i])
+                os << fmt::format("{:.17g} {:.17g} {}\n", split[k].x, split[k].y,
+                                  g.markers[static_cast<std::size_t>(outer.segment_marker[i])]);
         });
         c.outer.kind = OuterBoundary::Kind::file;
         c.outer.file = out;
+        // The mesher holds the voxels beside the outer loop to a quarter of the free band between
+        // it and the root box (pipeline.cpp, outer_sources: the carving needs room there), 2.5
+        // chords for a 100-chord circle at the case's 5 % margin: merged segments longer than
+        // that would still get the case's voxels. So the root box grows (outer_margin) until the
+        // band is four of the longest merged segments wide; the shorter segments' sources keep
+        // the case's reach (pipeline.cpp).
+        if (st.outer_merged > 0) {
+          double longest = 0.0;
+          for (std::size_t i = 0, prev = 0; i <= n; ++i)
+            if (i == n || starts[i]) {
+              if (i > 0) longest = std::max(longest, norm(outer.points[i % n] - outer.points[prev]));
+              prev = i;
+            }
+          const Box b = bounding_box(g);
+          const double side = std::max(b.width(), b.height());
+          if (side > 0.0) c.mesh.outer_margin = std::max(c.mesh.root_margin, 4.0 * longest / side);
+        }
       }
     }
   }
@@ -310,6 +466,12 @@ Case surface_refined_case(const Case& base, const Mesh& mesh, std::span<const Me
     st.median_normal_spacing = normal[normal.size() / 2];
   }
   if (!std::isfinite(st.first_height)) st.first_height = 0.0;
+  if (!height_factors.empty()) {
+    std::sort(height_factors.begin(), height_factors.end());
+    st.min_first_height_factor = height_factors.front();
+    st.median_first_height_factor = height_factors[height_factors.size() / 2];
+    st.max_first_height_factor = height_factors.back();
+  }
   if (stats) *stats = st;
   return c;
 }

@@ -330,13 +330,15 @@ Geometry build_geometry(const Case& c) {
       }
       l.first_height = b.first_height;
       l.growth = b.growth;
-      if (!b.layer_scale.empty()) {
-        if (f.loops.size() != 1 || b.layer_scale.size() != l.points.size())
-          throw InputError(b.file.string(),
-                           fmt::format("{} layer factors for a file of {} loop(s), {} points",
-                                       b.layer_scale.size(), f.loops.size(), l.points.size()));
-        l.layer_scale = b.layer_scale;
-      }
+      // The adaptation loop's per-point factors, one per point of the file's single loop.
+      const auto per_point = [&](const std::vector<double>& factors, const char* what) {
+        if (!factors.empty() && (f.loops.size() != 1 || factors.size() != l.points.size()))
+          throw InputError(b.file.string(), fmt::format("{} {} for a file of {} loop(s), {} points",
+                                                        factors.size(), what, f.loops.size(), l.points.size()));
+        return factors;
+      };
+      l.layer_scale = per_point(b.layer_scale, "layer factors");
+      l.first_height_scale = per_point(b.first_height_scale, "first-height factors");
       bodies.push_back(std::move(l));
     }
   }

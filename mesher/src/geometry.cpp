@@ -30,6 +30,8 @@ void reverse_loop(Loop& loop) {
   std::reverse(loop.points.begin(), loop.points.end());
   if (loop.source_line.size() == n) std::reverse(loop.source_line.begin(), loop.source_line.end());
   if (loop.layer_scale.size() == n) std::reverse(loop.layer_scale.begin(), loop.layer_scale.end());
+  if (loop.first_height_scale.size() == n)
+    std::reverse(loop.first_height_scale.begin(), loop.first_height_scale.end());
   if (loop.segment_marker.size() == n && n > 0) {
     // New segment k runs old point n-1-k -> n-2-k: old segment n-2-k, reversed.
     std::vector<int> m(n);

@@ -104,7 +104,7 @@ std::vector<MetricSource> front_sources(const ViscousResult& v, double reach) {
   return out;
 }
 
-std::vector<MetricSource> outer_sources(const Geometry& geometry, const Box& root) {
+std::vector<MetricSource> outer_sources(const Geometry& geometry, const Box& root, double reach) {
   std::vector<MetricSource> out;
   for (const Loop& l : geometry.loops) {
     if (!l.is_outer) continue;
@@ -119,8 +119,9 @@ std::vector<MetricSource> outer_sources(const Geometry& geometry, const Box& roo
       const double len = std::hypot(c.x - a.x, c.y - a.y);
       if (!(len > 0.0)) continue;
       Box e = make_extent(a, c, {ExtentKind::circle, 0.0, 0.0});
-      e.lo = {e.lo.x - band, e.lo.y - band};
-      e.hi = {e.hi.x + band, e.hi.y + band};
+      const double grow = reach > 0.0 ? std::min(band, std::max(reach, 4.0 * len)) : band;
+      e.lo = {e.lo.x - grow, e.lo.y - grow};
+      e.hi = {e.hi.x + grow, e.hi.y + grow};
       out.push_back({isotropic_metric(std::min(len, band / 4.0)), e});
     }
   }
@@ -199,8 +200,13 @@ PipelineResult run_pipeline(const Case& c, Stage last, const PipelineOptions& op
       r.sources.insert(r.sources.end(), more.begin(), more.end());
     }
     if (last == Stage::full) {
-      std::vector<MetricSource> more =
-          outer_sources(r.geometry, background_root_box(r.geometry, c.mesh.root_margin));
+      // A grown root box (outer_margin) keeps the case's band as the short segments' reach.
+      const Box b = bounding_box(r.geometry);
+      const double reach = c.mesh.outer_margin > c.mesh.root_margin
+                               ? c.mesh.root_margin * std::max(b.width(), b.height())
+                               : 0.0;
+      std::vector<MetricSource> more = outer_sources(
+          r.geometry, background_root_box(r.geometry, std::max(c.mesh.root_margin, c.mesh.outer_margin)), reach);
       r.sources.insert(r.sources.end(), more.begin(), more.end());
     }
     r.sources.insert(r.sources.end(), options.extra_sources.begin(), options.extra_sources.end());
@@ -211,7 +217,7 @@ PipelineResult run_pipeline(const Case& c, Stage last, const PipelineOptions& op
     return r;
   }
   timed("tree", [&] {
-    r.tree.emplace(build_split_tree(background_root_box(r.geometry, c.mesh.root_margin), r.sources,
+    r.tree.emplace(build_split_tree(background_root_box(r.geometry, std::max(c.mesh.root_margin, c.mesh.outer_margin)), r.sources,
                                     c.mesh.tree, &r.tree_stats));
   });
   timed("tree_check", [&] {

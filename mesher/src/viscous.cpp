@@ -67,14 +67,17 @@ void check_loop(const Loop& loop, std::size_t index) {
   if (loop.is_outer)
     throw InputError(where, "the outer boundary cannot carry viscous layers (first height set)");
   const std::size_t n = loop.points.size();
-  if (!loop.layer_scale.empty()) {
-    if (loop.layer_scale.size() != n)
-      throw InputError(where, fmt::format("{} layer factors for {} points", loop.layer_scale.size(), n));
+  const auto check_factors = [&](const std::vector<double>& factors, const char* what) {
+    if (factors.empty()) return;
+    if (factors.size() != n)
+      throw InputError(where, fmt::format("{} {} for {} points", factors.size(), what, n));
     for (std::size_t i = 0; i < n; ++i)
-      if (!std::isfinite(loop.layer_scale[i]) || loop.layer_scale[i] <= 0.0)
-        throw InputError(where, fmt::format("layer factor {} at point {} must be a positive number",
-                                            loop.layer_scale[i], i));
-  }
+      if (!std::isfinite(factors[i]) || factors[i] <= 0.0)
+        throw InputError(where, fmt::format("{} {} at point {} must be a positive number", what,
+                                            factors[i], i));
+  };
+  check_factors(loop.layer_scale, "layer factors");
+  check_factors(loop.first_height_scale, "first-height factors");
   if (n < 3) throw InputError(where, fmt::format("a layered loop needs 3 points, has {}", n));
   Vec2 lo = loop.points[0], hi = loop.points[0];
   for (std::size_t i = 0; i < n; ++i) {

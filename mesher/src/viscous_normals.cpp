@@ -159,9 +159,11 @@ Plan plan_stacks(const Geometry& geometry, const ViscousOptions& options) {
     // Node offsets by summing the layer heights h0 (1 + r)^k (eq. 5.1), so that consecutive
     // differences reproduce the heights to round-off; h0 and r per stack from its loop point.
     for (Index s = plan.bodies[b].first_stack; s < plan.num_stacks(); ++s) {
-      const double f = loop.layer_scale.empty() ? 1.0 : loop.layer_scale[plan.loop_point[s]];
+      const Index p = plan.loop_point[s];
+      const double f = loop.layer_scale.empty() ? 1.0 : loop.layer_scale[p];
+      const double g = loop.first_height_scale.empty() ? 1.0 : loop.first_height_scale[p];
       const double r = loop.growth * f;
-      double off = 0.0, h = loop.first_height * f;
+      double off = 0.0, h = loop.first_height * f * g;
       plan.layer_factor.push_back(f);
       plan.layer_cap.push_back(layer_cap_for(options.max_layers, f));
       plan.offsets.push_back(0.0);

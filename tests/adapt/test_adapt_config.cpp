@@ -63,6 +63,17 @@ goal = "drag"
   EXPECT_FALSE(AdaptOptions{}.surface.split_layers);
   EXPECT_EQ(o.surface.layer_factor_gradation, 1.1);
   EXPECT_EQ(AdaptOptions{}.surface.layer_factor_gradation, 1.04);
+  EXPECT_FALSE(AdaptOptions{}.surface.metric_first_height);  // the case's height unless asked
+  const AdaptOptions fh = parse_adapt_config("[adapt]\nfirst_height = \"metric\"\nfirst_height_gradation = 1.2\n", "c.toml");
+  EXPECT_TRUE(fh.surface.metric_first_height);
+  EXPECT_EQ(fh.surface.first_height_gradation, 1.2);
+  EXPECT_FALSE(parse_adapt_config("[adapt]\nfirst_height = \"case\"\n", "c.toml").surface.metric_first_height);
+  EXPECT_THROW(parse_adapt_config("[adapt]\nfirst_height = \"wall\"\n", "c.toml"), InputError);
+  EXPECT_THROW(parse_adapt_config("[adapt]\nfirst_height = 1e-3\n", "c.toml"), InputError);
+  EXPECT_THROW(parse_adapt_config("[adapt]\nfirst_height_gradation = 1.0\n", "c.toml"), InputError);
+  EXPECT_FALSE(AdaptOptions{}.farfield_merge);
+  EXPECT_TRUE(parse_adapt_config("[adapt]\nfarfield_merge = true\n", "c.toml").farfield_merge);
+  EXPECT_THROW(parse_adapt_config("[adapt]\nfarfield_merge = 1\n", "c.toml"), InputError);
   // The limit falls like the metric's spacings: a quarter at 16 times the complexity.
   EXPECT_DOUBLE_EQ(wall_turn_limit(o, 2000.0), 1.5);
   EXPECT_DOUBLE_EQ(wall_turn_limit(o, 32000.0), 1.5 / 4.0);

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <filesystem>
 #include <numbers>
 #include <string>
@@ -265,6 +266,106 @@ TEST(SurfaceSpacing, OuterBoundarySplitsWhereTheMetricReachesIt) {
   EXPECT_EQ(st_off.outer_pieces, 0);
 }
 
+// Merging: between kept points, groups of segments whose metric lengths sum to at most 1, each
+// at most `gradation` times the one before; corners, unmergeable segments' ends and point 0 stay.
+TEST(SurfaceSpacing, MergedOuterPointsGroupWhereTheMetricAllows) {
+  std::vector<Vec2> circle;
+  for (int i = 0; i < 16; ++i)
+    circle.push_back(Vec2{std::cos(2 * std::numbers::pi * i / 16), std::sin(2 * std::numbers::pi * i / 16)});
+  const std::vector<double> ml(16, 0.3);
+  const std::vector<char> all(16, 1);
+  // Groups 2 (graded from 1), 3 (ceil 1.5 * 2; 0.9 <= 1), 3, 3, and the last 2 before point 0.
+  EXPECT_EQ(hymesh::merged_outer_points(circle, ml, all, 30.0, 1.5), (std::vector<Index>{0, 2, 5, 8, 11, 14}));
+  // A segment that may not merge (split by the metric, or another marker) keeps both its ends;
+  // one the metric did not reach (NaN) stays alone.
+  std::vector<char> some = all;
+  some[7] = 0;
+  std::vector<double> ml_nan = ml;
+  ml_nan[12] = std::nan("");
+  EXPECT_EQ(hymesh::merged_outer_points(circle, ml_nan, some, 30.0, 1.5),
+            (std::vector<Index>{0, 2, 5, 7, 8, 10, 12, 13, 15}));
+  // Nothing merges where every segment is already as long as the metric asks.
+  EXPECT_EQ(hymesh::merged_outer_points(circle, std::vector<double>(16, 1.0), all, 30.0, 1.5).size(), 16u);
+  // A square of 4 x 4 segments: its corners stay whatever the metric asks.
+  std::vector<Vec2> square;
+  for (int side = 0; side < 4; ++side)
+    for (int j = 0; j < 4; ++j) {
+      const double t = j / 4.0;
+      const Vec2 corners[4] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+      square.push_back(corners[side] + t * (corners[(side + 1) % 4] - corners[side]));
+    }
+  const std::vector<Index> kept = hymesh::merged_outer_points(square, std::vector<double>(16, 0.01), all, 30.0, 100.0);
+  EXPECT_EQ(kept, (std::vector<Index>{0, 4, 8, 12}));
+  EXPECT_THROW(hymesh::merged_outer_points(circle, ml, all, 30.0, 1.0), InputError);
+  EXPECT_THROW(hymesh::merged_outer_points(circle, std::vector<double>(15, 0.3), all, 30.0, 1.5), InputError);
+  std::vector<double> negative = ml;
+  negative[3] = -1.0;
+  EXPECT_THROW(hymesh::merged_outer_points(circle, negative, all, 30.0, 1.5), InputError);
+}
+
+// On the sharp NACA 0012 a metric asking for 20 chords at the 100-chord circle merges its
+// 4.9-chord segments (the far field's 128 into a few dozen, every kept point one of the
+// circle's), the case meshes validly on it with far fewer cells beyond 30 chords; the wall keeps
+// its segments, and a marker not in merge_markers merges nothing.
+TEST(SurfaceSpacing, FarFieldSegmentsMergeWhereTheMetricIsCoarse) {
+  const Case base = read_case(fs::path(HYMESH_SOURCE_DIR) / "cases/naca0012_sharp");
+  const Mesh m = run_pipeline(base, Stage::full).mesh;
+  std::vector<Metric> metric(m.num_cells());
+  for (Index c = 0; c < m.num_cells(); ++c)
+    metric[c] = isotropic_metric(norm(cell_centroid(m, c)) > 30.0 ? 20.0 : 0.5);
+  SurfaceSpacingOptions opt;
+  opt.merge_markers = {"farfield"};
+  const fs::path dir = fresh_dir("merge");
+  SurfaceSpacingStats st;
+  const Case merged = surface_refined_case(base, m, metric, opt, dir, &st);
+  EXPECT_EQ(st.outer_segments, 128);
+  EXPECT_LT(st.outer_pieces, 64);
+  EXPECT_GT(st.outer_pieces, 20);  // 20-chord pieces: at least 2 pi 100 / 20 = 31
+  EXPECT_EQ(st.outer_merged, 128 - st.outer_pieces);
+  ASSERT_EQ(merged.outer.kind, OuterBoundary::Kind::file);
+  const RawLoop loop = read_loop_file(merged.outer.file).loops.at(0);
+  ASSERT_EQ(static_cast<Index>(loop.points.size()), st.outer_pieces);
+  const Geometry circle = build_geometry(base);
+  const std::vector<Vec2>& original = circle.loops.front().points;
+  for (std::size_t i = 0; i < loop.points.size(); ++i) {
+    EXPECT_TRUE(std::any_of(original.begin(), original.end(), [&](Vec2 q) { return norm(loop.points[i] - q) < 1e-9; }))
+        << "a merged loop's point is not the circle's: " << loop.points[i].x << " " << loop.points[i].y;
+    EXPECT_LE(norm(loop.points[(i + 1) % loop.points.size()] - loop.points[i]), 20.0 * (1 + 1e-9));
+  }
+  const auto far_cells = [](const Mesh& mesh) {
+    Index n = 0;
+    for (Index c = 0; c < mesh.num_cells(); ++c) n += norm(cell_centroid(mesh, c)) > 30.0;
+    return n;
+  };
+  const Mesh next = run_pipeline(merged, Stage::full).mesh;
+  const ValidityReport v = check_mesh(next);
+  EXPECT_TRUE(v.ok()) << (v.problems.empty() ? "" : v.problems.front());
+  EXPECT_LT(far_cells(next), far_cells(m) / 3) << far_cells(next) << " of " << far_cells(m);
+  // The next cycle measures the circle's segments on the merged chords only with `chords`.
+  std::vector<Metric> next_metric(next.num_cells());
+  for (Index c = 0; c < next.num_cells(); ++c)
+    next_metric[c] = isotropic_metric(norm(cell_centroid(next, c)) > 30.0 ? 20.0 : 0.5);
+  const SegmentMetric on_chords = hymesh::measure_segments(next, next_metric, original, 0.0, true);
+  const SegmentMetric off_chords = hymesh::measure_segments(next, next_metric, original, 0.0, false);
+  int measured = 0, unmeasured = 0;
+  for (std::size_t i = 0; i < original.size(); ++i) {
+    if (!std::isnan(on_chords.metric_length[i])) {
+      ++measured;
+      EXPECT_NEAR(on_chords.metric_length[i], norm(original[(i + 1) % original.size()] - original[i]) / 20.0, 1e-9);
+    }
+    unmeasured += std::isnan(off_chords.metric_length[i]);
+  }
+  EXPECT_EQ(measured, 128);
+  EXPECT_GT(unmeasured, st.outer_merged);  // a chord over k segments leaves all k unmeasured
+
+  opt.merge_markers = {"inflow"};
+  SurfaceSpacingStats none;
+  surface_refined_case(base, m, metric, opt, fresh_dir("merge_none"), &none);
+  EXPECT_EQ(none.outer_pieces, 128);
+  EXPECT_EQ(none.outer_merged, 0);
+  fs::remove_all(dir);
+}
+
 // The same foot split on the loop's curve (curve_corner_deg, loop_curve.hpp): the new points
 // leave the polygon (towards the airfoil, by less than the chord's sagitta), the refined case
 // meshes validly, and the next cycle's measurement finds every wall edge of that mesh on the
@@ -356,6 +457,87 @@ TEST(SurfaceSpacing, LayerFactorsSpreadTheSmallerOneAroundTheLoop) {
   }
   for (double bad : {1.0, 0.5, std::nan("")})
     EXPECT_THROW(hymesh::grade_layer_factors(f, bad), InputError);
+}
+
+// The metric first height: g = s / h0 at the wall points of a segment asking for normal spacing
+// s, at least 1, no taller than the neighbouring pieces are long, 1 where unmeasured, graded.
+TEST(SurfaceSpacing, MetricFirstHeightFactorsFollowTheNormalSpacing) {
+  const double inf = std::numeric_limits<double>::infinity();
+  // A 1 x 1 square of four segments, the first split in four pieces of 0.25.
+  const std::vector<Vec2> square{{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  const std::vector<Index> pieces{4, 1, 1, 1};
+  const double h0 = 1e-3;
+  const std::vector<double> s{0.01, 2.0, inf, 1e-4};
+  std::vector<double> g = hymesh::metric_first_height_factors(square, pieces, s, h0, 1000.0);
+  ASSERT_EQ(g.size(), 7u);
+  EXPECT_DOUBLE_EQ(g[0], 1.0);    // the corner shared with segment 3, whose 1e-4 < h0
+  EXPECT_DOUBLE_EQ(g[1], 10.0);   // segment 0's new points: 0.01 / h0
+  EXPECT_DOUBLE_EQ(g[3], 10.0);
+  EXPECT_DOUBLE_EQ(g[4], 10.0);    // corner 1: min(0.01, 2)
+  EXPECT_DOUBLE_EQ(g[5], 1000.0);  // corner 2: segment 1's 2 capped at its length 1
+  EXPECT_DOUBLE_EQ(g[6], 1.0);    // corner 3: segment 3's 1e-4 again
+  // Graded: the large factors fall to `ratio` times their neighbours', the 1s stay.
+  g = hymesh::metric_first_height_factors(square, pieces, s, h0, 1.5);
+  EXPECT_DOUBLE_EQ(g[0], 1.0);
+  EXPECT_DOUBLE_EQ(g[1], 1.5);
+  EXPECT_DOUBLE_EQ(g[2], 2.25);
+  EXPECT_DOUBLE_EQ(g[6], 1.0);
+  EXPECT_DOUBLE_EQ(g[5], 1.5);
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    EXPECT_GE(g[i], 1.0);
+    EXPECT_LE(g[i], 1.5 * g[(i + g.size() - 1) % g.size()] * (1 + 1e-12)) << i;
+  }
+  // An unmeasured loop keeps the case's height everywhere.
+  const std::vector<double> none(4, inf);
+  for (double f : hymesh::metric_first_height_factors(square, pieces, none, h0, 1.5)) EXPECT_EQ(f, 1.0);
+  EXPECT_THROW(hymesh::metric_first_height_factors(square, pieces, s, 0.0, 1.5), InputError);
+  EXPECT_THROW(hymesh::metric_first_height_factors(square, pieces, s, h0, 1.0), InputError);
+  EXPECT_THROW(hymesh::metric_first_height_factors(square, std::vector<Index>{4, 1, 1}, s, h0, 1.5), InputError);
+  EXPECT_THROW(hymesh::metric_first_height_factors(square, std::vector<Index>{4, 0, 1, 1}, s, h0, 1.5), InputError);
+}
+
+// On the sharp NACA 0012 meshed with the case's 1e-4 first height, a metric asking for 0.002
+// everywhere splits the wall into pieces of 0.002 at most and starts every stack at the shorter
+// of that and its pieces (up to 20 first heights): the layers lose most of their cells against
+// the same split wall with the case's height, and the mesh stays valid; a metric finer than the
+// case's height changes nothing.
+TEST(SurfaceSpacing, MetricFirstHeightThinsTheLayers) {
+  const Case base = read_case(fs::path(HYMESH_SOURCE_DIR) / "cases/naca0012_sharp");
+  const Mesh m = run_pipeline(base, Stage::full).mesh;
+  SurfaceSpacingOptions opt;
+  opt.curve_corner_deg = kDefaultWallCornerDeg;
+  opt.outer = false;
+  opt.metric_first_height = true;
+  const fs::path dir = fresh_dir("first_height");
+  const auto viscous_cells = [](const Mesh& mesh) {
+    Index n = 0;
+    for (Index c = 0; c < mesh.num_cells(); ++c) n += mesh.cell_region[c] == Region::viscous;
+    return n;
+  };
+  SurfaceSpacingStats st;
+  const Case coarse = surface_refined_case(base, m, std::vector<Metric>(m.num_cells(), isotropic_metric(0.002)),
+                                           opt, dir / "coarse", &st);
+  const std::vector<double>& g = coarse.bodies[0].first_height_scale;
+  ASSERT_EQ(g.size(), read_loop_file(coarse.bodies[0].file).loops.at(0).points.size());
+  EXPECT_GT(st.median_first_height_factor, 10.0);
+  EXPECT_GE(st.min_first_height_factor, 1.0);
+  EXPECT_LE(st.max_first_height_factor, 20.0 * (1 + 1e-9));
+  const Mesh thin = run_pipeline(coarse, Stage::full).mesh;
+  const ValidityReport v = check_mesh(thin);
+  EXPECT_TRUE(v.ok()) << (v.problems.empty() ? "" : v.problems.front());
+  opt.metric_first_height = false;
+  const Case kept = surface_refined_case(base, m, std::vector<Metric>(m.num_cells(), isotropic_metric(0.002)),
+                                         opt, dir / "kept");
+  EXPECT_TRUE(kept.bodies[0].first_height_scale.empty());
+  const Mesh layered = run_pipeline(kept, Stage::full).mesh;
+  EXPECT_LT(viscous_cells(thin), viscous_cells(layered) / 3) << viscous_cells(thin) << " of " << viscous_cells(layered);
+  opt.metric_first_height = true;
+
+  const Case same = surface_refined_case(base, m, std::vector<Metric>(m.num_cells(), isotropic_metric(1e-5)),
+                                         opt, dir / "fine", &st);
+  for (double f : same.bodies[0].first_height_scale) EXPECT_EQ(f, 1.0);
+  EXPECT_EQ(st.max_first_height_factor, 1.0);
+  fs::remove_all(dir);
 }
 
 TEST(SurfaceSpacing, TurningLimitRemovesTheLeadingEdgeCorners) {

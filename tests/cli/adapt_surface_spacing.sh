@@ -3,6 +3,8 @@
 # the adapted cycle's wall is the written polygon (every original point kept, the new ones on
 # the original segments), its report records the split, and --surface-spacing geometry keeps the
 # case's polygon. A bad --surface-spacing value is an error with exit 1 and no report.
+# --first-height metric and --farfield-merge are recorded in the report with their factors and
+# merged segments; a bad --first-height, or either of them with the geometry wall, is an error.
 set -euo pipefail
 HYMESH="$1"
 SRC="$2"
@@ -19,6 +21,17 @@ if "$HYMESH" adapt "$SRC/cases/naca0012" -o "$tmp/bad" --cycles 1 --surface-spac
 fi
 grep -q "surface-spacing" "$tmp/bad.log" || { cat "$tmp/bad.log"; exit 1; }
 test ! -e "$tmp/bad/report.json"
+"$HYMESH" adapt "$SRC/cases/naca0012" -o "$tmp/lean" --cycles 2 --iterations 30 --threads 1 \
+  --no-pictures --first-height metric --farfield-merge > /dev/null
+for bad in "--first-height wall" "--first-height metric --surface-spacing geometry" \
+           "--farfield-merge --surface-spacing geometry"; do
+  # shellcheck disable=SC2086
+  if "$HYMESH" adapt "$SRC/cases/naca0012" -o "$tmp/bad2" --cycles 1 $bad > "$tmp/bad2.log" 2>&1; then
+    echo "accepted: $bad"; exit 1
+  fi
+  grep -q -- "${bad%% *}" "$tmp/bad2.log" || { cat "$tmp/bad2.log"; exit 1; }
+  test ! -e "$tmp/bad2/report.json"
+done
 /usr/bin/python3 - "$tmp" "$SRC/cases/naca0012/naca0012_blunt.dat" <<'PY'
 import json, os, sys
 import h5py
@@ -41,6 +54,12 @@ with h5py.File(os.path.join(tmp, "metric", "cycle-1", "mesh.h5")) as f:
     markers = [m.decode() for m in f["mesh/markers"][:]]
     b = f["mesh/boundary"][:]
     assert (b[:, 2] == markers.index("wall")).sum() == s["pieces"]
+lean = json.load(open(os.path.join(tmp, "lean", "report.json")))
+assert lean["adapt"]["first_height"] == "metric" and lean["adapt"]["farfield_merge"] is True, lean["adapt"]
+ls = lean["cycles"][1]["surface_spacing"]
+assert 1.0 <= ls["first_height_factor_min"] <= ls["first_height_factor_median"] <= ls["first_height_factor_max"], ls
+assert ls["outer_segments"] == 128 and ls["outer_pieces"] >= 128 - ls["outer_merged"], ls
+assert rep["adapt"]["first_height"] == "case" and rep["adapt"]["farfield_merge"] is False, rep["adapt"]
 geo = json.load(open(os.path.join(tmp, "geometry", "report.json")))
 assert geo["surface_spacing"] == "geometry" and "surface_spacing" not in geo["cycles"][1]
 with h5py.File(os.path.join(tmp, "geometry", "cycle-1", "mesh.h5")) as f:

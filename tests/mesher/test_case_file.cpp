@@ -148,3 +148,31 @@ TEST(CaseFile, ErrorsNameFileLineAndKey) {
     EXPECT_NE(std::string(err.what()).find("missing.dat"), std::string::npos);
   }
 }
+
+// The adaptation loop's in-memory per-point factors reach the body's loop, one per point of
+// the file's loop; another count is an error naming the file.
+TEST(CaseFile, PerPointLayerFactorsReachTheLoop) {
+  Case c = read_case(kCases + "naca0012_sharp");
+  const Geometry plain = build_geometry(c);
+  const Loop& body = plain.loops[0].is_outer ? plain.loops[1] : plain.loops[0];
+  ASSERT_TRUE(body.first_height_scale.empty());
+  const std::size_t n = body.points.size();
+  c.bodies[0].first_height_scale.assign(n, 2.0);
+  c.bodies[0].layer_scale.assign(n, 0.5);
+  const Geometry scaled = build_geometry(c);
+  const Loop& s = scaled.loops[0].is_outer ? scaled.loops[1] : scaled.loops[0];
+  EXPECT_EQ(s.first_height_scale, std::vector<double>(n, 2.0));
+  EXPECT_EQ(s.layer_scale, std::vector<double>(n, 0.5));
+  for (auto* factors : {&c.bodies[0].first_height_scale, &c.bodies[0].layer_scale}) {
+    const std::vector<double> good = *factors;
+    factors->assign(n + 1, 1.0);
+    try {
+      build_geometry(c);
+      ADD_FAILURE() << "a wrong count of factors was accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("naca0012_sharp_tmr.dat"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("factors"), std::string::npos) << e.what();
+    }
+    *factors = good;
+  }
+}

@@ -134,3 +134,34 @@ TEST(Pipeline, FrontSourcesMatchTheVoxelsToTheLayers) {
   EXPECT_LT(with_sources, front);
   EXPECT_GT(without_sources, front);
 }
+
+// Outer sources: each segment's spacing (its length, at most a quarter of the free band between
+// the outer loop and the root box) over its extent grown by the band; with a reach, by
+// min(band, max(reach, 4 x length)), so a root box grown for long segments keeps the short
+// ones' spacing near them.
+TEST(Pipeline, OuterSourcesReachLimitsTheShortSegments) {
+  Geometry g;
+  Loop outer;
+  outer.is_outer = true;
+  outer.points = {{0, 0}, {10, 0}, {10, 10}, {9.9, 10}, {0, 10}};  // one 0.1-long segment on top
+  g.loops.push_back(outer);
+  const Box root{{-20, -20}, {30, 30}};  // band 20 on every side
+  const std::vector<MetricSource> plain = outer_sources(g, root);
+  const std::vector<MetricSource> reached = outer_sources(g, root, 1.0);
+  ASSERT_EQ(plain.size(), 5u);
+  ASSERT_EQ(reached.size(), 5u);
+  for (std::size_t k = 0; k < 5; ++k) {
+    const double len = norm(g.loops[0].points[(k + 1) % 5] - g.loops[0].points[k]);
+    const double spacing = std::min(len, 20.0 / 4.0);
+    // The same spacing either way (an isotropic tensor of 1 / spacing^2).
+    EXPECT_NEAR(plain[k].m.a, 1.0 / (spacing * spacing), 1e-9 / (spacing * spacing));
+    EXPECT_NEAR(reached[k].m.a, plain[k].m.a, 1e-12 * plain[k].m.a);
+    const double grow_plain = 20.0, grow_reached = std::min(20.0, std::max(1.0, 4.0 * len));
+    // Extents: the segment's box grown on each side (make_extent of a circle covers at least the
+    // segment, so compare the growth through the box widths).
+    EXPECT_NEAR(plain[k].extent.width() - reached[k].extent.width(), 2.0 * (grow_plain - grow_reached), 1e-9);
+  }
+  // The short segment reaches 1 (the reach), the 10-long ones the band.
+  EXPECT_NEAR(plain[2].extent.width() - reached[2].extent.width(), 2.0 * 19.0, 1e-9);
+  EXPECT_NEAR(plain[0].extent.width() - reached[0].extent.width(), 0.0, 1e-9);
+}

@@ -97,8 +97,8 @@ void expect_valid_layers(const Geometry& g, const ViscousResult& r, const std::s
     if (closed.markers[e.marker] == "front") ++open;
   EXPECT_EQ(open, front_cell_edges) << "front edges and open cell edges differ";
 
-  // Every layer: first height h0 f, then ratio 1 + r f, along every stack (truncated or not), f
-  // the stack's point's layer factor (1 without any). Wall node ids run over the layered loops'
+  // Every layer: first height h0 f g, then ratio 1 + r f, along every stack (truncated or not),
+  // f and g the stack's point's layer and first-height factors (1 without any). Wall node ids run over the layered loops'
   // points in loop order.
   std::map<Index, Index> first_wall_node;
   for (Index l = 0, id = 0; l < static_cast<Index>(g.loops.size()); ++l)
@@ -112,10 +112,13 @@ void expect_valid_layers(const Geometry& g, const ViscousResult& r, const std::s
     const Index b = r.stack_offsets[s], e = r.stack_offsets[s + 1];
     const Index point = r.stack_nodes[b] - first_wall_node.at(r.stack_loop[s]);
     const double f = loop.layer_scale.empty() ? 1.0 : loop.layer_scale[static_cast<std::size_t>(point)];
+    const double fg = loop.first_height_scale.empty()
+                          ? f
+                          : f * loop.first_height_scale[static_cast<std::size_t>(point)];
     for (Index k = b + 1; k < e; ++k) {
       const double h = norm(m.points[r.stack_nodes[k]] - m.points[r.stack_nodes[k - 1]]);
       if (k == b + 1) {
-        worst_first = std::max(worst_first, std::abs(h / (loop.first_height * f) - 1.0));
+        worst_first = std::max(worst_first, std::abs(h / (loop.first_height * fg) - 1.0));
       } else {
         const double prev = norm(m.points[r.stack_nodes[k - 1]] - m.points[r.stack_nodes[k - 2]]);
         worst_ratio = std::max(worst_ratio, std::abs(h / prev / (1.0 + loop.growth * f) - 1.0));
@@ -342,6 +345,53 @@ TEST(Viscous, LayerScaleSetsEachStacksHeights) {
   EXPECT_THROW(hymesh::extrude_layers(g, ViscousOptions{}), hymesh::InputError);
   body.layer_scale.assign(n, 1.0);
   body.layer_scale[3] = 0.0;
+  EXPECT_THROW(hymesh::extrude_layers(g, ViscousOptions{}), hymesh::InputError);
+}
+
+// Per-point first-height factors (the adaptation loop's metric first height): the first layer is
+// h0 g, the growth stays r, so a stack with g > 1 reaches unit aspect ratio in fewer layers;
+// graded factors keep the layers valid.
+TEST(Viscous, FirstHeightScaleCoarsensTheFirstLayerAlone) {
+  Geometry g = viscous_cases::naca0012(kData, 5e-5);
+  hymesh::Loop& body = g.loops[0].is_outer ? g.loops[1] : g.loops[0];
+  const std::size_t n = body.points.size();
+  const ViscousResult plain = hymesh::extrude_layers(g, ViscousOptions{});
+  // g = 16 between x 0.1 and 0.9 on both surfaces, graded by 1.1 per point outside, as the
+  // adaptation loop grades it (the loop's ends at the trailing edge keep 1, so two sweeps
+  // without the wrap do).
+  body.first_height_scale.assign(n, 1.0);
+  for (std::size_t i = 0; i < n; ++i)
+    if (body.points[i].x > 0.1 && body.points[i].x < 0.9) body.first_height_scale[i] = 16.0;
+  for (std::size_t i = 1; i < n; ++i)
+    body.first_height_scale[i] = std::min(body.first_height_scale[i], 1.1 * body.first_height_scale[i - 1]);
+  for (std::size_t i = n - 1; i-- > 0;)
+    body.first_height_scale[i] = std::min(body.first_height_scale[i], 1.1 * body.first_height_scale[i + 1]);
+  const ViscousResult r = hymesh::extrude_layers(g, ViscousOptions{});
+  expect_valid_layers(g, r, "first_height_scale");  // every first layer h0 g, growth 1 + r
+  ASSERT_EQ(r.stack_offsets.size(), plain.stack_offsets.size());  // the same stacks, other heights
+  int seen = 0;
+  for (std::size_t s = 0; s + 1 < r.stack_offsets.size(); ++s) {
+    const Index b = r.stack_offsets[s], e = r.stack_offsets[s + 1];
+    const double f = body.first_height_scale[static_cast<std::size_t>(r.stack_nodes[b])];
+    if (f < 8.0) continue;
+    // Unit aspect ratio about log(g) / log(1 + r) layers sooner (2 of slack: whole layers and
+    // the step limit between neighbours).
+    const Index layers = e - b - 1;
+    const Index plain_layers = plain.stack_offsets[s + 1] - plain.stack_offsets[s] - 1;
+    const auto saved = static_cast<Index>(std::floor(std::log(f) / std::log(1.0 + body.growth)));
+    EXPECT_GE(layers, 1);
+    EXPECT_LE(layers, plain_layers - saved + 2) << "stack " << s << " g " << f;
+    ++seen;
+  }
+  EXPECT_GT(seen, 40);
+  // The leading and trailing edges keep g = 1: a fifth of the cells go (measured 5676 of 7112).
+  EXPECT_LT(r.layers.num_cells(), plain.layers.num_cells() * 17 / 20)
+      << r.layers.num_cells() << " of " << plain.layers.num_cells();
+
+  body.first_height_scale.assign(n + 1, 1.0);
+  EXPECT_THROW(hymesh::extrude_layers(g, ViscousOptions{}), hymesh::InputError);
+  body.first_height_scale.assign(n, 1.0);
+  body.first_height_scale[5] = -2.0;
   EXPECT_THROW(hymesh::extrude_layers(g, ViscousOptions{}), hymesh::InputError);
 }
 

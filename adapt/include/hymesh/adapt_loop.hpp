@@ -51,6 +51,9 @@ struct AdaptOptions {
   // (farfield_spacing_floor, growth ln(gradation), ln 1.5 without gradation).
   std::vector<std::string> farfield_markers;
   bool farfield_floor = true;
+  // The far field's outer segments also merge where the metric asks for coarser ones
+  // (SurfaceSpacingOptions::merge_markers set to farfield_markers; needs surface_from_metric).
+  bool farfield_merge = false;
   // Slip-wall markers (from the flow, like the far field's) and the ratio of
   // wall_distance_floor (0: off).
   std::vector<std::string> wall_markers;

@@ -24,10 +24,14 @@
 //     limit below 2 could avoid without splitting the whole loop). The viscous stacks take their
 //     height from the local surface spacing (viscous.hpp), so this keeps the layer front smooth.
 //
-// The viscous layers keep the case's first height and growth: the layer then stops where its
-// cells reach unit aspect ratio against the finer surface. The metric's own normal spacing at the
-// wall is recorded (SurfaceSpacingStats) to show whether the first height is ever too coarse for
-// it.
+// The viscous layers keep the case's growth and, unless metric_first_height, its first height:
+// the layer then stops where its cells reach unit aspect ratio against the finer surface. The
+// metric's own normal spacing at the wall is recorded (SurfaceSpacingStats). It is coarser than
+// the case's first height along most of an Euler wall (a median of 18 first heights on the
+// sharp NACA 0012 at complexity 2000), so layers grown from that height spend ~16 of their ~20
+// levels on a wall-normal resolution no error estimate asked for; metric_first_height starts
+// each stack at the metric's normal spacing instead (never below the case's height, never above
+// a unit-aspect first cell).
 #include <filesystem>
 #include <span>
 #include <vector>
@@ -41,6 +45,9 @@ namespace hymesh {
 // Turning angle above which a wall vertex is a corner of its curve (wall_corner_deg): the sharp
 // NACA 0012's trailing edge turns by 164 degrees, its leading-edge vertices by 8 at most.
 inline constexpr double kDefaultWallCornerDeg = 30.0;
+// Turning angle above which an outer-loop vertex is kept when far-field segments merge: a
+// 128-segment circle turns by 2.8 degrees per vertex and merges, a box's or a ramp's corner stays.
+inline constexpr double kMergeCornerDeg = 15.0;
 
 struct SurfaceSpacingOptions {
   double gradation = 1.5;     // > 1: largest ratio of neighbouring piece lengths along a loop
@@ -61,6 +68,20 @@ struct SurfaceSpacingOptions {
   bool split_layers = false;
   // > 1: largest ratio of the layer factors of neighbouring wall points (grade_layer_factors).
   double layer_factor_gradation = 1.04;
+  // The bodies' stacks start at the metric's normal spacing where it is coarser than the case's
+  // first height h0 (CaseBody::first_height_scale, growth unchanged): at a wall point the factor
+  // g = s / h0, s the smallest normal spacing of the segments it lies on, at least 1 and at
+  // most the shorter neighbouring piece over h0 (a first cell no taller than the wall is long:
+  // the stack then is that one cell), graded along the loop by first_height_gradation
+  // (grade_layer_factors, the finer spreading). Unmeasured segments keep g = 1.
+  bool metric_first_height = false;
+  double first_height_gradation = 1.1;  // > 1: largest ratio of neighbouring points' factors
+  // Outer-boundary segments with these markers (the far field's) also merge where the metric
+  // asks for a coarser spacing than the case's polygon (merged_outer_points). Splitting alone
+  // never coarsens, and a 100-chord circle of 128 segments holds the voxels beside it at half a
+  // segment (2.4 chords) where the drag goal's metric asks for 14-20: a fifth of a 22k-cell
+  // adapted mesh. Empty: the outer loop is only split.
+  std::vector<std::string> merge_markers;
 };
 
 // Neighbouring viscous stacks pair their levels one to one in a strip, so a factor jumping from
@@ -70,6 +91,27 @@ struct SurfaceSpacingOptions {
 // spreading: the unsplit side gets finer layers, the split side keeps the ones its pieces ask
 // for. Throws InputError unless ratio > 1.
 void grade_layer_factors(std::vector<double>& factors, double ratio);
+
+// The first-height factors of metric_first_height for a loop whose segment i (loop[i] ->
+// loop[i + 1]) splits into pieces[i] equal pieces and asks for normal_spacing[i] (infinite:
+// unmeasured): one per point of the split loop, in its order (segment i's original point, then
+// its pieces[i] - 1 new ones), graded by `ratio`. InputError on mismatched sizes, a segment of
+// fewer than one piece, a first height <= 0 or ratio <= 1.
+std::vector<double> metric_first_height_factors(std::span<const Vec2> loop, std::span<const Index> pieces,
+                                                std::span<const double> normal_spacing,
+                                                double first_height, double ratio);
+
+// The points of a closed loop kept when consecutive segments merge where the metric allows it
+// (indices into loop, increasing). Segment i (loop[i] -> loop[i + 1]) may merge when
+// mergeable[i]; a point stays when a segment beside it may not, or when the loop turns there by
+// more than corner_deg (a box's corners: merging would cut the domain). Between kept points the
+// walk takes groups of consecutive segments whose summed metric length stays at most 1 (the
+// merged segment is no longer than the metric asks; NaN: the segment stays alone), each group at
+// most `gradation` times as many segments as the one before it (rounded up), so the merged
+// spacing grows gradually away from the kept points. Point 0 always stays. InputError on sizes
+// that do not match, gradation <= 1, or a negative metric length.
+std::vector<Index> merged_outer_points(std::span<const Vec2> loop, std::span<const double> metric_length,
+                                       std::span<const char> mergeable, double corner_deg, double gradation);
 
 // The metric seen along one closed loop's segments.
 struct SegmentMetric {
@@ -82,8 +124,11 @@ struct SegmentMetric {
 // segment's length; the mesher's points on a segment are computed, not exact).
 // With corner_deg > 0 the edges may lie on the loop's curve instead (a previous cycle split on
 // it): the tolerance grows to 1.5 times the curve's largest distance from each chord.
+// With chords, a boundary edge joining two loop vertices across several segments (merged by
+// a previous cycle, merged_outer_points) measures each segment it spans, along that segment,
+// in the metric of the cell beside it; without, such edges are not on any segment.
 SegmentMetric measure_segments(const Mesh& mesh, std::span<const Metric> metric,
-                               std::span<const Vec2> loop, double corner_deg = 0.0);
+                               std::span<const Vec2> loop, double corner_deg = 0.0, bool chords = false);
 
 // Pieces per segment (step 2 and 3 above; a NaN metric length keeps the segment whole). For
 // neighbours i, j with pieces of length h = L / n and r = max(gradation, L_j / L_i):
@@ -111,18 +156,24 @@ struct SurfaceSpacingStats {
   // The metric's normal spacing at the wall: smallest and median over segments, and the smallest
   // first-layer height of the bodies, to compare (layers finer than the metric there already).
   double min_normal_spacing = 0.0, median_normal_spacing = 0.0, first_height = 0.0;
+  // metric_first_height: the factors g of the first height over all bodies' wall points.
+  double min_first_height_factor = 1.0, median_first_height_factor = 1.0, max_first_height_factor = 1.0;
   Index outer_segments = 0, outer_pieces = 0;  // the outer loop before and after splitting
+  Index outer_merged = 0;  // outer segments that merge_markers merged away
 };
 
 // The case with every body's loop file rewritten into `dir` (created if needed) as
 // `<stem>_surface.dat`, its segments split by segment_pieces on the metric `metric` of `mesh`
 // (the previous cycle's mesh and the metric its solution asks for), each body segment's metric
-// length raised to turn_pieces when options.max_turn_deg > 0, and each body's layer_scale set
-// when options.split_layers. Bodies without a loop on the
-// mesh's boundary, or with no wall edges matched, keep their segments. With options.outer the
-// outer boundary's segments are split the same way, its loop (generated or read) written to
-// `dir/outer_surface.dat` with its boundary names and the case's outer made that file (kept as it
-// is when no segment splits). A body file must hold one loop (InputError otherwise).
+// length raised to turn_pieces when options.max_turn_deg > 0, each body's layer_scale set
+// when options.split_layers and its first_height_scale when options.metric_first_height.
+// Bodies without a loop on the mesh's boundary, or with no wall edges matched, keep their
+// segments. With options.outer the outer boundary's segments are split the same way (and, with
+// merge_markers, merged by merged_outer_points, measured across the previous cycle's chords),
+// its loop (generated or read) written to `dir/outer_surface.dat` with its boundary names and
+// the case's outer made that file (kept as it is when nothing splits or merges); after a merge
+// the case's root_margin grows so that the free band outside the loop is four of its longest
+// segments wide. A body file must hold one loop (InputError otherwise).
 Case surface_refined_case(const Case& base, const Mesh& mesh, std::span<const Metric> metric,
                           const SurfaceSpacingOptions& options, const std::filesystem::path& dir,
                           SurfaceSpacingStats* stats = nullptr);

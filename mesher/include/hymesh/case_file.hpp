@@ -32,6 +32,9 @@ struct CaseBody {
   // the growth rate at that point's stack (Loop::layer_scale); empty: 1. build_geometry throws InputError when the file
   // holds more than one loop or another number of points.
   std::vector<double> layer_scale;
+  // Not a case.toml key either: per point as layer_scale, the factor of the first height alone
+  // (Loop::first_height_scale); empty: 1.
+  std::vector<double> first_height_scale;
 };
 
 struct OuterBoundary {
@@ -61,6 +64,12 @@ struct CaseMeshOptions {
   OutputForm output = OutputForm::polygon;
   std::vector<std::string> formats{"h5"};  // extensions of the mesh files to write
   double root_margin = 0.05;  // the root voxel is the geometry's box grown by this fraction
+  // Not a case.toml key: set in memory by the adaptation loop when it merges far-field segments
+  // (adapt/surface_spacing.hpp). > root_margin: the root box grows to this margin so that the
+  // long merged segments get voxels of their own length beside them (outer_sources caps them at
+  // a quarter of the free band), while the outer sources of segments shorter than 4 x the
+  // root_margin band still reach only that band (outer_sources' reach), as without it.
+  double outer_margin = 0.0;
 };
 
 struct Case {

@@ -29,6 +29,12 @@ struct Loop {
   // keep the height and the normal spacing per wall distance grows finer with the wall
   // (adapt/surface_spacing.hpp).
   std::vector<double> layer_scale;
+  // Per point (empty: 1 everywhere): a factor g of the first height alone, growth and layer cap
+  // unchanged (on top of layer_scale: first height first_height * f * g). The adaptation loop
+  // raises it where the solution's metric asks for a coarser wall-normal spacing than the case's
+  // first height (adapt/surface_spacing.hpp), so that the stack reaches unit aspect ratio in
+  // fewer layers there.
+  std::vector<double> first_height_scale;
   // Where the points came from, for messages: the file (empty when generated in code) and the
   // file line of each point (empty, or one per point).
   std::string source;

@@ -97,8 +97,11 @@ std::vector<MetricSource> case_sources(const Case& c, const Geometry& geometry);
 // Sources along the outer loop for carving: voxels between the outer loop and the root box are
 // at most the outer segment length and a quarter of the free band, so the voxels that carving
 // cuts at the outer loop never reach the root box (the carved front stays one closed loop
-// around the gap; cut voxels on the box side would open it).
-std::vector<MetricSource> outer_sources(const Geometry& geometry, const Box& root);
+// around the gap; cut voxels on the box side would open it). Each source covers its segment grown
+// by the band; with reach > 0 by min(band, max(reach, 4 x its length)) instead, so that a root
+// box grown for long segments (CaseMeshOptions::outer_margin) does not spread the short ones'
+// spacing over the whole domain.
+std::vector<MetricSource> outer_sources(const Geometry& geometry, const Box& root, double reach = 0.0);
 
 // Sources along the viscous fronts (see the top of this file).
 std::vector<MetricSource> front_sources(const ViscousResult& v, double reach);
