@@ -172,8 +172,8 @@ struct SurfaceSpacingStats {
 // merge_markers, merged by merged_outer_points, measured across the previous cycle's chords),
 // its loop (generated or read) written to `dir/outer_surface.dat` with its boundary names and
 // the case's outer made that file (kept as it is when nothing splits or merges); after a merge
-// the case's root_margin grows so that the free band outside the loop is four of its longest
-// segments wide. A body file must hold one loop (InputError otherwise).
+// the case's mesh.outer_margin grows the root box so that the free band outside the loop is
+// four of its longest segments wide. A body file must hold one loop (InputError otherwise).
 Case surface_refined_case(const Case& base, const Mesh& mesh, std::span<const Metric> metric,
                           const SurfaceSpacingOptions& options, const std::filesystem::path& dir,
                           SurfaceSpacingStats* stats = nullptr);
