@@ -186,11 +186,12 @@ void run_adapt(const AdaptArgs& a) {
     options.surface.metric_first_height = a.first_height == "metric";
   }
   options.farfield_merge = options.farfield_merge || a.farfield_merge;
-  if (options.farfield_merge && !options.surface_from_metric)
+  // Both act where the adapted cycles rebuild the wall; uniform levels use neither.
+  if (a.uniform_levels.empty() && options.farfield_merge && !options.surface_from_metric)
     throw InputError(a.farfield_merge ? "--farfield-merge" : "[adapt] farfield_merge",
                      "needs the metric surface spacing (surface_spacing = \"metric\"): the outer "
                      "loop is rebuilt where the wall is split");
-  if (options.surface.metric_first_height && !options.surface_from_metric)
+  if (a.uniform_levels.empty() && options.surface.metric_first_height && !options.surface_from_metric)
     throw InputError(a.first_height.empty() ? "[adapt] first_height" : "--first-height",
                      "'metric' needs the metric surface spacing (surface_spacing = \"metric\"): the "
                      "first heights are set where the wall is split");

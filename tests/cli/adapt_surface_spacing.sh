@@ -23,6 +23,9 @@ grep -q "surface-spacing" "$tmp/bad.log" || { cat "$tmp/bad.log"; exit 1; }
 test ! -e "$tmp/bad/report.json"
 "$HYMESH" adapt "$SRC/cases/naca0012" -o "$tmp/lean" --cycles 2 --iterations 30 --threads 1 \
   --no-pictures --first-height metric --farfield-merge > /dev/null
+# The uniform sequence ignores both, so the geometry wall is no conflict there.
+"$HYMESH" adapt "$SRC/cases/naca0012_sharp" -o "$tmp/uniform" --uniform 1 --iterations 3 --threads 1 \
+  --no-pictures --surface-spacing geometry > /dev/null
 for bad in "--first-height wall" "--first-height metric --surface-spacing geometry" \
            "--farfield-merge --surface-spacing geometry"; do
   # shellcheck disable=SC2086
