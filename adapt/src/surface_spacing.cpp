@@ -89,6 +89,18 @@ SegmentMetric measure_segments(const Mesh& mesh, std::span<const Metric> metric,
   auto inside = [](const Box& bx, Vec2 p) {
     return p.x >= bx.lo.x && p.x <= bx.hi.x && p.y >= bx.lo.y && p.y <= bx.hi.y;
   };
+  // Segment i seen along d in the metric of cell c: its metric length grows by |d|_M, its normal
+  // spacing is the smallest the cells beside it ask for across d.
+  const auto add_to_segment = [&](std::size_t i, Index c, Vec2 d) {
+    const Metric& m = metric[static_cast<std::size_t>(c)];
+    const double l = metric_length(m, d);
+    if (!std::isfinite(l))
+      throw InputError("surface spacing", fmt::format("cell {} has a non-finite metric at the boundary", c));
+    double& total = out.metric_length[i];
+    total = std::isnan(total) ? l : total + l;
+    const Vec2 t = normalized(d);
+    out.normal_spacing[i] = std::min(out.normal_spacing[i], 1.0 / metric_length(m, {-t.y, t.x}));
+  };
   std::vector<char> matched(mesh.boundary.size(), 0);
   for (std::size_t e = 0; e < mesh.boundary.size(); ++e) {
     const Index c = cell_of[e];
@@ -98,15 +110,7 @@ SegmentMetric measure_segments(const Mesh& mesh, std::span<const Metric> metric,
       if (!inside(boxes[i], p) || !inside(boxes[i], q)) continue;
       const Vec2 a = loop[i], b = loop[(i + 1) % n];
       if (distance_to_segment(p, a, b) > tol[i] || distance_to_segment(q, a, b) > tol[i]) continue;
-      const Metric& m = metric[static_cast<std::size_t>(c)];
-      const double l = metric_length(m, q - p);
-      if (!std::isfinite(l))
-        throw InputError("surface spacing",
-                         fmt::format("cell {} has a non-finite metric at the wall", c));
-      double& total = out.metric_length[i];
-      total = std::isnan(total) ? l : total + l;
-      const Vec2 t = normalized(q - p);
-      out.normal_spacing[i] = std::min(out.normal_spacing[i], 1.0 / metric_length(m, {-t.y, t.x}));
+      add_to_segment(i, c, q - p);
       matched[e] = 1;
       break;
     }
@@ -129,17 +133,9 @@ SegmentMetric measure_segments(const Mesh& mesh, std::span<const Metric> metric,
     const std::size_t forward = static_cast<std::size_t>((ib - ia + static_cast<std::ptrdiff_t>(n)) % static_cast<std::ptrdiff_t>(n));
     const std::size_t span = std::min(forward, n - forward);
     const std::size_t first = forward <= n - forward ? static_cast<std::size_t>(ia) : static_cast<std::size_t>(ib);
-    const Metric& m = metric[static_cast<std::size_t>(c)];
     for (std::size_t k = 0; k < span; ++k) {
       const std::size_t i = (first + k) % n;
-      const Vec2 d = loop[(i + 1) % n] - loop[i];
-      const double l = metric_length(m, d);
-      if (!std::isfinite(l))
-        throw InputError("surface spacing", fmt::format("cell {} has a non-finite metric at the boundary", c));
-      double& total = out.metric_length[i];
-      total = std::isnan(total) ? l : total + l;
-      const Vec2 t = normalized(d);
-      out.normal_spacing[i] = std::min(out.normal_spacing[i], 1.0 / metric_length(m, {-t.y, t.x}));
+      add_to_segment(i, c, loop[(i + 1) % n] - loop[i]);
     }
   }
   return out;

@@ -191,6 +191,8 @@ PipelineResult run_pipeline(const Case& c, Stage last, const PipelineOptions& op
     r.geometry_report = validate_geometry(r.geometry);
   });
   const bool layers = last != Stage::background;
+  // The root box's margin: the case's, or the larger one a merged far field asks for.
+  const double root_margin = std::max(c.mesh.root_margin, c.mesh.outer_margin);
   const ViscousOptions& viscous = options.viscous ? *options.viscous : c.viscous;
   if (layers) timed("viscous", [&] { r.viscous = extrude_layers(r.geometry, viscous); });
   timed("sources", [&] {
@@ -205,8 +207,7 @@ PipelineResult run_pipeline(const Case& c, Stage last, const PipelineOptions& op
       const double reach = c.mesh.outer_margin > c.mesh.root_margin
                                ? c.mesh.root_margin * std::max(b.width(), b.height())
                                : 0.0;
-      std::vector<MetricSource> more = outer_sources(
-          r.geometry, background_root_box(r.geometry, std::max(c.mesh.root_margin, c.mesh.outer_margin)), reach);
+      std::vector<MetricSource> more = outer_sources(r.geometry, background_root_box(r.geometry, root_margin), reach);
       r.sources.insert(r.sources.end(), more.begin(), more.end());
     }
     r.sources.insert(r.sources.end(), options.extra_sources.begin(), options.extra_sources.end());
@@ -217,7 +218,7 @@ PipelineResult run_pipeline(const Case& c, Stage last, const PipelineOptions& op
     return r;
   }
   timed("tree", [&] {
-    r.tree.emplace(build_split_tree(background_root_box(r.geometry, std::max(c.mesh.root_margin, c.mesh.outer_margin)), r.sources,
+    r.tree.emplace(build_split_tree(background_root_box(r.geometry, root_margin), r.sources,
                                     c.mesh.tree, &r.tree_stats));
   });
   timed("tree_check", [&] {
