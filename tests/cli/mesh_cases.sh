@@ -10,7 +10,7 @@ work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 
 reports=()
-for c in naca0012 naca0012_sharp naca0012_biplane rae2822 30p30n fuelcell; do
+for c in naca0012 naca0012_sharp naca0012_biplane rae2822 30p30n fuelcell naca2412 step_m2; do
   "$hymesh" mesh "$src/cases/$c" -o "$work/$c" > "$work/$c.log"
   for f in mesh.h5 mesh.xdmf mesh.png report.json; do
     test -s "$work/$c/$f" || { echo "$c: missing $f"; exit 1; }
