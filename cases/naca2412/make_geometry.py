@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Writes naca2412_blunt.dat: NACA 2412 from the NACA four-digit formulas (Abbott and von
-Doenhoff, Theory of Wing Sections, section 6.4), in the form of ../naca0012/naca0012_blunt.dat.
+Doenhoff, Theory of Wing Sections, chapter 6), in the form of ../naca0012/naca0012_blunt.dat.
 
 Mean line (m = 0.02, p = 0.4):
     yc = m/p^2 (2 p x - x^2)                 for x <= p
