@@ -5,11 +5,10 @@
 #include <cstdint>
 #include <limits>
 
+#include "hymesh/index.hpp"
 #include "hymesh/vec2.hpp"
 
 namespace hymesh {
-
-using Index = std::int32_t;
 
 struct Box {
   Vec2 lo{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};

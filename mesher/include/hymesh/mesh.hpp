@@ -19,11 +19,11 @@
 #include <string_view>
 #include <vector>
 
+#include "hymesh/index.hpp"
 #include "hymesh/vec2.hpp"
 
 namespace hymesh {
 
-using Index = std::int32_t;
 inline constexpr Index kNoCell = -1;
 inline constexpr int kNoMarker = -1;
 
