@@ -1,11 +1,19 @@
 include(GoogleTest)
+
+# What the tests share: the PNG reader of the picture tests.
+add_library(hymesh_test_support STATIC support/png_image.cpp)
+target_include_directories(hymesh_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(hymesh_test_support PUBLIC hymesh_mesher PRIVATE PkgConfig::CAIRO)
+hymesh_warnings(hymesh_test_support)
+
 # One test driver per module source file: tests/<module>/test_<concept>.cpp.
 function(hymesh_test_dir dir lib)
   file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/test_*.cpp)
   foreach(src ${tests})
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
-    target_link_libraries(${name} PRIVATE ${lib} GTest::gtest GTest::gtest_main)
+    target_link_libraries(${name} PRIVATE ${lib} hymesh_pictures hymesh_test_support GTest::gtest
+      GTest::gtest_main)
     target_compile_definitions(${name} PRIVATE
       HYMESH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
       HYMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -33,7 +41,7 @@ if(HYMESH_BENCH)
   foreach(src ${benches})
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
-    target_link_libraries(${name} PRIVATE hymesh_adapt benchmark::benchmark)
+    target_link_libraries(${name} PRIVATE hymesh_adapt hymesh_pictures benchmark::benchmark)
     hymesh_warnings(${name})
   endforeach()
 endif()

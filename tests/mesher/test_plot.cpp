@@ -8,6 +8,7 @@
 
 #include "hymesh/error.hpp"
 #include "hymesh/plot.hpp"
+#include "png_image.hpp"
 
 using namespace hymesh;
 namespace fs = std::filesystem;

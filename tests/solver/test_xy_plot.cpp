@@ -6,8 +6,8 @@
 #include <unistd.h>
 
 #include "hymesh/error.hpp"
-#include "hymesh/plot.hpp"
 #include "hymesh/xy_plot.hpp"
+#include "png_image.hpp"
 
 using namespace hymesh;
 namespace fs = std::filesystem;

@@ -27,6 +27,7 @@
 #include "hymesh/case_file.hpp"
 #include "hymesh/geometry.hpp"
 #include "hymesh/geometry_check.hpp"
+#include "hymesh/memory.hpp"  // keep_freed_memory_for_reuse, for the programs that run the chain
 #include "hymesh/mesh.hpp"
 #include "hymesh/metric.hpp"
 #include "hymesh/split_tree.hpp"
@@ -105,14 +106,6 @@ std::vector<MetricSource> outer_sources(const Geometry& geometry, const Box& roo
 
 // Sources along the viscous fronts (see the top of this file).
 std::vector<MetricSource> front_sources(const ViscousResult& v, double reach);
-
-// For programs that mesh or check large meshes (call once, first): freed memory stays in the
-// process's heap for the next stage instead of going back to the system. Each stage allocates
-// and frees arrays of tens of megabytes; with glibc's defaults each of them is a fresh mapping
-// whose first touch page-faults every page again (on a virtual machine about a third of the
-// checks' time at 10^6 cells). On Linux the heap's next 1 GiB is also marked for transparent
-// huge pages (a hint). Does nothing where the C library has no such settings.
-void keep_freed_memory_for_reuse();
 
 PipelineResult run_pipeline(const Case& c, Stage last = Stage::full,
                             const PipelineOptions& options = {});

@@ -42,19 +42,6 @@ PlotWindow default_window(const Mesh& mesh);
 // length, or when the file cannot be written.
 void write_mesh_png(const std::filesystem::path& path, const Mesh& mesh, const PlotOptions& options);
 
-// A PNG read back (for tests and picture checks): 8-bit RGB, row-major from the top-left.
-struct RgbImage {
-  int width = 0, height = 0;
-  std::vector<std::uint8_t> rgb;  // 3 bytes per pixel
-  std::array<std::uint8_t, 3> pixel(int x, int y) const {
-    const std::size_t i = 3 * (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
-                               static_cast<std::size_t>(x));
-    return {rgb[i], rgb[i + 1], rgb[i + 2]};
-  }
-};
-// Throws InputError when the file is missing or not a PNG.
-RgbImage read_png(const std::filesystem::path& path);
-
 // The fill and edge colours of a region's cells, 8-bit RGB (light fills, dark edges).
 std::array<std::uint8_t, 3> region_fill_rgb(Region r);
 std::array<std::uint8_t, 3> region_edge_rgb(Region r);

@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "hymesh/box.hpp"
+#include "hymesh/memory.hpp"
 #include "hymesh/metric.hpp"
 
 namespace hymesh {
@@ -59,23 +60,6 @@ struct SplitNode {
 };
 
 static_assert(sizeof(SplitNode) == 20, "the node pool stores 20 bytes per voxel");
-
-// The node pool's allocator. Building a tree touches tens of bytes of fresh memory per leaf as
-// the pool doubles; with 4 KiB pages the first touches (page faults) took a quarter of the
-// build time. On Linux, pools of 256 KiB and more therefore get a mapping of their own, rounded
-// up to 2 MiB and marked for transparent huge pages (a hint: where refused, ordinary pages), and
-// go back to the system when the pool outgrows them. Elsewhere, and for small pools,
-// std::allocator.
-template <class T>
-struct NodePoolAllocator {
-  using value_type = T;
-  NodePoolAllocator() = default;
-  template <class U>
-  NodePoolAllocator(const NodePoolAllocator<U>&) {}
-  T* allocate(std::size_t n);
-  void deallocate(T* p, std::size_t n);
-  friend bool operator==(const NodePoolAllocator&, const NodePoolAllocator&) { return true; }
-};
 
 struct SplitTreeOptions {
   // Largest allowed width/height (or height/width) of a leaf. The tree makes powers of two, so the

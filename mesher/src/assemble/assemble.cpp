@@ -8,8 +8,8 @@
 #include "hymesh/io.hpp"
 #include "hymesh/predicates.hpp"
 #include "hymesh/segment_tree.hpp"
-#include "io_common.hpp"
-#include "point_key.hpp"
+#include "io/io_common.hpp"
+#include "core/point_key.hpp"
 
 namespace hymesh {
 

@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdint>
-#include <cstdlib>
 #include <ctime>
 
 #include "hymesh/assemble.hpp"
@@ -12,40 +10,7 @@
 #include "hymesh/carve.hpp"
 #include "hymesh/io.hpp"
 
-#if defined(__GLIBC__)
-#include <malloc.h>
-#endif
-#if defined(__linux__)
-#include <sys/mman.h>
-#include <unistd.h>
-#endif
-
 namespace hymesh {
-
-void keep_freed_memory_for_reuse() {
-#if defined(__GLIBC__)
-  // 1 GiB: arrays below it come from the heap and are reused; the heap is not trimmed below it.
-  constexpr std::size_t kLarge = std::size_t{1} << 30;
-  mallopt(M_MMAP_THRESHOLD, static_cast<int>(kLarge));
-  mallopt(M_TRIM_THRESHOLD, static_cast<int>(kLarge));
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-  // The heap grows by kLarge at once (address space only: pages are touched as used), and the
-  // growth is marked for transparent huge pages: one fault per 2 MiB instead of 512. Where the
-  // kernel refuses, the pages are ordinary ones.
-  mallopt(M_TOP_PAD, static_cast<int>(kLarge));
-  const auto before = reinterpret_cast<std::uintptr_t>(sbrk(0));
-  // Larger than what is left at the top of the heap, so that the heap grows now. volatile:
-  // without it GCC -O3 deletes the unused malloc/free pair, the heap never grew before the
-  // madvise and the hint never applied (THPeligible 0; ~10.7k faults per 1e5-cell run, 1.8k with).
-  void* volatile probe = std::malloc(std::size_t{8} << 20);
-  const auto after = reinterpret_cast<std::uintptr_t>(sbrk(0));
-  constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
-  const std::uintptr_t lo = (before + kHuge - 1) / kHuge * kHuge;
-  if (after > lo + kHuge) madvise(reinterpret_cast<void*>(lo), after - lo, MADV_HUGEPAGE);
-  std::free(probe);
-#endif
-#endif
-}
 
 std::string_view stage_name(Stage s) {
   switch (s) {

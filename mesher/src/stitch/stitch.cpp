@@ -9,8 +9,8 @@
 #include "hymesh/error.hpp"
 #include "hymesh/predicates.hpp"
 #include "hymesh/segment_tree.hpp"
-#include "carve_detail.hpp"
-#include "point_key.hpp"
+#include "carve/carve_detail.hpp"
+#include "core/point_key.hpp"
 #include "stitch_cdt.hpp"
 
 namespace hymesh {

@@ -6,7 +6,7 @@
 #include <omp.h>
 #endif
 
-#include "point_key.hpp"
+#include "core/point_key.hpp"
 
 namespace hymesh {
 
