@@ -10,6 +10,8 @@
 #include "hymesh/segment_tree.hpp"
 #include "io/io_common.hpp"
 #include "core/point_key.hpp"
+#include "core/adjacency.hpp"
+#include "core/edge_key.hpp"
 
 namespace hymesh {
 
@@ -58,10 +60,7 @@ private:
   std::vector<Index> slots_;
 };
 
-inline std::uint64_t directed_key(Index a, Index b) {
-  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
-         static_cast<std::uint32_t>(b);
-}
+using detail::directed_key;
 
 // The marker name of the geometry segment that edge a-b lies on, or null.
 class GeometryMarkers {
@@ -171,16 +170,8 @@ Mesh assemble_mesh(std::span<const Mesh* const> parts, const AssembleOptions& op
   // Open cell edges: those no other cell uses, in either direction (an edge used twice the same
   // way counts as used). Cells around each node (CSR) make this one scan of a few cells per edge
   // instead of hashing every edge; edge i of cell c is flagged at cell_offsets[c] + i.
-  const Index np = out.num_points(), nc = out.num_cells();
-  std::vector<Index> around_offsets(static_cast<std::size_t>(np) + 1, 0), around;
-  for (Index v : out.cell_nodes) ++around_offsets[v + 1];
-  for (Index v = 0; v < np; ++v) around_offsets[v + 1] += around_offsets[v];
-  around.resize(out.cell_nodes.size());
-  {
-    std::vector<Index> fill(around_offsets.begin(), around_offsets.end() - 1);
-    for (Index c = 0; c < nc; ++c)
-      for (Index v : out.cell(c)) around[fill[v]++] = c;
-  }
+  const Index nc = out.num_cells();
+  const detail::NodeCells around = detail::build_node_cells(out);
   std::vector<char> open(out.cell_nodes.size(), 0);
 #pragma omp parallel for schedule(static, 4096)
   for (Index c = 0; c < nc; ++c) {
@@ -189,8 +180,8 @@ Mesh assemble_mesh(std::span<const Mesh* const> parts, const AssembleOptions& op
     for (std::size_t i = 0; i < n; ++i) {
       const Index a = nodes[i], b = nodes[(i + 1) % n];
       int uses = 0;
-      for (Index k = around_offsets[a]; k < around_offsets[a + 1]; ++k) {
-        const auto other = out.cell(around[k]);
+      for (const Index d : around.at(a)) {
+        const auto other = out.cell(d);
         const std::size_t m = other.size();
         for (std::size_t j = 0; j < m; ++j) {
           if (other[j] != a) continue;

@@ -12,15 +12,14 @@
 #include "hymesh/error.hpp"
 #include "hymesh/predicates.hpp"
 #include "hymesh/segment_tree.hpp"
+#include "core/adjacency.hpp"
+#include "core/edge_key.hpp"
 
 namespace hymesh {
 
 namespace {
 
-inline std::uint64_t directed_key(Index a, Index b) {
-  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
-         static_cast<std::uint32_t>(b);
-}
+using detail::directed_key;
 
 // Closed segment [p, q] meets the closed axis-aligned box: an endpoint inside, or a crossing of
 // one of the four sides (exact predicates; the box corners are the given doubles).
@@ -132,29 +131,18 @@ namespace detail {
 EdgeCells::EdgeCells(const Mesh& mesh) : mesh_(mesh) {
   const Index np = mesh.num_points();
   const Index nc = mesh.num_cells();
-  offsets_.assign(static_cast<std::size_t>(np) + 1, 0);
   for (Index v : mesh.cell_nodes)
     if (v < 0 || v >= np)
       throw InputError("background mesh", fmt::format("cell node {} out of range [0, {})", v, np));
-  for (Index v : mesh.cell_nodes) ++offsets_[v + 1];
-  for (Index v = 0; v < np; ++v) offsets_[v + 1] += offsets_[v];
   const std::size_t entries = mesh.cell_nodes.size();
-  cells_.resize(entries);
   // Each entry's successor in its cell, for the matching only: freed before the carve's own
   // arrays are allocated, which reuse its memory.
   std::vector<Index> next(entries);
-  {
-    std::vector<Index> fill(offsets_.begin(), offsets_.end() - 1);
-    for (Index c = 0; c < nc; ++c) {
-      const Index* nodes = mesh.cell_nodes.data() + mesh.cell_offsets[c];
-      const Index n = mesh.cell_size(c);
-      for (Index i = 0; i < n; ++i) {
-        const Index k = fill[nodes[i]]++;
-        cells_[k] = c;
-        next[k] = nodes[i + 1 == n ? 0 : i + 1];
-      }
-    }
-  }
+  around_ = build_node_cells(mesh, [&](Index k, Index, std::span<const Index> nodes, Index i) {
+    next[k] = nodes[i + 1 == static_cast<Index>(nodes.size()) ? 0 : i + 1];
+  });
+  const std::vector<Index>& offsets = around_.offsets;
+  const std::vector<Index>& cells = around_.cells;
   // The cell across edge a -> b of cell c: the other cell with b next to a, in either direction:
   // b -> a (the one of a consistently oriented mesh: an entry at b followed by a) or a -> b.
   // Only the entries at a and b are read, no cell's node list; arrays of this size are fresh
@@ -174,10 +162,10 @@ EdgeCells::EdgeCells(const Mesh& mesh) : mesh_(mesh) {
                                        a, b, c, found, d));
         found = d;
       };
-      for (Index k = offsets_[b]; k < offsets_[b + 1]; ++k)
-        if (next[k] == a && cells_[k] != c) take(cells_[k]);
-      for (Index k = offsets_[a]; k < offsets_[a + 1]; ++k)
-        if (next[k] == b && cells_[k] != c) take(cells_[k]);
+      for (Index k = offsets[b]; k < offsets[b + 1]; ++k)
+        if (next[k] == a && cells[k] != c) take(cells[k]);
+      for (Index k = offsets[a]; k < offsets[a + 1]; ++k)
+        if (next[k] == b && cells[k] != c) take(cells[k]);
       across_[first + i] = found;
     }
   }
@@ -195,10 +183,10 @@ Index EdgeCells::neighbour(Index c, Index a, Index b) const {
 }
 
 Index EdgeCells::owner(Index a, Index b) const {
-  for (Index k = offsets_[a]; k < offsets_[a + 1]; ++k) {
-    const auto nodes = mesh_.cell(cells_[k]);
+  for (const Index c : around_.at(a)) {
+    const auto nodes = mesh_.cell(c);
     for (std::size_t i = 0; i < nodes.size(); ++i)
-      if (nodes[i] == a && nodes[i + 1 == nodes.size() ? 0 : i + 1] == b) return cells_[k];
+      if (nodes[i] == a && nodes[i + 1 == nodes.size() ? 0 : i + 1] == b) return c;
   }
   return kNoCell;
 }

@@ -10,6 +10,7 @@
 
 #include "hymesh/carve.hpp"
 #include "hymesh/mesh.hpp"
+#include "core/adjacency.hpp"
 
 namespace hymesh::detail {
 
@@ -35,14 +36,11 @@ public:
   // The cell with the directed edge a -> b, or kNoCell.
   Index owner(Index a, Index b) const;
   // The cells having node v.
-  std::span<const Index> cells_at(Index v) const {
-    return {cells_.data() + offsets_[v], static_cast<std::size_t>(offsets_[v + 1] - offsets_[v])};
-  }
+  std::span<const Index> cells_at(Index v) const { return around_.at(v); }
 
 private:
   const Mesh& mesh_;
-  // Per node v, entries offsets_[v] .. offsets_[v + 1]: the cells having v.
-  std::vector<Index> offsets_, cells_;
+  NodeCells around_;  // the cells having each node
   std::vector<Index> across_;  // per cell_nodes entry, see across()
 };
 

@@ -5,6 +5,7 @@
 #include <unordered_map>
 
 #include "hymesh/error.hpp"
+#include "core/edge_key.hpp"
 
 namespace hymesh {
 
@@ -80,14 +81,7 @@ Vec2 cell_centroid(const Mesh& mesh, Index c) {
   return o + moment / (3.0 * twice);
 }
 
-namespace {
-// Undirected edge key: the two node ids packed into 64 bits, smaller first.
-inline std::uint64_t edge_key(Index a, Index b) {
-  const auto lo = static_cast<std::uint32_t>(std::min(a, b));
-  const auto hi = static_cast<std::uint32_t>(std::max(a, b));
-  return (static_cast<std::uint64_t>(hi) << 32) | lo;
-}
-}  // namespace
+using detail::undirected_key;
 
 Faces build_faces(const Mesh& mesh) {
   struct Half {
@@ -108,7 +102,7 @@ Faces build_faces(const Mesh& mesh) {
       const Index a = nodes[i];
       const Index b = nodes[(i + 1) % nodes.size()];
       if (a == b) throw InputError(fmt::format("cell {}", c), fmt::format("repeated node {}", a));
-      auto [it, inserted] = face_of_edge.try_emplace(edge_key(a, b), static_cast<Index>(first.size()));
+      auto [it, inserted] = face_of_edge.try_emplace(undirected_key(a, b), static_cast<Index>(first.size()));
       if (inserted) {
         first.push_back({c, a, b});
         second.push_back(kNoCell);
@@ -130,7 +124,7 @@ Faces build_faces(const Mesh& mesh) {
 
   std::unordered_map<std::uint64_t, int> marker_of_edge;
   marker_of_edge.reserve(mesh.boundary.size());
-  for (const auto& e : mesh.boundary) marker_of_edge[edge_key(e.a, e.b)] = e.marker;
+  for (const auto& e : mesh.boundary) marker_of_edge[undirected_key(e.a, e.b)] = e.marker;
 
   Faces faces;
   const std::size_t nf = first.size();
@@ -148,7 +142,7 @@ Faces build_faces(const Mesh& mesh) {
   faces.num_interior = faces.num_faces();
   for (std::size_t f = 0; f < nf; ++f) {
     if (second[f] != kNoCell) continue;
-    const auto it = marker_of_edge.find(edge_key(first[f].a, first[f].b));
+    const auto it = marker_of_edge.find(undirected_key(first[f].a, first[f].b));
     if (it == marker_of_edge.end() || it->second == kNoMarker)
       throw InputError(fmt::format("cell {}", first[f].cell),
                        fmt::format("edge {}-{} lies on the boundary but no marked boundary edge "
@@ -167,16 +161,16 @@ Index mark_open_edges(Mesh& mesh, std::string_view name) {
   uses.reserve(mesh.cell_nodes.size());
   for (Index c = 0; c < mesh.num_cells(); ++c) {
     const auto nodes = mesh.cell(c);
-    for (std::size_t i = 0; i < nodes.size(); ++i) ++uses[edge_key(nodes[i], nodes[(i + 1) % nodes.size()])];
+    for (std::size_t i = 0; i < nodes.size(); ++i) ++uses[undirected_key(nodes[i], nodes[(i + 1) % nodes.size()])];
   }
-  for (const auto& e : mesh.boundary) uses[edge_key(e.a, e.b)] += 2;  // already marked
+  for (const auto& e : mesh.boundary) uses[undirected_key(e.a, e.b)] += 2;  // already marked
   const int marker = mesh.marker_id(name);
   Index added = 0;
   for (Index c = 0; c < mesh.num_cells(); ++c) {
     const auto nodes = mesh.cell(c);
     for (std::size_t i = 0; i < nodes.size(); ++i) {
       const Index a = nodes[i], b = nodes[(i + 1) % nodes.size()];
-      if (uses[edge_key(a, b)] == 1) {
+      if (uses[undirected_key(a, b)] == 1) {
         mesh.add_boundary_edge(a, b, marker);
         ++added;
       }

@@ -10,6 +10,7 @@
 #include "hymesh/io.hpp"
 #include "hymesh/predicates.hpp"
 #include "io_writer_common.hpp"
+#include "core/edge_key.hpp"
 
 namespace hymesh::io_detail {
 
@@ -110,11 +111,7 @@ double parse_real(const TextReader& in, std::string_view token, std::string_view
 
 namespace {
 
-inline std::uint64_t edge_key(Index a, Index b) {
-  const auto lo = static_cast<std::uint32_t>(std::min(a, b));
-  const auto hi = static_cast<std::uint32_t>(std::max(a, b));
-  return (static_cast<std::uint64_t>(hi) << 32) | lo;
-}
+using detail::undirected_key;
 
 // +1 counter-clockwise, -1 clockwise, 0 degenerate. For a simple polygon the turn at its
 // lexicographically lowest vertex (a vertex of its convex hull) has the polygon's orientation.
@@ -233,7 +230,7 @@ void orient_boundary_by_cells(Mesh& mesh, std::span<const long> edge_lines, cons
   std::vector<Index> next_same(ne, -1);
   for (std::size_t k = 0; k < ne; ++k) {
     const auto [it, inserted] =
-        first_edge.try_emplace(edge_key(mesh.boundary[k].a, mesh.boundary[k].b), static_cast<Index>(k));
+        first_edge.try_emplace(undirected_key(mesh.boundary[k].a, mesh.boundary[k].b), static_cast<Index>(k));
     if (!inserted) {
       next_same[k] = it->second;
       it->second = static_cast<Index>(k);
@@ -245,7 +242,7 @@ void orient_boundary_by_cells(Mesh& mesh, std::span<const long> edge_lines, cons
     const std::size_t n = nodes.size();
     for (std::size_t i = 0; i < n; ++i) {
       const Index a = nodes[i], b = nodes[(i + 1) % n];
-      const auto it = first_edge.find(edge_key(a, b));
+      const auto it = first_edge.find(undirected_key(a, b));
       if (it == first_edge.end()) continue;
       for (Index k = it->second; k != -1; k = next_same[k]) {
         if (matched[k]) continue;  // an interior marker edge: the first cell decides

@@ -12,16 +12,13 @@
 #include "carve/carve_detail.hpp"
 #include "core/point_key.hpp"
 #include "stitch_cdt.hpp"
+#include "core/edge_key.hpp"
 
 namespace hymesh {
 
 namespace {
 
-inline std::uint64_t edge_key(Index a, Index b) {
-  const auto lo = static_cast<std::uint32_t>(std::min(a, b));
-  const auto hi = static_cast<std::uint32_t>(std::max(a, b));
-  return (static_cast<std::uint64_t>(hi) << 32) | lo;
-}
+using detail::undirected_key;
 
 double corner_angle(Vec2 o, Vec2 p, Vec2 q) {
   return std::atan2(std::abs(cross(p - o, q - o)), dot(p - o, q - o));
@@ -52,13 +49,13 @@ class FrontGeometry {
         wedges_[fill[v]++] = {loop[(i + n - 1) % n], loop[(i + 1) % n]};
         segments_.push_back({points[v], points[loop[(i + 1) % n]]});
         segment_ends_.push_back({v, loop[(i + 1) % n]});
-        edge_keys_.insert(edge_key(v, loop[(i + 1) % n]));
+        edge_keys_.insert(undirected_key(v, loop[(i + 1) % n]));
       }
     }
   }
 
   bool is_front_edge(Index a, Index b) const {
-    return a < num_points() && b < num_points() && edge_keys_.contains(edge_key(a, b));
+    return a < num_points() && b < num_points() && edge_keys_.contains(undirected_key(a, b));
   }
   Index num_points() const { return static_cast<Index>(points_.size()); }
 
@@ -194,12 +191,12 @@ StitchResult stitch_gap(std::span<const Vec2> points, std::span<const std::vecto
       if (a == b)
         throw InputError(fmt::format("front loop {} node {}", l, i),
                          fmt::format("point {} repeats consecutively", a));
-      front_edges.insert(edge_key(a, b));
+      front_edges.insert(undirected_key(a, b));
     }
     front_nodes += static_cast<Index>(loop.size());
   }
   for (const auto& e : boundary)
-    if (e.a < 0 || e.a >= np || e.b < 0 || e.b >= np || !front_edges.contains(edge_key(e.a, e.b)))
+    if (e.a < 0 || e.a >= np || e.b < 0 || e.b >= np || !front_edges.contains(undirected_key(e.a, e.b)))
       throw InputError("stitch boundary",
                        fmt::format("edge {}-{} is not a front edge", e.a, e.b));
 
