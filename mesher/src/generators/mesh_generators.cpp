@@ -138,7 +138,7 @@ Mesh ogrid(std::span<const Vec2> loop, const OgridOptions& opt) {
     // spacing, ~N^-2 apart) left the wall fanned by the normals and were pulled back together
     // toward far-field points as close as they were, so cells behind the trailing edge were up
     // to 404 and 858 times longer than wide at N 256 and 512 (the aspect ratio doubling with N)
-    // and the 525k-cell M 0.8 solve diverged there (solver/README.md, session 6). Now the cells
+    // and the 525k-cell M 0.8 solve diverged there (solver/README.md). Evenly by index, the cells
     // more than 2 chords from mid-chord stay within 4.1:1 at N 64-512.
     const double theta = 2.0 * std::numbers::pi * i / n;
     outer[i] = opt.center + opt.farfield_radius * Vec2{std::cos(theta), std::sin(theta)};

@@ -121,6 +121,134 @@ void read_viscous(const Reader& r, const toml::table& t, ViscousOptions& o) {
   o.max_skew = in_range("max_skew", o.max_skew, 0.0, true, 1.0, true);
 }
 
+// One [[body]].
+void read_body(const Reader& r, const toml::table& t, Case& c) {
+  r.allow(t, {"file", "name", "scale", "rotation", "translation", "boundary", "first_height",
+              "growth"},
+          "[[body]]");
+  CaseBody b;
+  const auto f = r.string(t, "file");
+  if (!f) throw InputError(r.at(t), "[[body]] needs 'file'");
+  b.file = c.dir / *f;
+  b.name = r.string(t, "name").value_or(std::filesystem::path(*f).stem().string());
+  b.scale = r.positive(t, "scale", 1.0);
+  b.rotation_deg = r.number(t, "rotation", 0.0);
+  b.translation = r.pair(t, "translation").value_or(Vec2{0.0, 0.0});
+  b.boundary = r.string(t, "boundary").value_or("wall");
+  b.first_height = r.non_negative(t, "first_height", 0.0);
+  b.growth = r.positive(t, "growth", 0.2);
+  c.bodies.push_back(std::move(b));
+}
+
+// [outer].
+void read_outer(const Reader& r, const toml::table& t, Case& c) {
+  r.allow(t, {"type", "distance", "segments", "boundary", "left", "right", "bottom", "top",
+              "file", "center"},
+          "[outer]");
+  const std::string type = r.string(t, "type").value_or("circle");
+  OuterBoundary& o = c.outer;
+  if (type == "circle") o.kind = OuterBoundary::Kind::circle;
+  else if (type == "box") o.kind = OuterBoundary::Kind::box;
+  else if (type == "file") o.kind = OuterBoundary::Kind::file;
+  else
+    throw InputError(r.at(*t.get("type")),
+                     fmt::format("[outer] type must be circle, box or file, got '{}'", type));
+  o.distance = r.positive(t, "distance", 100.0);
+  if (t.get("segments")) {
+    const double s = r.number(t, "segments", 0.0);
+    if (!(s >= 4.0 && s <= 1e7 && s == std::floor(s)))
+      throw InputError(r.at(*t.get("segments")), "'segments' must be an integer >= 4");
+    o.segments = static_cast<Index>(s);
+  }
+  o.boundary = r.string(t, "boundary").value_or("farfield");
+  o.left = r.string(t, "left").value_or("");
+  o.right = r.string(t, "right").value_or("");
+  o.bottom = r.string(t, "bottom").value_or("");
+  o.top = r.string(t, "top").value_or("");
+  o.center = r.pair(t, "center");
+  if (auto f = r.string(t, "file")) o.file = c.dir / *f;
+  if (o.kind == OuterBoundary::Kind::file && o.file.empty())
+    throw InputError(r.at(t), "[outer] type = \"file\" needs 'file'");
+}
+
+// One [[spacing_box]].
+void read_spacing_box(const Reader& r, const toml::table& t, Case& c) {
+  r.allow(t, {"min", "max", "spacing", "angle"}, "[[spacing_box]]");
+  SpacingBox s;
+  s.region = r.box(t, "[[spacing_box]]");
+  const toml::node* sp = t.get("spacing");
+  if (!sp) throw InputError(r.at(t), "[[spacing_box]] needs 'spacing' (h or [h_along, h_across])");
+  if (sp->is_number()) {
+    s.h_along = s.h_across = r.positive(t, "spacing", 1.0);
+  } else {
+    const Vec2 h = r.pair(t, "spacing").value();
+    s.h_along = h.x;
+    s.h_across = h.y;
+    if (!(h.x > 0.0 && h.y > 0.0)) throw InputError(r.at(*sp), "spacings must be positive");
+  }
+  s.angle_deg = r.number(t, "angle", 0.0);
+  c.spacing_boxes.push_back(s);
+}
+
+// One [[spacing_mesh]].
+void read_spacing_mesh(const Reader& r, const toml::table& t, Case& c) {
+  r.allow(t, {"file", "grow_percent", "grow_by"}, "[[spacing_mesh]]");
+  MeshSpacingSource m;
+  const auto f = r.string(t, "file");
+  if (!f) throw InputError(r.at(t), "[[spacing_mesh]] needs 'file'");
+  m.file = c.dir / *f;
+  m.extent.grow_percent = r.non_negative(t, "grow_percent", 0.0);
+  m.extent.grow_by = r.non_negative(t, "grow_by", 0.0);
+  c.spacing_meshes.push_back(m);
+}
+
+// [mesh].
+void read_mesh(const Reader& r, const toml::table& t, Case& c) {
+  r.allow(t, {"aspect_ratio_limit", "min_spacing", "max_spacing", "output", "formats",
+              "corner_gradation", "anisotropic_gradation", "cross_cell_gradation", "extent",
+              "extent_grow_percent", "extent_grow_by", "normal_ratio", "root_margin"},
+          "[mesh]");
+  CaseMeshOptions& m = c.mesh;
+  m.tree.aspect_ratio_limit = r.number(t, "aspect_ratio_limit", 4.0);
+  if (!(m.tree.aspect_ratio_limit >= 1.0 && m.tree.aspect_ratio_limit <= 128.0))
+    throw InputError(r.at(*t.get("aspect_ratio_limit")),
+                     "'aspect_ratio_limit' must be between 1 and 128");
+  m.tree.min_spacing = r.non_negative(t, "min_spacing", 0.0);
+  if (t.get("max_spacing")) m.tree.max_spacing = r.positive(t, "max_spacing", 1.0);
+  m.tree.corner_gradation = r.boolean(t, "corner_gradation", true);
+  m.tree.anisotropic_gradation = r.boolean(t, "anisotropic_gradation", true);
+  m.tree.cross_cell_gradation = r.boolean(t, "cross_cell_gradation", true);
+  if (auto o = r.string(t, "output")) {
+    const auto f = output_form_from_name(*o);
+    if (!f)
+      throw InputError(r.at(*t.get("output")),
+                       fmt::format("'output' must be polygon, mixed or triangles, got '{}'", *o));
+    m.output = *f;
+  }
+  if (const toml::node* n = t.get("formats")) {
+    const toml::array* a = n->as_array();
+    if (!a) throw InputError(r.at(*n), "'formats' must be an array of strings");
+    m.formats.clear();
+    for (const toml::node& e : *a) {
+      const auto s = e.value<std::string>();
+      if (!s || (*s != "h5" && *s != "su2" && *s != "msh" && *s != "vtu"))
+        throw InputError(r.at(e), "each format must be one of \"h5\", \"su2\", \"msh\", \"vtu\"");
+      m.formats.push_back(*s);
+    }
+  }
+  if (auto e = r.string(t, "extent")) {
+    if (*e == "exact") m.segment_metric.extent.kind = ExtentKind::exact;
+    else if (*e == "circle") m.segment_metric.extent.kind = ExtentKind::circle;
+    else
+      throw InputError(r.at(*t.get("extent")),
+                       fmt::format("'extent' must be exact or circle, got '{}'", *e));
+  }
+  m.segment_metric.extent.grow_percent = r.non_negative(t, "extent_grow_percent", 0.0);
+  m.segment_metric.extent.grow_by = r.non_negative(t, "extent_grow_by", 0.0);
+  m.segment_metric.normal_ratio = r.positive(t, "normal_ratio", 1.0);
+  m.root_margin = r.non_negative(t, "root_margin", 0.05);
+}
+
 }  // namespace
 
 Case parse_case(std::string_view text, const std::filesystem::path& file) {
@@ -144,131 +272,17 @@ Case parse_case(std::string_view text, const std::filesystem::path& file) {
   if (auto s = r.string(root, "name")) c.name = *s;
   if (root.get("chord")) c.chord = r.positive(root, "chord", 1.0);
 
-  for (const toml::table* t : r.tables(root, "body")) {
-    r.allow(*t, {"file", "name", "scale", "rotation", "translation", "boundary", "first_height",
-                 "growth"},
-            "[[body]]");
-    CaseBody b;
-    const auto f = r.string(*t, "file");
-    if (!f) throw InputError(r.at(*t), "[[body]] needs 'file'");
-    b.file = c.dir / *f;
-    b.name = r.string(*t, "name").value_or(std::filesystem::path(*f).stem().string());
-    b.scale = r.positive(*t, "scale", 1.0);
-    b.rotation_deg = r.number(*t, "rotation", 0.0);
-    b.translation = r.pair(*t, "translation").value_or(Vec2{0.0, 0.0});
-    b.boundary = r.string(*t, "boundary").value_or("wall");
-    b.first_height = r.non_negative(*t, "first_height", 0.0);
-    b.growth = r.positive(*t, "growth", 0.2);
-    c.bodies.push_back(std::move(b));
-  }
-
-  if (const toml::table* t = r.table(root, "outer")) {
-    r.allow(*t, {"type", "distance", "segments", "boundary", "left", "right", "bottom", "top",
-                 "file", "center"},
-            "[outer]");
-    const std::string type = r.string(*t, "type").value_or("circle");
-    OuterBoundary& o = c.outer;
-    if (type == "circle") o.kind = OuterBoundary::Kind::circle;
-    else if (type == "box") o.kind = OuterBoundary::Kind::box;
-    else if (type == "file") o.kind = OuterBoundary::Kind::file;
-    else
-      throw InputError(r.at(*t->get("type")),
-                       fmt::format("[outer] type must be circle, box or file, got '{}'", type));
-    o.distance = r.positive(*t, "distance", 100.0);
-    if (t->get("segments")) {
-      const double s = r.number(*t, "segments", 0.0);
-      if (!(s >= 4.0 && s <= 1e7 && s == std::floor(s)))
-        throw InputError(r.at(*t->get("segments")), "'segments' must be an integer >= 4");
-      o.segments = static_cast<Index>(s);
-    }
-    o.boundary = r.string(*t, "boundary").value_or("farfield");
-    o.left = r.string(*t, "left").value_or("");
-    o.right = r.string(*t, "right").value_or("");
-    o.bottom = r.string(*t, "bottom").value_or("");
-    o.top = r.string(*t, "top").value_or("");
-    o.center = r.pair(*t, "center");
-    if (auto f = r.string(*t, "file")) o.file = c.dir / *f;
-    if (o.kind == OuterBoundary::Kind::file && o.file.empty())
-      throw InputError(r.at(*t), "[outer] type = \"file\" needs 'file'");
-  }
+  for (const toml::table* t : r.tables(root, "body")) read_body(r, *t, c);
+  if (const toml::table* t = r.table(root, "outer")) read_outer(r, *t, c);
 
   // A loop file as outer boundary is a complete domain on its own (a channel such as ramp30);
   // generated circles and boxes only make sense around bodies.
   if (c.bodies.empty() && c.outer.kind != OuterBoundary::Kind::file)
     throw InputError(file.string(), "the case has no [[body]] (only an [outer] type = \"file\" domain may have none)");
 
-  for (const toml::table* t : r.tables(root, "spacing_box")) {
-    r.allow(*t, {"min", "max", "spacing", "angle"}, "[[spacing_box]]");
-    SpacingBox s;
-    s.region = r.box(*t, "[[spacing_box]]");
-    const toml::node* sp = t->get("spacing");
-    if (!sp) throw InputError(r.at(*t), "[[spacing_box]] needs 'spacing' (h or [h_along, h_across])");
-    if (sp->is_number()) {
-      s.h_along = s.h_across = r.positive(*t, "spacing", 1.0);
-    } else {
-      const Vec2 h = r.pair(*t, "spacing").value();
-      s.h_along = h.x;
-      s.h_across = h.y;
-      if (!(h.x > 0.0 && h.y > 0.0)) throw InputError(r.at(*sp), "spacings must be positive");
-    }
-    s.angle_deg = r.number(*t, "angle", 0.0);
-    c.spacing_boxes.push_back(s);
-  }
-  for (const toml::table* t : r.tables(root, "spacing_mesh")) {
-    r.allow(*t, {"file", "grow_percent", "grow_by"}, "[[spacing_mesh]]");
-    MeshSpacingSource m;
-    const auto f = r.string(*t, "file");
-    if (!f) throw InputError(r.at(*t), "[[spacing_mesh]] needs 'file'");
-    m.file = c.dir / *f;
-    m.extent.grow_percent = r.non_negative(*t, "grow_percent", 0.0);
-    m.extent.grow_by = r.non_negative(*t, "grow_by", 0.0);
-    c.spacing_meshes.push_back(m);
-  }
-  if (const toml::table* t = r.table(root, "mesh")) {
-    r.allow(*t, {"aspect_ratio_limit", "min_spacing", "max_spacing", "output", "formats",
-                 "corner_gradation", "anisotropic_gradation", "cross_cell_gradation", "extent",
-                 "extent_grow_percent", "extent_grow_by", "normal_ratio", "root_margin"},
-            "[mesh]");
-    CaseMeshOptions& m = c.mesh;
-    m.tree.aspect_ratio_limit = r.number(*t, "aspect_ratio_limit", 4.0);
-    if (!(m.tree.aspect_ratio_limit >= 1.0 && m.tree.aspect_ratio_limit <= 128.0))
-      throw InputError(r.at(*t->get("aspect_ratio_limit")),
-                       "'aspect_ratio_limit' must be between 1 and 128");
-    m.tree.min_spacing = r.non_negative(*t, "min_spacing", 0.0);
-    if (t->get("max_spacing")) m.tree.max_spacing = r.positive(*t, "max_spacing", 1.0);
-    m.tree.corner_gradation = r.boolean(*t, "corner_gradation", true);
-    m.tree.anisotropic_gradation = r.boolean(*t, "anisotropic_gradation", true);
-    m.tree.cross_cell_gradation = r.boolean(*t, "cross_cell_gradation", true);
-    if (auto o = r.string(*t, "output")) {
-      const auto f = output_form_from_name(*o);
-      if (!f)
-        throw InputError(r.at(*t->get("output")),
-                         fmt::format("'output' must be polygon, mixed or triangles, got '{}'", *o));
-      m.output = *f;
-    }
-    if (const toml::node* n = t->get("formats")) {
-      const toml::array* a = n->as_array();
-      if (!a) throw InputError(r.at(*n), "'formats' must be an array of strings");
-      m.formats.clear();
-      for (const toml::node& e : *a) {
-        const auto s = e.value<std::string>();
-        if (!s || (*s != "h5" && *s != "su2" && *s != "msh" && *s != "vtu"))
-          throw InputError(r.at(e), "each format must be one of \"h5\", \"su2\", \"msh\", \"vtu\"");
-        m.formats.push_back(*s);
-      }
-    }
-    if (auto e = r.string(*t, "extent")) {
-      if (*e == "exact") m.segment_metric.extent.kind = ExtentKind::exact;
-      else if (*e == "circle") m.segment_metric.extent.kind = ExtentKind::circle;
-      else
-        throw InputError(r.at(*t->get("extent")),
-                         fmt::format("'extent' must be exact or circle, got '{}'", *e));
-    }
-    m.segment_metric.extent.grow_percent = r.non_negative(*t, "extent_grow_percent", 0.0);
-    m.segment_metric.extent.grow_by = r.non_negative(*t, "extent_grow_by", 0.0);
-    m.segment_metric.normal_ratio = r.positive(*t, "normal_ratio", 1.0);
-    m.root_margin = r.non_negative(*t, "root_margin", 0.05);
-  }
+  for (const toml::table* t : r.tables(root, "spacing_box")) read_spacing_box(r, *t, c);
+  for (const toml::table* t : r.tables(root, "spacing_mesh")) read_spacing_mesh(r, *t, c);
+  if (const toml::table* t = r.table(root, "mesh")) read_mesh(r, *t, c);
   if (const toml::table* t = r.table(root, "viscous")) read_viscous(r, *t, c.viscous);
   Index k = 0;
   for (const toml::table* t : r.tables(root, "zoom")) {

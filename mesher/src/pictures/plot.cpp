@@ -190,6 +190,320 @@ PlotWindow default_window(const Mesh& mesh) {
   return {w.xmin - mx, w.xmax + mx, w.ymin - my, w.ymax + my};
 }
 
+namespace {
+
+// Where things go in the picture: the plot area (below the title, left of the colour bar) and
+// the window fitted into it.
+struct Layout {
+  int title_h = 0, bar_w = 0;
+  int plot_w = 0, plot_h = 0, width = 0, height = 0;
+  Transform tf{};
+  // What the plot area shows, which is at least the window.
+  double vx0 = 0.0, vx1 = 0.0, vy0 = 0.0, vy1 = 0.0;
+};
+
+Layout plan_layout(const std::string& where, const PlotWindow& win, const PlotOptions& opt,
+                   bool scalar) {
+  Layout l;
+  l.title_h = opt.title.empty() ? 0 : 40;
+  l.bar_w = scalar ? 150 : 0;
+  if (opt.width < 32 + l.bar_w || opt.width > kMaxPixels)
+    throw InputError(where, fmt::format("image width {} must be between {} and {}", opt.width,
+                                        32 + l.bar_w, kMaxPixels));
+  l.width = opt.width;
+  l.plot_w = opt.width - l.bar_w;
+  const double dx = win.xmax - win.xmin, dy = win.ymax - win.ymin;
+  int height = opt.height;
+  if (height == 0) {
+    const double h = std::ceil(l.plot_w * dy / dx) + l.title_h;
+    if (h > kMaxPixels)
+      throw InputError(where, fmt::format("the window's aspect ratio gives an image {} pixels "
+                                          "high; choose a wider window or give a height",
+                                          h));
+    height = std::max(32 + l.title_h, static_cast<int>(h));
+  }
+  if (height < 32 + l.title_h || height > kMaxPixels)
+    throw InputError(where, fmt::format("image height {} must be between {} and {}", height,
+                                        32 + l.title_h, kMaxPixels));
+  l.height = height;
+  l.plot_h = height - l.title_h;
+
+  // The window fits the plot area with equal scales on both axes, centred.
+  Transform& tf = l.tf;
+  tf.scale = std::min(l.plot_w / dx, l.plot_h / dy);
+  tf.ox = 0.5 * (l.plot_w - dx * tf.scale);
+  tf.oy = l.title_h + 0.5 * (l.plot_h - dy * tf.scale);
+  tf.xmin = win.xmin;
+  tf.ymax = win.ymax;
+  l.vx0 = win.xmin - tf.ox / tf.scale;
+  l.vx1 = l.vx0 + l.plot_w / tf.scale;
+  l.vy1 = win.ymax + (tf.oy - l.title_h) / tf.scale;
+  l.vy0 = l.vy1 - l.plot_h / tf.scale;
+  return l;
+}
+
+// The cells drawn and how: the pieces of write_mesh_png, in the order it draws them.
+class Painter {
+public:
+  Painter(const Mesh& mesh, const PlotOptions& opt, const Layout& layout, cairo_surface_t* surface,
+          cairo_t* cr)
+      : mesh_(mesh), opt_(opt), l_(layout), tf_(layout.tf), surface_(surface), cr_(cr) {}
+
+  // Cull: keep the cells whose bounding box meets the visible area. Cells under two pixels
+  // across are "dense": their edges would only paint them solid, so they are filled instead of
+  // stroked, which keeps whole views of 10^6-cell meshes fast.
+  void cull() {
+    const Index nc = mesh_.num_cells();
+    visible_.reserve(static_cast<std::size_t>(nc));
+    dense_.reserve(static_cast<std::size_t>(nc));
+    const Index np = mesh_.num_points();
+    const double dense_size = 2.0 / tf_.scale;
+    for (Index c = 0; c < nc; ++c) {
+      double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
+      bool bad = mesh_.cell_size(c) < 2;
+      for (Index v : mesh_.cell(c)) {
+        if (v < 0 || v >= np) { bad = true; break; }
+        const Vec2 p = mesh_.points[v];
+        x0 = std::min(x0, p.x);
+        x1 = std::max(x1, p.x);
+        y0 = std::min(y0, p.y);
+        y1 = std::max(y1, p.y);
+      }
+      if (bad || !(x1 >= l_.vx0 && x0 <= l_.vx1 && y1 >= l_.vy0 && y0 <= l_.vy1)) continue;
+      visible_.push_back(c);
+      dense_.push_back(std::max(x1 - x0, y1 - y0) < dense_size ? 1 : 0);
+    }
+  }
+  std::size_t num_visible() const { return visible_.size(); }
+
+  // Cells coloured by opt.scalar, edges on top; returns the value range of the colour bar.
+  std::array<double, 2> fill_scalar() {
+    double smin = std::numeric_limits<double>::infinity();
+    double smax = -smin;
+    for (double v : opt_.scalar)
+      if (std::isfinite(v)) {
+        smin = std::min(smin, v);
+        smax = std::max(smax, v);
+      }
+    if (!(smax >= smin)) smin = smax = 0.0;
+    // Cells filled one by one: without antialiasing their shared edges leave no seams.
+    cairo_set_antialias(cr_, CAIRO_ANTIALIAS_NONE);
+    for (Index c : visible_) {
+      const double v = opt_.scalar[static_cast<std::size_t>(c)];
+      if (std::isfinite(v))
+        set_colour(cr_, scalar_colour(smax > smin ? (v - smin) / (smax - smin) : 0.5));
+      else
+        set_colour(cr_, {0.6, 0.6, 0.6});
+      add_cell_path(c);
+      cairo_fill(cr_);
+    }
+    cairo_set_antialias(cr_, CAIRO_ANTIALIAS_DEFAULT);
+    if (opt_.edges) stroke_cells({0.1, 0.1, 0.1}, 0.5, [](Index) { return true; });
+    return {smin, smax};
+  }
+
+  // One fill per region (cells do not overlap, so no seams); dense cells take the edge colour.
+  void fill_regions() {
+    const bool coloured = opt_.colour == PlotOptions::Colour::region;
+    for (int r = 0; r < kNumRegions; ++r) {
+      const auto region = static_cast<Region>(r);
+      const Rgb fill = coloured ? to_unit(region_fill_rgb(region)) : Rgb{1.0, 1.0, 1.0};
+      const Rgb edge = coloured ? to_unit(region_edge_rgb(region)) : Rgb{0.2, 0.2, 0.2};
+      cairo_new_path(cr_);
+      bool any = false;
+      for (std::size_t i = 0; i < visible_.size(); ++i)
+        if (region_of(visible_[i]) == region && dense_[i] == 0) {
+          add_cell_path(visible_[i]);
+          any = true;
+        }
+      if (any) {
+        set_colour(cr_, fill);
+        cairo_fill(cr_);
+      }
+      cairo_new_path(cr_);
+      DenseCoverage cover(0, l_.title_h, l_.plot_w, l_.height);
+      std::vector<double> dpx, dpy;
+      for (std::size_t i = 0; i < visible_.size(); ++i) {
+        if (region_of(visible_[i]) != region || dense_[i] == 0) continue;
+        const auto nodes = mesh_.cell(visible_[i]);
+        dpx.resize(nodes.size());
+        dpy.resize(nodes.size());
+        for (std::size_t k = 0; k < nodes.size(); ++k) {
+          dpx[k] = tf_.px(mesh_.points[nodes[k]].x);
+          dpy[k] = tf_.py(mesh_.points[nodes[k]].y);
+        }
+        cover.add(dpx, dpy);
+      }
+      cover.paint(surface_, opt_.edges ? edge : fill);
+      if (opt_.edges) stroke_cells(edge, 1.0, [&](Index c) { return region_of(c) == region; });
+    }
+  }
+
+  // Boundary edges, thicker, one colour per marker; returns which markers (the last entry: edges
+  // without a known marker) have edges in view.
+  std::vector<bool> draw_boundary(double boundary_width) {
+    const Index np = mesh_.num_points();
+    cairo_set_line_width(cr_, boundary_width);
+    cairo_set_line_cap(cr_, CAIRO_LINE_CAP_ROUND);
+    std::vector<bool> marker_drawn(mesh_.markers.size() + 1, false);
+    for (std::size_t m = 0; m <= mesh_.markers.size(); ++m) {
+      const int marker = m < mesh_.markers.size() ? static_cast<int>(m) : kNoMarker;
+      cairo_new_path(cr_);
+      bool any = false;
+      for (const auto& e : mesh_.boundary) {
+        const bool match = marker == kNoMarker
+                               ? (e.marker < 0 || e.marker >= static_cast<int>(mesh_.markers.size()))
+                               : e.marker == marker;
+        if (!match || e.a < 0 || e.a >= np || e.b < 0 || e.b >= np) continue;
+        const Vec2 a = mesh_.points[e.a], b = mesh_.points[e.b];
+        if (std::max(a.x, b.x) < l_.vx0 || std::min(a.x, b.x) > l_.vx1 ||
+            std::max(a.y, b.y) < l_.vy0 || std::min(a.y, b.y) > l_.vy1)
+          continue;
+        cairo_move_to(cr_, tf_.px(a.x), tf_.py(a.y));
+        cairo_line_to(cr_, tf_.px(b.x), tf_.py(b.y));
+        any = true;
+      }
+      if (!any) continue;
+      marker_drawn[m] = true;
+      set_colour(cr_, marker == kNoMarker ? Rgb{0.5, 0.5, 0.5} : kMarkerColours[m % kMarkerColours.size()]);
+      cairo_stroke(cr_);
+    }
+    return marker_drawn;
+  }
+
+  void draw_overlays() {
+    if (opt_.overlay_polylines.empty()) return;
+    cairo_set_line_width(cr_, std::max(1.0, 2.0 * opt_.line_width));
+    cairo_set_source_rgb(cr_, 0, 0, 0);
+    for (const auto& line : opt_.overlay_polylines) {
+      if (line.size() < 2) continue;
+      cairo_new_path(cr_);
+      cairo_move_to(cr_, tf_.px(line[0].x), tf_.py(line[0].y));
+      for (std::size_t i = 1; i < line.size(); ++i) cairo_line_to(cr_, tf_.px(line[i].x), tf_.py(line[i].y));
+      cairo_stroke(cr_);
+    }
+  }
+
+  // Marker legend in the top-left corner of the plot area.
+  void draw_legend(const std::vector<bool>& marker_drawn, double boundary_width) {
+    double y = l_.title_h + 22.0;
+    int rows = 0;
+    for (std::size_t m = 0; m < marker_drawn.size(); ++m) rows += marker_drawn[m] ? 1 : 0;
+    if (rows == 0) return;
+    double widest = 0.0;
+    cairo_set_font_size(cr_, 14);
+    for (std::size_t m = 0; m < marker_drawn.size(); ++m) {
+      if (!marker_drawn[m]) continue;
+      const std::string name = m == mesh_.markers.size() ? std::string("(no marker)") : mesh_.markers[m];
+      cairo_text_extents_t ext;
+      cairo_text_extents(cr_, name.c_str(), &ext);
+      widest = std::max(widest, ext.x_advance);
+    }
+    cairo_set_source_rgba(cr_, 1, 1, 1, 0.85);
+    cairo_rectangle(cr_, 6, l_.title_h + 6, 56 + widest, 20.0 * rows + 8);
+    cairo_fill(cr_);
+    for (std::size_t m = 0; m < marker_drawn.size(); ++m) {
+      if (!marker_drawn[m]) continue;
+      const bool unmarked = m == mesh_.markers.size();
+      set_colour(cr_, unmarked ? Rgb{0.5, 0.5, 0.5} : kMarkerColours[m % kMarkerColours.size()]);
+      cairo_set_line_width(cr_, boundary_width);
+      cairo_move_to(cr_, 14, y - 5);
+      cairo_line_to(cr_, 44, y - 5);
+      cairo_stroke(cr_);
+      cairo_set_source_rgb(cr_, 0, 0, 0);
+      text(cr_, unmarked ? std::string("(no marker)") : mesh_.markers[m], 52, y, 14, 0.0);
+      y += 20.0;
+    }
+  }
+
+  // The window's extent, bottom left.
+  void draw_extent() {
+    const std::string extent = fmt::format("x [{:.6g}, {:.6g}]  y [{:.6g}, {:.6g}]  {} cells shown",
+                                           l_.vx0, l_.vx1, l_.vy0, l_.vy1, visible_.size());
+    cairo_set_font_size(cr_, 12);
+    cairo_text_extents_t ext;
+    cairo_text_extents(cr_, extent.c_str(), &ext);
+    cairo_set_source_rgba(cr_, 1, 1, 1, 0.85);
+    cairo_rectangle(cr_, 0, l_.height - 20, ext.x_advance + 12, 20);
+    cairo_fill(cr_);
+    cairo_set_source_rgb(cr_, 0, 0, 0);
+    text(cr_, extent, 6, l_.height - 6, 12, 0.0);
+  }
+
+  void draw_colour_bar(double smin, double smax) {
+    const double x0 = l_.plot_w + 20.0, bw = 28.0;
+    const double y0 = l_.title_h + 50.0, y1 = l_.height - 40.0;
+    constexpr int steps = 256;
+    for (int i = 0; i < steps; ++i) {
+      const double t = (i + 0.5) / steps;
+      set_colour(cr_, scalar_colour(t));
+      const double ya = y1 - (y1 - y0) * (i + 1) / steps, yb = y1 - (y1 - y0) * i / steps;
+      cairo_rectangle(cr_, x0, ya, bw, yb - ya + 0.5);
+      cairo_fill(cr_);
+    }
+    cairo_set_source_rgb(cr_, 0, 0, 0);
+    cairo_set_line_width(cr_, 1.0);
+    cairo_rectangle(cr_, x0, y0, bw, y1 - y0);
+    cairo_stroke(cr_);
+    text(cr_, fmt::format("{:.4g}", smax), x0 + bw + 6, y0 + 5, 13, 0.0);
+    text(cr_, fmt::format("{:.4g}", smin), x0 + bw + 6, y1 + 5, 13, 0.0);
+    // The label shrinks to fit the band beside the plot.
+    const std::string label = opt_.scalar_name.empty() ? std::string("value") : opt_.scalar_name;
+    double size = 14.0;
+    cairo_set_font_size(cr_, size);
+    cairo_text_extents_t ext;
+    cairo_text_extents(cr_, label.c_str(), &ext);
+    if (ext.width > l_.bar_w - 12.0) size *= (l_.bar_w - 12.0) / ext.width;
+    text(cr_, label, l_.plot_w + 0.5 * l_.bar_w, l_.title_h + 30.0, size, 0.5);
+  }
+
+private:
+  Region region_of(Index c) const {
+    return static_cast<std::size_t>(c) < mesh_.cell_region.size() ? mesh_.cell_region[c]
+                                                                   : Region::background;
+  }
+
+  void add_cell_path(Index c) {
+    const auto nodes = mesh_.cell(c);
+    cairo_move_to(cr_, tf_.px(mesh_.points[nodes[0]].x), tf_.py(mesh_.points[nodes[0]].y));
+    for (std::size_t i = 1; i < nodes.size(); ++i)
+      cairo_line_to(cr_, tf_.px(mesh_.points[nodes[i]].x), tf_.py(mesh_.points[nodes[i]].y));
+    cairo_close_path(cr_);
+  }
+
+  // Edges of the non-dense cells, stroked in chunks: cairo's stroker slows down badly on one
+  // path of millions of segments.
+  template <class Wanted>
+  void stroke_cells(Rgb colour, double alpha, Wanted&& wanted) {
+    constexpr int kChunk = 4096;
+    cairo_set_line_width(cr_, opt_.line_width);
+    set_colour(cr_, colour, alpha);
+    cairo_new_path(cr_);
+    int in_path = 0;
+    for (std::size_t i = 0; i < visible_.size(); ++i) {
+      if (dense_[i] || !wanted(visible_[i])) continue;
+      add_cell_path(visible_[i]);
+      if (++in_path == kChunk) {
+        cairo_stroke(cr_);
+        in_path = 0;
+      }
+    }
+    if (in_path > 0) cairo_stroke(cr_);
+    cairo_new_path(cr_);
+  }
+
+  const Mesh& mesh_;
+  const PlotOptions& opt_;
+  const Layout& l_;
+  const Transform& tf_;
+  cairo_surface_t* surface_;
+  cairo_t* cr_;
+  std::vector<Index> visible_;
+  std::vector<std::uint8_t> dense_;
+};
+
+}  // namespace
+
 void write_mesh_png(const std::filesystem::path& path, const Mesh& mesh, const PlotOptions& opt) {
   const std::string where = path.string();
   const PlotWindow win = opt.window ? *opt.window : default_window(mesh);
@@ -204,39 +518,9 @@ void write_mesh_png(const std::filesystem::path& path, const Mesh& mesh, const P
                                         opt.scalar.size(), mesh.num_cells()));
   if (!(opt.line_width > 0.0) || !std::isfinite(opt.line_width))
     throw InputError(where, fmt::format("line width {} must be positive", opt.line_width));
-  const int title_h = opt.title.empty() ? 0 : 40;
-  const int bar_w = scalar ? 150 : 0;
-  if (opt.width < 32 + bar_w || opt.width > kMaxPixels)
-    throw InputError(where, fmt::format("image width {} must be between {} and {}", opt.width,
-                                        32 + bar_w, kMaxPixels));
-  const int plot_w = opt.width - bar_w;
-  const double dx = win.xmax - win.xmin, dy = win.ymax - win.ymin;
-  int height = opt.height;
-  if (height == 0) {
-    const double h = std::ceil(plot_w * dy / dx) + title_h;
-    if (h > kMaxPixels)
-      throw InputError(where, fmt::format("the window's aspect ratio gives an image {} pixels "
-                                          "high; choose a wider window or give a height",
-                                          h));
-    height = std::max(32 + title_h, static_cast<int>(h));
-  }
-  if (height < 32 + title_h || height > kMaxPixels)
-    throw InputError(where, fmt::format("image height {} must be between {} and {}", height,
-                                        32 + title_h, kMaxPixels));
-  const int plot_h = height - title_h;
+  const Layout l = plan_layout(where, win, opt, scalar);
 
-  // The window fits the plot area with equal scales on both axes, centred.
-  Transform tf;
-  tf.scale = std::min(plot_w / dx, plot_h / dy);
-  tf.ox = 0.5 * (plot_w - dx * tf.scale);
-  tf.oy = title_h + 0.5 * (plot_h - dy * tf.scale);
-  tf.xmin = win.xmin;
-  tf.ymax = win.ymax;
-  // What the plot area shows, which is at least the window.
-  const double vx0 = win.xmin - tf.ox / tf.scale, vx1 = vx0 + plot_w / tf.scale;
-  const double vy1 = win.ymax + (tf.oy - title_h) / tf.scale, vy0 = vy1 - plot_h / tf.scale;
-
-  Surface surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, opt.width, height));
+  Surface surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, l.width, l.height));
   if (cairo_surface_status(surface.get()) != CAIRO_STATUS_SUCCESS)
     throw InputError(where, std::string("cannot create the image: ") +
                                 cairo_status_to_string(cairo_surface_status(surface.get())));
@@ -246,246 +530,29 @@ void write_mesh_png(const std::filesystem::path& path, const Mesh& mesh, const P
   cairo_paint(cr);
   cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
 
-  // Cull: keep the cells whose bounding box meets the visible area. Cells under two pixels
-  // across are "dense": their edges would only paint them solid, so they are filled instead of
-  // stroked, which keeps whole views of 10^6-cell meshes fast.
-  const Index nc = mesh.num_cells();
-  std::vector<Index> visible;
-  std::vector<std::uint8_t> dense;
-  visible.reserve(static_cast<std::size_t>(nc));
-  dense.reserve(static_cast<std::size_t>(nc));
-  const Index np = mesh.num_points();
-  const double dense_size = 2.0 / tf.scale;
-  for (Index c = 0; c < nc; ++c) {
-    double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
-    bool bad = mesh.cell_size(c) < 2;
-    for (Index v : mesh.cell(c)) {
-      if (v < 0 || v >= np) { bad = true; break; }
-      const Vec2 p = mesh.points[v];
-      x0 = std::min(x0, p.x);
-      x1 = std::max(x1, p.x);
-      y0 = std::min(y0, p.y);
-      y1 = std::max(y1, p.y);
-    }
-    if (bad || !(x1 >= vx0 && x0 <= vx1 && y1 >= vy0 && y0 <= vy1)) continue;
-    visible.push_back(c);
-    dense.push_back(std::max(x1 - x0, y1 - y0) < dense_size ? 1 : 0);
-  }
-  const auto region_of = [&](Index c) {
-    return static_cast<std::size_t>(c) < mesh.cell_region.size() ? mesh.cell_region[c]
-                                                                  : Region::background;
-  };
-  const auto add_cell_path = [&](Index c) {
-    const auto nodes = mesh.cell(c);
-    cairo_move_to(cr, tf.px(mesh.points[nodes[0]].x), tf.py(mesh.points[nodes[0]].y));
-    for (std::size_t i = 1; i < nodes.size(); ++i)
-      cairo_line_to(cr, tf.px(mesh.points[nodes[i]].x), tf.py(mesh.points[nodes[i]].y));
-    cairo_close_path(cr);
-  };
-
-  // Edges of the non-dense cells, stroked in chunks: cairo's stroker slows down badly on one
-  // path of millions of segments.
-  const auto stroke_cells = [&](Rgb colour, double alpha, auto&& wanted) {
-    constexpr int kChunk = 4096;
-    cairo_set_line_width(cr, opt.line_width);
-    set_colour(cr, colour, alpha);
-    cairo_new_path(cr);
-    int in_path = 0;
-    for (std::size_t i = 0; i < visible.size(); ++i) {
-      if (dense[i] || !wanted(visible[i])) continue;
-      add_cell_path(visible[i]);
-      if (++in_path == kChunk) {
-        cairo_stroke(cr);
-        in_path = 0;
-      }
-    }
-    if (in_path > 0) cairo_stroke(cr);
-    cairo_new_path(cr);
-  };
-
+  Painter paint(mesh, opt, l, surface.get(), cr);
+  paint.cull();
   cairo_save(cr);
-  cairo_rectangle(cr, 0, title_h, plot_w, plot_h);
+  cairo_rectangle(cr, 0, l.title_h, l.plot_w, l.plot_h);
   cairo_clip(cr);
   cairo_set_line_join(cr, CAIRO_LINE_JOIN_BEVEL);
-
-  double smin = 0.0, smax = 1.0;
-  if (scalar) {
-    smin = std::numeric_limits<double>::infinity();
-    smax = -smin;
-    for (double v : opt.scalar)
-      if (std::isfinite(v)) {
-        smin = std::min(smin, v);
-        smax = std::max(smax, v);
-      }
-    if (!(smax >= smin)) smin = smax = 0.0;
-    // Cells filled one by one: without antialiasing their shared edges leave no seams.
-    cairo_set_antialias(cr, CAIRO_ANTIALIAS_NONE);
-    for (Index c : visible) {
-      const double v = opt.scalar[static_cast<std::size_t>(c)];
-      if (std::isfinite(v))
-        set_colour(cr, scalar_colour(smax > smin ? (v - smin) / (smax - smin) : 0.5));
-      else
-        set_colour(cr, {0.6, 0.6, 0.6});
-      add_cell_path(c);
-      cairo_fill(cr);
-    }
-    cairo_set_antialias(cr, CAIRO_ANTIALIAS_DEFAULT);
-    if (opt.edges) stroke_cells({0.1, 0.1, 0.1}, 0.5, [](Index) { return true; });
-  } else {
-    // One fill per region (cells do not overlap, so no seams); dense cells take the edge colour.
-    const bool coloured = opt.colour == PlotOptions::Colour::region;
-    for (int r = 0; r < kNumRegions; ++r) {
-      const auto region = static_cast<Region>(r);
-      const Rgb fill = coloured ? to_unit(region_fill_rgb(region)) : Rgb{1.0, 1.0, 1.0};
-      const Rgb edge = coloured ? to_unit(region_edge_rgb(region)) : Rgb{0.2, 0.2, 0.2};
-      cairo_new_path(cr);
-      bool any = false;
-      for (std::size_t i = 0; i < visible.size(); ++i)
-        if (region_of(visible[i]) == region && dense[i] == 0) {
-          add_cell_path(visible[i]);
-          any = true;
-        }
-      if (any) {
-        set_colour(cr, fill);
-        cairo_fill(cr);
-      }
-      cairo_new_path(cr);
-      DenseCoverage cover(0, title_h, plot_w, height);
-      std::vector<double> dpx, dpy;
-      for (std::size_t i = 0; i < visible.size(); ++i) {
-        if (region_of(visible[i]) != region || dense[i] == 0) continue;
-        const auto nodes = mesh.cell(visible[i]);
-        dpx.resize(nodes.size());
-        dpy.resize(nodes.size());
-        for (std::size_t k = 0; k < nodes.size(); ++k) {
-          dpx[k] = tf.px(mesh.points[nodes[k]].x);
-          dpy[k] = tf.py(mesh.points[nodes[k]].y);
-        }
-        cover.add(dpx, dpy);
-      }
-      cover.paint(surface.get(), opt.edges ? edge : fill);
-      if (opt.edges) stroke_cells(edge, 1.0, [&](Index c) { return region_of(c) == region; });
-    }
-  }
-
-  // Boundary edges, thicker, one colour per marker.
+  std::array<double, 2> range{0.0, 1.0};
+  if (scalar)
+    range = paint.fill_scalar();
+  else
+    paint.fill_regions();
   const double boundary_width = std::max(1.5, 3.0 * opt.line_width);
-  cairo_set_line_width(cr, boundary_width);
-  cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
-  std::vector<bool> marker_drawn(mesh.markers.size() + 1, false);
-  for (std::size_t m = 0; m <= mesh.markers.size(); ++m) {
-    const int marker = m < mesh.markers.size() ? static_cast<int>(m) : kNoMarker;
-    cairo_new_path(cr);
-    bool any = false;
-    for (const auto& e : mesh.boundary) {
-      const bool match = marker == kNoMarker
-                             ? (e.marker < 0 || e.marker >= static_cast<int>(mesh.markers.size()))
-                             : e.marker == marker;
-      if (!match || e.a < 0 || e.a >= np || e.b < 0 || e.b >= np) continue;
-      const Vec2 a = mesh.points[e.a], b = mesh.points[e.b];
-      if (std::max(a.x, b.x) < vx0 || std::min(a.x, b.x) > vx1 || std::max(a.y, b.y) < vy0 ||
-          std::min(a.y, b.y) > vy1)
-        continue;
-      cairo_move_to(cr, tf.px(a.x), tf.py(a.y));
-      cairo_line_to(cr, tf.px(b.x), tf.py(b.y));
-      any = true;
-    }
-    if (!any) continue;
-    marker_drawn[m] = true;
-    set_colour(cr, marker == kNoMarker ? Rgb{0.5, 0.5, 0.5} : kMarkerColours[m % kMarkerColours.size()]);
-    cairo_stroke(cr);
-  }
-
-  if (!opt.overlay_polylines.empty()) {
-    cairo_set_line_width(cr, std::max(1.0, 2.0 * opt.line_width));
-    cairo_set_source_rgb(cr, 0, 0, 0);
-    for (const auto& line : opt.overlay_polylines) {
-      if (line.size() < 2) continue;
-      cairo_new_path(cr);
-      cairo_move_to(cr, tf.px(line[0].x), tf.py(line[0].y));
-      for (std::size_t i = 1; i < line.size(); ++i) cairo_line_to(cr, tf.px(line[i].x), tf.py(line[i].y));
-      cairo_stroke(cr);
-    }
-  }
-
-  // Marker legend in the top-left corner of the plot area.
-  {
-    double y = title_h + 22.0;
-    int rows = 0;
-    for (std::size_t m = 0; m < marker_drawn.size(); ++m) rows += marker_drawn[m] ? 1 : 0;
-    if (rows > 0) {
-      double widest = 0.0;
-      cairo_set_font_size(cr, 14);
-      for (std::size_t m = 0; m < marker_drawn.size(); ++m) {
-        if (!marker_drawn[m]) continue;
-        const std::string name = m == mesh.markers.size() ? std::string("(no marker)") : mesh.markers[m];
-        cairo_text_extents_t ext;
-        cairo_text_extents(cr, name.c_str(), &ext);
-        widest = std::max(widest, ext.x_advance);
-      }
-      cairo_set_source_rgba(cr, 1, 1, 1, 0.85);
-      cairo_rectangle(cr, 6, title_h + 6, 56 + widest, 20.0 * rows + 8);
-      cairo_fill(cr);
-      for (std::size_t m = 0; m < marker_drawn.size(); ++m) {
-        if (!marker_drawn[m]) continue;
-        const bool unmarked = m == mesh.markers.size();
-        set_colour(cr, unmarked ? Rgb{0.5, 0.5, 0.5} : kMarkerColours[m % kMarkerColours.size()]);
-        cairo_set_line_width(cr, boundary_width);
-        cairo_move_to(cr, 14, y - 5);
-        cairo_line_to(cr, 44, y - 5);
-        cairo_stroke(cr);
-        cairo_set_source_rgb(cr, 0, 0, 0);
-        text(cr, unmarked ? std::string("(no marker)") : mesh.markers[m], 52, y, 14, 0.0);
-        y += 20.0;
-      }
-    }
-  }
-  // The window's extent, bottom left.
-  {
-    const std::string extent = fmt::format("x [{:.6g}, {:.6g}]  y [{:.6g}, {:.6g}]  {} cells shown",
-                                           vx0, vx1, vy0, vy1, visible.size());
-    cairo_set_font_size(cr, 12);
-    cairo_text_extents_t ext;
-    cairo_text_extents(cr, extent.c_str(), &ext);
-    cairo_set_source_rgba(cr, 1, 1, 1, 0.85);
-    cairo_rectangle(cr, 0, height - 20, ext.x_advance + 12, 20);
-    cairo_fill(cr);
-    cairo_set_source_rgb(cr, 0, 0, 0);
-    text(cr, extent, 6, height - 6, 12, 0.0);
-  }
+  const std::vector<bool> marker_drawn = paint.draw_boundary(boundary_width);
+  paint.draw_overlays();
+  paint.draw_legend(marker_drawn, boundary_width);
+  paint.draw_extent();
   cairo_restore(cr);
 
   if (!opt.title.empty()) {
     cairo_set_source_rgb(cr, 0, 0, 0);
     text(cr, opt.title, 0.5 * opt.width, 27, 20, 0.5);
   }
-
-  if (scalar) {
-    const double x0 = plot_w + 20.0, bw = 28.0;
-    const double y0 = title_h + 50.0, y1 = height - 40.0;
-    constexpr int steps = 256;
-    for (int i = 0; i < steps; ++i) {
-      const double t = (i + 0.5) / steps;
-      set_colour(cr, scalar_colour(t));
-      const double ya = y1 - (y1 - y0) * (i + 1) / steps, yb = y1 - (y1 - y0) * i / steps;
-      cairo_rectangle(cr, x0, ya, bw, yb - ya + 0.5);
-      cairo_fill(cr);
-    }
-    cairo_set_source_rgb(cr, 0, 0, 0);
-    cairo_set_line_width(cr, 1.0);
-    cairo_rectangle(cr, x0, y0, bw, y1 - y0);
-    cairo_stroke(cr);
-    text(cr, fmt::format("{:.4g}", smax), x0 + bw + 6, y0 + 5, 13, 0.0);
-    text(cr, fmt::format("{:.4g}", smin), x0 + bw + 6, y1 + 5, 13, 0.0);
-    // The label shrinks to fit the band beside the plot.
-    const std::string label = opt.scalar_name.empty() ? std::string("value") : opt.scalar_name;
-    double size = 14.0;
-    cairo_set_font_size(cr, size);
-    cairo_text_extents_t ext;
-    cairo_text_extents(cr, label.c_str(), &ext);
-    if (ext.width > bar_w - 12.0) size *= (bar_w - 12.0) / ext.width;
-    text(cr, label, plot_w + 0.5 * bar_w, title_h + 30.0, size, 0.5);
-  }
+  if (scalar) paint.draw_colour_bar(range[0], range[1]);
 
   cairo_surface_flush(surface.get());
   AtomicPath out(path);

@@ -16,7 +16,7 @@ namespace {
 // loop until nothing changes). Both compare heights, not counts: beside a stack with layer factor
 // f (its layers f times as thin, layer_scale) the same height takes 1 / f times the layers, and a
 // count rule would cut the finer stacks to a fraction of their neighbours' height (the split
-// shock foot of docs/adapt, session 9). Without factors every stack has the same offsets and the
+// shock foot of docs/adapt). Without factors every stack has the same offsets and the
 // rule is the count rule exactly.
 void grade_layers(Plan& plan, int step) {
   if (step < 0) return;
