@@ -3,9 +3,11 @@
 # mesh, the checks, the file formats, and meshes built in code. The pictures are a library of
 # their own (hymesh_pictures) that the chain does not depend on.
 set(mesher_sources
-  # core: the data model, boxes and ids, exact predicates, spatial indexes, atomic files, memory
+  # core: the data model, boxes and ids, exact predicates, the spatial index, cell splitting,
+  # atomic files, memory
   src/core/atomic_file.cpp
   src/core/box_tree.cpp
+  src/core/cell_split.cpp
   src/core/memory.cpp
   src/core/mesh.cpp
   src/core/predicates.cpp

@@ -8,10 +8,10 @@
 #include "hymesh/io.hpp"
 #include "hymesh/predicates.hpp"
 #include "hymesh/segment_tree.hpp"
-#include "io/io_common.hpp"
 #include "core/point_key.hpp"
 #include "core/adjacency.hpp"
 #include "core/edge_key.hpp"
+#include "core/cell_split.hpp"
 
 namespace hymesh {
 
@@ -237,7 +237,7 @@ Mesh assemble_mesh(std::span<const Mesh* const> parts, const AssembleOptions& op
     case MeshForm::mixed: {
       MeshData data;
       data.mesh = std::move(out);
-      return io_detail::split_cells_larger_than(data, 4).mesh;
+      return detail::split_cells_larger_than(data, 4).mesh;
     }
     case MeshForm::triangles: {
       MeshData data;

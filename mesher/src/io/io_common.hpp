@@ -107,12 +107,6 @@ private:
   fmt::memory_buffer buf_;
 };
 
-// Puts every cell in counter-clockwise order (reversing clockwise ones) and returns how many it
-// reversed. The turn at a polygon's lexicographically lowest vertex is decided with orient2d, so
-// the decision is exact for simple polygons; a zero-area cell is left as it is for the validity
-// checker to report.
-Index orient_cells_counter_clockwise(Mesh& mesh);
-
 // Boundary edges read from a file carry no reliable direction: turns each so that it runs like the
 // counter-clockwise edge of the cell that uses it (domain on its left). `edge_lines[k]` is the file
 // line of boundary edge k, for the InputError when an edge is not a side of any cell.
@@ -123,10 +117,5 @@ void orient_boundary_by_cells(Mesh& mesh, std::span<const long> edge_lines, cons
 // carry: boundary edges without a marker, marker names that are empty or have blanks, quotes, '%'
 // or '=', field names with quotes or line breaks. Called before any file is created.
 void check_writable(const MeshData& data, const std::filesystem::path& path);
-
-// Splits every cell with more than `max_nodes` nodes into triangles (see triangulate_cells); the
-// formats without polygons keep their quads with max_nodes = 4.
-MeshData split_cells_larger_than(const MeshData& data, int max_nodes);
-
 
 }  // namespace hymesh::io_detail

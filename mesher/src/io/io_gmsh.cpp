@@ -24,6 +24,7 @@
 #include "hymesh/atomic_file.hpp"
 #include "hymesh/io.hpp"
 #include "io_common.hpp"
+#include "core/cell_split.hpp"
 
 namespace hymesh {
 
@@ -566,7 +567,7 @@ private:
       else data.fields.push_back(std::move(f));
     }
 
-    const Index reversed = io_detail::orient_cells_counter_clockwise(m);
+    const Index reversed = detail::orient_cells_counter_clockwise(m);
     if (reversed > 0) data.metadata.emplace_back(kMetaReorientedCells, std::to_string(reversed));
     io_detail::orient_boundary_by_cells(m, edge_lines, in_.file());
     return data;
@@ -596,7 +597,7 @@ MeshData read_gmsh(const std::filesystem::path& path) { return GmshReader(path).
 
 void write_gmsh(const std::filesystem::path& path, const MeshData& data) {
   io_detail::check_writable(data, path);
-  const MeshData split = io_detail::split_cells_larger_than(data, 4);
+  const MeshData split = detail::split_cells_larger_than(data, 4);
   const Mesh& m = split.mesh;
   const std::size_t nmark = m.markers.size();
 

@@ -10,6 +10,7 @@
 #include "hymesh/atomic_file.hpp"
 #include "hymesh/io.hpp"
 #include "io_common.hpp"
+#include "core/cell_split.hpp"
 
 namespace hymesh {
 
@@ -222,7 +223,7 @@ struct Su2Reader {
                          fmt::format("line element {}-{} references a point beyond NPOIN= {} (line {})",
                                      e.a, e.b, npoin, npoin_line));
     }
-    const Index reversed = io_detail::orient_cells_counter_clockwise(m);
+    const Index reversed = detail::orient_cells_counter_clockwise(m);
     if (reversed > 0) data.metadata.emplace_back(kMetaReorientedCells, std::to_string(reversed));
     io_detail::orient_boundary_by_cells(m, edge_line, in.file());
     return std::move(data);
@@ -235,7 +236,7 @@ MeshData read_su2(const std::filesystem::path& path) { return Su2Reader(path).re
 
 void write_su2(const std::filesystem::path& path, const MeshData& data) {
   io_detail::check_writable(data, path);
-  const MeshData split = io_detail::split_cells_larger_than(data, 4);
+  const MeshData split = detail::split_cells_larger_than(data, 4);
   const Mesh& m = split.mesh;
   write_file_atomically(path, [&](std::ostream& os) {
     io_detail::ChunkedWriter w(os);
