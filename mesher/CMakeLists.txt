@@ -35,6 +35,7 @@ set(mesher_sources
   src/assemble/assemble.cpp
   src/assemble/pipeline.cpp
   # check: geometry validation, the split-tree's invariants, mesh validity and quality
+  src/check/crossing_edges.cpp
   src/check/geometry_check.cpp
   src/check/quality.cpp
   src/check/quality_report.cpp
