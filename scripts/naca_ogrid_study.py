@@ -127,7 +127,7 @@ def main():
         "implicit from free stream with `cases/naca0012/flow_m05.toml` / `flow_m08.toml`; "
         "N intervals per surface and N radial cells",
         "(2N x N quads sharp, (2N + 1) x N blunt: its loop's 2N + 1 wall points include the base), one thread per run.",
-        "Far-field points evenly spaced in angle by wall-point index (`mesher/src/mesh_generators.cpp`, session 6; the",
+        "Far-field points evenly spaced in angle by wall-point index (`mesher/src/generators/mesh_generators.cpp`, session 6; the",
         "cells more than 2 chords from mid-chord stay within 4.1:1 at N 64-512, where spreading them by arc length made 404:1 and 858:1 at N 256 and 512).",
         "",
         "The flow tables refresh a frozen limiter until the forces change less than 1e-4 between two",
