@@ -1,4 +1,4 @@
-#include "hymesh/segment_tree.hpp"
+#include "hymesh/box_tree.hpp"
 
 #include <algorithm>
 
@@ -8,9 +8,8 @@ namespace {
 constexpr Index kLeafSize = 4;
 }
 
-void SegmentTree::build(std::span<const Segment> segments) {
-  segments_.assign(segments.begin(), segments.end());
-  const Index n = static_cast<Index>(segments_.size());
+void BoxTree::build(std::span<const Box> boxes) {
+  const Index n = static_cast<Index>(boxes.size());
   nodes_.clear();
   items_.clear();
   item_boxes_.clear();
@@ -25,10 +24,7 @@ void SegmentTree::build(std::span<const Segment> segments) {
     Index item;
   };
   std::vector<Entry> entries(static_cast<std::size_t>(n));
-  for (Index i = 0; i < n; ++i) {
-    const Box b = box_of(segments_[i]);
-    entries[i] = {b, 0.5 * (b.lo + b.hi), i};
-  }
+  for (Index i = 0; i < n; ++i) entries[i] = {boxes[i], boxes[i].center(), i};
 
   // Top-down median split on the longer side of the centres' box: balanced depth whatever the
   // distribution (airfoil points cluster at leading and trailing edges). The centres' box is
