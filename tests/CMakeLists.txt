@@ -27,6 +27,11 @@ foreach(script ${cli_tests})
   set_tests_properties(cli_${name} PROPERTIES LABELS cli)
 endforeach()
 
+# Every link and repository path in the README and the documents exists: tests/docs/check_links.py.
+add_test(NAME docs_links COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_links.py
+         ${PROJECT_SOURCE_DIR})
+set_tests_properties(docs_links PROPERTIES LABELS docs)
+
 if(HYMESH_BENCH)
   find_package(benchmark REQUIRED)
   file(GLOB benches CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_*.cpp)

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The full pipeline (hymesh mesh CASE) on every shipped meshing case: each mesh has no negative
 # cell, is watertight with no crossing edges, its area error is below 1e-10 and no angle is under
-# 1 degree (scripts/check_mesh_report.py). Also the native file, pictures and report exist.
+# 1 degree (tests/support/check_mesh_report.py). Also the native file, pictures and report exist.
 # Usage: bash mesh_cases.sh HYMESH_BINARY SOURCE_DIR
 set -euo pipefail
 hymesh="$1"
@@ -20,7 +20,7 @@ done
 "$hymesh" random-geometry --seed 7 -o "$work/random_case" > /dev/null
 "$hymesh" mesh "$work/random_case" -o "$work/random" > "$work/random.log"
 reports+=("$work/random/report.json")
-/usr/bin/python3 "$src/scripts/check_mesh_report.py" "${reports[@]}"
+/usr/bin/python3 "$src/tests/support/check_mesh_report.py" "${reports[@]}"
 
 # The regions are all there and stitching ran with Steiner points.
 /usr/bin/python3 - "$work/naca0012/report.json" <<'PY'
