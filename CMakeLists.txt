@@ -33,6 +33,10 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 find_package(CGAL REQUIRED)
+# PETSc (Debian petsc-dev) carries the implicit solver's linear algebra; its pkg-config file
+# gives PETSc's flags but not MPI's.
+pkg_check_modules(PETSC REQUIRED IMPORTED_TARGET PETSc)
+find_package(MPI REQUIRED COMPONENTS C)
 
 if(HYMESH_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

@@ -35,7 +35,7 @@
 // only: the uniform sequence keeps the case's layers and outer polygon).
 // --surface-level M (adapted loops) meshes every cycle with the geometry's segments and the
 // viscous layers of uniform level M (the uniform stopgap that showed the wall held the adapted
-// sequence back, docs/adapt/README.md); the metric's splitting applies on top of it.
+// sequence back, docs/adaptation.md); the metric's splitting applies on top of it.
 //
 // Convergence of adapted cycles: the solver stops after a residual drop relative to its first
 // iteration, and a transferred state starts far below a free-stream start. Each adapted cycle
@@ -79,9 +79,6 @@ namespace hymesh::app {
 namespace {
 
 namespace fs = std::filesystem;
-
-// Iterations of an adapted cycle's solve before it continues with the limiter frozen (run_adapt).
-constexpr int kStallCheckIterations = 80;
 
 struct AdaptArgs {
   std::string case_path;
@@ -309,7 +306,6 @@ void run_adapt(const AdaptArgs& a) {
   FvGeometry last_geometry;
   std::vector<std::string> last_markers;
   double transfer_orders = 0.0;  // how far below a free-stream start the transferred state began
-  bool frozen_restart = false;   // the adapted cycle's solve continued with a frozen limiter
   // A cycle whose solve diverges leaves what is needed to look at it: its mesh (which exists
   // nowhere else: an adapted cycle's geometry may hold in-memory layer factors) and the
   // iterations up to the divergence, in DIR/cycle-K-failed/, never in DIR/cycle-K/.
@@ -325,7 +321,6 @@ void run_adapt(const AdaptArgs& a) {
     const EulerProblem problem = make_problem(flow, g);
     SolverOptions so = flow.solver;
     transfer_orders = 0.0;
-    const bool transferred = !state.empty();
     if (state.empty()) {
       state.assign(g.num_cells(), to_conserved(problem.reference));
     } else {
@@ -338,51 +333,7 @@ void run_adapt(const AdaptArgs& a) {
         so.residual_drop_orders = std::max(1.0, so.residual_drop_orders - transfer_orders);
       }
     }
-    frozen_restart = false;
-    if (!transferred) {
-      last_solve = solve_steady(problem, so, state);
-    } else {
-      // From a transferred state the residual can stall (limiter ringing) before it has dropped
-      // the one order that the solver's stall rule demands before freezing the limiter, and then
-      // hangs at the iteration limit (seen on both cases). So an adapted cycle first runs
-      // `stall_check` iterations; if it has not converged, it continues from there with the
-      // limiter frozen at once (the state is then already near the solution), for the rest of
-      // the iterations and the rest of the drop.
-      SolverOptions first = so;
-      first.max_iterations = std::min(so.max_iterations, kStallCheckIterations);
-      last_solve = solve_steady(problem, first, state);
-      if (!last_solve.converged && !last_solve.diverged &&
-          last_solve.iterations < so.max_iterations) {
-        SolverOptions rest = so;
-        rest.max_iterations = so.max_iterations - last_solve.iterations;
-        // The rest of the drop from where the restart begins (its first residual, not the first
-        // phase's last one), so that both phases together reach the same absolute level.
-        const double r_now = residual_norm(g, compute_residual(problem, state));
-        const double done = r_now > 0.0 ? std::log10(last_solve.initial_residual / r_now) : 0.0;
-        rest.residual_drop_orders = std::max(0.5, so.residual_drop_orders - done);
-        rest.freeze_limiter_orders = 1e-6;
-        SolveResult second = solve_steady(problem, rest, state);
-        frozen_restart = true;
-        const int shift = last_solve.iterations;
-        for (IterationRecord& h : second.history) {
-          h.iteration += shift;
-          h.time_s += last_solve.time_s;
-          last_solve.history.push_back(h);
-        }
-        second.history.clear();
-        const double r0 = last_solve.initial_residual;
-        const double t0 = last_solve.time_s;
-        auto history = std::move(last_solve.history);
-        last_solve = std::move(second);
-        last_solve.history = std::move(history);
-        last_solve.iterations += shift;
-        last_solve.time_s += t0;
-        last_solve.initial_residual = r0;
-        last_solve.drop_orders =
-            r0 > 0.0 && last_solve.final_residual > 0.0 ? std::log10(r0 / last_solve.final_residual) : 0.0;
-        last_solve.converged = last_solve.drop_orders >= so.residual_drop_orders;
-      }
-    }
+    last_solve = solve_steady(problem, so, state);
     last_geometry = std::move(g);
     if (last_solve.diverged) {
       const fs::path dir = write_failed_cycle(cycle, mesh);
@@ -473,10 +424,9 @@ void run_adapt(const AdaptArgs& a) {
     write_residual_csv(dir / "residual.csv", last_solve.history);
     nlohmann::json j = cycle_json(r);
     j["transfer_residual_orders"] = transfer_orders;
-    j["frozen_limiter_restart"] = frozen_restart;
     j["solver_message"] = last_solve.message;
-    j["limiter_refreshes"] = last_solve.limiter_refreshes;
-    j["limiter_stall_refreshes"] = last_solve.stall_refreshes;
+    j["linear_iterations"] = last_solve.linear_iterations();
+    j["rejected_steps"] = last_solve.rejected_steps();
     {
       std::array<Index, kNumRegions> by_region{};
       for (Region reg : mesh.cell_region) ++by_region[static_cast<std::size_t>(reg)];
@@ -487,8 +437,7 @@ void run_adapt(const AdaptArgs& a) {
     }
     j["quality"] = quality_json(mesh);
     cycle_extra[r.cycle] = {{"transfer_residual_orders", transfer_orders},
-                            {"frozen_limiter_restart", frozen_restart},
-                            {"limiter_stall_refreshes", last_solve.stall_refreshes},
+                            {"linear_iterations", last_solve.linear_iterations()},
                             {"cells_by_region", j["cells_by_region"]}};
     if (auto it = surface_extra.find(r.cycle); it != surface_extra.end()) {
       j["surface_spacing"] = it->second;
@@ -596,6 +545,12 @@ void run_adapt(const AdaptArgs& a) {
   write_file_atomically(out / "report.json", [&](std::ostream& os) { os << report.dump(2) << "\n"; });
   fmt::print("hymesh adapt: {} cycles ({}), {:.1f} s; report in {}\n", result.cycles.size(),
              result.stop_reason, total, (out / "report.json").string());
+  std::string unconverged;
+  for (const CycleRecord& r : result.cycles)
+    if (!r.converged) unconverged += fmt::format("{}{}", unconverged.empty() ? "" : ", ", r.cycle);
+  if (!unconverged.empty())
+    throw NotConvergedError(fmt::format("the solve of cycle(s) {} did not converge (report.json has each "
+                                        "cycle's residual drop)", unconverged));
 }
 
 }  // namespace

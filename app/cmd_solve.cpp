@@ -113,10 +113,11 @@ void run_solve(const SolveArgs& a) {
       os << fmt::format("{},{},{:.10g},{:.10g},{:.10g}\n", g.markers[w.marker], w.face, w.x.x, w.x.y, w.cp);
   });
   write_file_atomically(out / "residual.csv", [&](std::ostream& os) {
-    os << "iteration,residual,cl,cd,cm,cfl,linear_iterations,time_s,linear_residual\n";
+    os << "iteration,residual,cl,cd,cm,cfl,linear_iterations,time_s,linear_residual,update_fraction,limited_cells,model_mismatch,rejected\n";
     for (const IterationRecord& h : r.history)
-      os << fmt::format("{},{:.10g},{:.10g},{:.10g},{:.10g},{:.6g},{},{:.6g},{:.3g}\n", h.iteration, h.residual, h.cl,
-                        h.cd, h.cm, h.cfl, h.linear_iterations, h.time_s, h.linear_residual);
+      os << fmt::format("{},{:.10g},{:.10g},{:.10g},{:.10g},{:.6g},{},{:.6g},{:.3g},{:.3g},{},{:.3g},{}\n",
+                        h.iteration, h.residual, h.cl, h.cd, h.cm, h.cfl, h.linear_iterations, h.time_s,
+                        h.linear_residual, h.update_fraction, h.limited_cells, h.model_mismatch, h.rejected ? 1 : 0);
   });
   nlohmann::json j;
   j["case"] = cfg.file.string();
@@ -125,7 +126,7 @@ void run_solve(const SolveArgs& a) {
   j["alpha_deg"] = cfg.alpha_deg;
   j["flux"] = std::string(flux_scheme_name(cfg.disc.flux.scheme));
   j["order"] = cfg.disc.order;
-  j["scheme"] = cfg.solver.scheme == TimeScheme::implicit_euler ? "implicit" : "explicit";
+  j["scheme"] = cfg.solver.scheme == TimeScheme::newton_krylov ? "newton_krylov" : "explicit";
   j["cl"] = r.forces.cl;
   j["cd"] = r.forces.cd;
   j["cm"] = r.forces.cm;
@@ -136,13 +137,8 @@ void run_solve(const SolveArgs& a) {
   j["converged"] = r.converged;
   j["diverged"] = r.diverged;
   j["message"] = r.message;
-  j["limiter_refreshes"] = r.limiter_refreshes;
-  j["limiter_stall_refreshes"] = r.stall_refreshes;
-  j["limiter_refresh_change"] = r.refresh_force_change;
-  j["limiter_settled"] = r.limiter_settled;
-  j["limiter_refresh_points"] = nlohmann::json::array();
-  for (const Forces& f : r.refresh_points)
-    j["limiter_refresh_points"].push_back({{"cl", f.cl}, {"cd", f.cd}, {"cm", f.cm}});
+  j["linear_iterations"] = r.linear_iterations();
+  j["rejected_steps"] = r.rejected_steps();
   j["cells"] = g.num_cells();
   j["faces"] = g.num_faces();
   j["threads"] = omp_get_max_threads();
@@ -180,12 +176,18 @@ void run_solve(const SolveArgs& a) {
     forces.series.push_back(std::move(cd));
     write_xy_png(out / "residual.png", {res, forces}, 600, 480);
   }
-  if (tty || r.diverged)
-    fmt::print("{}: {}; CL {:.6f} CD {:.6f} CM {:.6f}; {:.2f} s\n", r.diverged ? "diverged" : "done", r.message,
-               r.forces.cl, r.forces.cd, r.forces.cm, r.time_s);
+  // The closing line goes to stdout whether or not it is a terminal: a redirected run's log
+  // ends with its outcome.
+  fmt::print("{}: {}; CL {:.8f} CD {:.8f} CM {:.8f}; {} linear iterations; {:.2f} s\n",
+             r.diverged ? "diverged" : (r.converged ? "converged" : "not converged"), r.message, r.forces.cl,
+             r.forces.cd, r.forces.cm, r.linear_iterations(), r.time_s);
+  std::fflush(stdout);
   if (r.diverged)
     throw std::runtime_error(fmt::format("the solution diverged ({}); the last good state is in {}", r.message,
                                          (out / "solution.h5").string()));
+  if (!r.converged)
+    throw NotConvergedError(fmt::format("the solve did not converge ({}); its last state is in {}", r.message,
+                                        (out / "solution.h5").string()));
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include "commands.hpp"
 #include "hymesh/error.hpp"
+#include "hymesh/steady_solver.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"hymesh: adaptive hybrid meshing and Euler solutions in 2D"};
@@ -24,6 +25,10 @@ int main(int argc, char** argv) {
   } catch (const hymesh::InputError& e) {
     fmt::print(stderr, "hymesh: error: {}\n", e.what());
     return 1;
+  } catch (const hymesh::NotConvergedError& e) {
+    // Its own status: the run finished and wrote its files, but did not reach its goal.
+    fmt::print(stderr, "hymesh: not converged: {}\n", e.what());
+    return 3;
   } catch (const std::exception& e) {
     fmt::print(stderr, "hymesh: error: {}\n", e.what());
     return 2;

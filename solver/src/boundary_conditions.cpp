@@ -60,6 +60,9 @@ Primitive farfield_reference(const BoundaryCondition& bc, Vec2 x) {
   return w;
 }
 
+// Width of the far field's upwind blend, as a fraction of the speed of sound.
+constexpr double kFarfieldBlend = 0.05;
+
 Conserved farfield_ghost(const BoundaryCondition& bc, const Conserved& U, Vec2 n, Vec2 x) {
   const Primitive wi = to_primitive(U);
   const Primitive wo = farfield_reference(bc, x);
@@ -70,10 +73,12 @@ Conserved farfield_ghost(const BoundaryCondition& bc, const Conserved& U, Vec2 n
   const double rm = uno - 2.0 * co / kGm1;  // enters it
   const double un = 0.5 * (rp + rm);
   const double c = 0.25 * kGm1 * (rp - rm);
-  // Entropy and tangential velocity come from the upwind side.
-  const Primitive& up = un > 0.0 ? wi : wo;
-  const double entropy = up.p / std::pow(up.rho, kGamma);
-  const double ut = -up.u * n.y + up.v * n.x;
+  // Entropy and tangential velocity come from the upwind side, blended across |un| < ~0.1 c:
+  // a switch at un = 0, where the flow runs along the boundary, would be a jump of the residual
+  // in the interior state, and Newton's method cannot converge through a jump.
+  const double w = 0.5 * (1.0 + std::tanh(un / (kFarfieldBlend * c)));
+  const double entropy = w * wi.p / std::pow(wi.rho, kGamma) + (1.0 - w) * wo.p / std::pow(wo.rho, kGamma);
+  const double ut = w * (-wi.u * n.y + wi.v * n.x) + (1.0 - w) * (-wo.u * n.y + wo.v * n.x);
   Primitive b;
   b.rho = std::pow(c * c / (kGamma * entropy), 1.0 / kGm1);
   b.p = b.rho * c * c / kGamma;

@@ -57,28 +57,20 @@ FlowConfig parse_flow_config(const std::string& text, const std::filesystem::pat
   FlowConfig c;
   c.file = file;
   r.allow(*flow,
-          {"mach", "alpha_deg", "scheme", "flux", "entropy_fix", "order", "limiter", "venkat_k", "gradient_stencil", "wall_faces_in_gradient", "cfl",
-           "cfl_max", "cfl_growth", "rk_stages", "iterations", "tolerance", "freeze_limiter_orders", "freeze_limiter_stall", "freeze_force_tolerance",
-           "limiter_refreshes", "limiter_refresh_orders", "refresh_force_tolerance", "limiter_refresh_weight",
-           "linear_tolerance", "linear_iterations", "end_game_orders", "cfl_max_end_game", "linear_tolerance_end_game",
-           "jacobian_reuse", "newton_krylov_orders", "cfl_max_newton", "chord", "moment_center", "vortex_correction",
-           "boundary", "mesh"},
+          {"mach", "alpha_deg", "scheme", "flux", "entropy_fix", "order", "limiter", "limiter_threshold",
+           "gradient_stencil", "wall_faces_in_gradient", "cfl", "rk_stages", "iterations", "tolerance",
+           "linear_tolerance", "linear_iterations", "preconditioner", "ilu_levels", "chord", "moment_center",
+           "vortex_correction", "boundary", "mesh"},
           "[flow]");
   c.mach = r.positive(*flow, "mach", 0.5);
   c.alpha_deg = r.number(*flow, "alpha_deg", 0.0);
   if (auto s = r.string(*flow, "scheme")) {
-    if (*s == "implicit")
-      c.solver.scheme = TimeScheme::implicit_euler;
+    if (*s == "newton_krylov")
+      c.solver.scheme = TimeScheme::newton_krylov;
     else if (*s == "explicit")
       c.solver.scheme = TimeScheme::explicit_rk;
     else
-      throw InputError(r.at(*flow->get("scheme")), fmt::format("scheme '{}': use implicit or explicit", *s));
-  }
-  if (c.solver.scheme == TimeScheme::explicit_rk) {
-    c.solver.cfl = 1.0;
-  } else {
-    c.solver.cfl = 5.0;
-    c.solver.cfl_max = 300.0;
+      throw InputError(r.at(*flow->get("scheme")), fmt::format("scheme '{}': use newton_krylov or explicit", *s));
   }
   if (auto s = r.string(*flow, "flux")) {
     const auto f = flux_scheme_from_name(*s);
@@ -95,35 +87,26 @@ FlowConfig parse_flow_config(const std::string& text, const std::filesystem::pat
     else
       throw InputError(r.at(*flow->get("limiter")), fmt::format("limiter '{}': use venkatakrishnan or none", *s));
   }
-  c.disc.venkat_k = r.positive(*flow, "venkat_k", c.disc.venkat_k);
+  c.disc.limiter_threshold = r.positive(*flow, "limiter_threshold", c.disc.limiter_threshold);
   c.disc.wall_faces_in_gradient = r.boolean(*flow, "wall_faces_in_gradient", c.disc.wall_faces_in_gradient);
   if (auto s = r.string(*flow, "gradient_stencil"))
     c.disc.stencil = parse_gradient_stencil(*s, r.at(*flow->get("gradient_stencil")));
-  c.solver.cfl = r.positive(*flow, "cfl", c.solver.cfl);
-  c.solver.cfl_max = r.positive(*flow, "cfl_max", c.solver.cfl_max);
-  c.solver.cfl_growth = r.positive(*flow, "cfl_growth", c.solver.cfl_growth);
+  // One key for the first CFL number of either scheme: the explicit scheme's fixed one, or
+  // where Newton-Krylov's pseudo-time controller starts.
+  if (c.solver.scheme == TimeScheme::explicit_rk)
+    c.solver.cfl = r.positive(*flow, "cfl", c.solver.cfl);
+  else
+    c.solver.pseudo_time.cfl_initial = r.positive(*flow, "cfl", c.solver.pseudo_time.cfl_initial);
   c.solver.rk_stages = r.integer(*flow, "rk_stages", 3, 1, 3);
-  c.solver.max_iterations = r.integer(*flow, "iterations", 1000, 0, 100000000);
+  c.solver.max_iterations = r.integer(*flow, "iterations", c.solver.max_iterations, 0, 100000000);
   c.solver.residual_drop_orders = r.positive(*flow, "tolerance", 10.0);
-  c.solver.freeze_limiter_orders = r.number(*flow, "freeze_limiter_orders", c.solver.freeze_limiter_orders);
-  c.solver.freeze_limiter_stall = r.integer(*flow, "freeze_limiter_stall", c.solver.freeze_limiter_stall, 0, 1 << 30);
-  c.solver.freeze_force_tolerance = r.number(*flow, "freeze_force_tolerance", c.solver.freeze_force_tolerance);
-  c.solver.limiter_refreshes = r.integer(*flow, "limiter_refreshes", c.solver.limiter_refreshes, 0, 1000);
-  c.solver.limiter_refresh_orders = r.positive(*flow, "limiter_refresh_orders", c.solver.limiter_refresh_orders);
-  c.solver.refresh_force_tolerance = r.positive(*flow, "refresh_force_tolerance", c.solver.refresh_force_tolerance);
-  c.solver.limiter_refresh_weight = r.positive(*flow, "limiter_refresh_weight", c.solver.limiter_refresh_weight);
-  c.solver.end_game_orders = r.number(*flow, "end_game_orders", c.solver.end_game_orders);
-  c.solver.cfl_max_end_game = r.number(*flow, "cfl_max_end_game", c.solver.cfl_max_end_game);
-  c.solver.linear_tolerance_end_game = r.number(*flow, "linear_tolerance_end_game", c.solver.linear_tolerance_end_game);
-  c.solver.jacobian_reuse = r.integer(*flow, "jacobian_reuse", c.solver.jacobian_reuse, 0, 1 << 30);
-  c.solver.newton_krylov_orders = r.number(*flow, "newton_krylov_orders", c.solver.newton_krylov_orders);
-  c.solver.cfl_max_newton = r.positive(*flow, "cfl_max_newton", c.solver.cfl_max_newton);
-  c.solver.gmres.relative_tolerance = r.positive(*flow, "linear_tolerance", c.solver.gmres.relative_tolerance);
-  c.solver.gmres.max_iterations = r.integer(*flow, "linear_iterations", c.solver.gmres.max_iterations, 1, 10000);
+  c.solver.krylov.relative_tolerance = r.positive(*flow, "linear_tolerance", c.solver.krylov.relative_tolerance);
+  c.solver.krylov.max_iterations = r.integer(*flow, "linear_iterations", c.solver.krylov.max_iterations, 1, 100000);
+  if (auto s = r.string(*flow, "preconditioner")) c.solver.krylov.preconditioner = *s;
+  c.solver.krylov.ilu_levels = r.integer(*flow, "ilu_levels", c.solver.krylov.ilu_levels, 0, 10);
   c.reference.chord = r.positive(*flow, "chord", 1.0);
   c.reference.moment_center = r.point(*flow, "moment_center", {0.25 * c.reference.chord, 0.0});
   c.vortex_correction = r.boolean(*flow, "vortex_correction", false);
-  c.disc.order = c.disc.order;
   c.solver.forces = c.reference;
 
   const Primitive inf = freestream_state(c.mach, c.alpha_deg);

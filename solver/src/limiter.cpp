@@ -18,7 +18,7 @@ inline double venkat(double d1, double d2, double eps2) {
 
 void venkatakrishnan_limiter(const FvGeometry& g, std::span<const Primitive> W,
                              std::span<const Primitive> face_W, std::span<const PrimitiveGradient> grad,
-                             double K, const std::array<double, 4>& q_ref,
+                             double kappa, const std::array<double, 4>& q_ref,
                              std::span<LimiterValues> phi) {
   const Index nc = g.num_cells();
 #pragma omp parallel for schedule(static) if (nc > kMinParallelLoop)
@@ -35,8 +35,6 @@ void venkatakrishnan_limiter(const FvGeometry& g, std::span<const Primitive> W,
         qmin[v] = std::min(qmin[v], qn[v]);
       }
     }
-    const double kh = K * std::sqrt(g.area[c]);
-    const double kh3 = kh * kh * kh;
     LimiterValues p{1.0, 1.0, 1.0, 1.0};
     for (Index k = b; k < e; ++k) {
       const Vec2 d = g.face_center[g.cell_faces[k]] - g.centroid[c];
@@ -44,7 +42,7 @@ void venkatakrishnan_limiter(const FvGeometry& g, std::span<const Primitive> W,
         const double d2 = dot(grad[c][v], d);
         if (d2 == 0.0) continue;
         const double d1 = d2 > 0.0 ? qmax[v] - qc[v] : qmin[v] - qc[v];
-        const double eps2 = kh3 * q_ref[v] * q_ref[v];
+        const double eps2 = kappa * kappa * q_ref[v] * q_ref[v];
         p[v] = std::min(p[v], venkat(d1, d2, eps2));
       }
     }

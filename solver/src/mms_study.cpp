@@ -62,7 +62,7 @@ MmsMeshResult run_mms_on_mesh(const Mesh& mesh, const ManufacturedSolution& mms,
   r.residual_reference = cold_residual;
 
   SolverOptions so;
-  so.scheme = TimeScheme::implicit_euler;
+  so.scheme = TimeScheme::newton_krylov;
   so.max_iterations = options.max_iterations;
   so.residual_drop_orders =
       std::max(1.0, options.residual_drop_orders - std::log10(cold_residual / warm_residual));

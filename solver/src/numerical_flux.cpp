@@ -57,7 +57,7 @@ Conserved roe_dissipation(const RoeAverage& a, Vec2 n, double entropy_fix, const
   const double dun = (dU[1] * n.x + dU[2] * n.y - a.un * dU[0]) / a.rho;
   const double dut = (-dU[1] * n.y + dU[2] * n.x - a.ut * dU[0]) / a.rho;
   const double c = a.c, c2 = c * c;
-  const double delta = entropy_fix * (std::abs(a.un) + c);
+  const double delta = entropy_fix * (std::sqrt(q2) + c);
   const double l1 = harten(a.un - c, delta), l2 = harten(a.un, delta), l4 = harten(a.un + c, delta);
   const double a1 = l1 * (dp - a.rho * c * dun) / (2.0 * c2);
   const double a2 = l2 * (drho - dp / c2);

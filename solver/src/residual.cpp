@@ -1,5 +1,6 @@
 #include "hymesh/residual.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 
@@ -36,10 +37,20 @@ void validate_problem(const EulerProblem& problem) {
 
 namespace {
 
+// Density and pressure at a face stay above this fraction of the cell's own.
+constexpr double kPositivityFloor = 0.1;
+
+// MUSCL reconstruction at a face. The density and pressure increments are clipped at
+// -(1 - kPositivityFloor) times the cell's value: the face states stay positive next to a
+// vacuum (behind an expansion corner), and the clip is continuous in the state, where a
+// fallback to first order when a face state went negative would be a jump in the residual that
+// Newton's method cannot converge through. Elsewhere the limiter keeps the increments far
+// inside the clip.
 inline Primitive reconstruct(const Primitive& w, const PrimitiveGradient& gr, const LimiterValues& phi,
                              Vec2 d) {
-  return {w.rho + phi[0] * dot(gr[0], d), w.u + phi[1] * dot(gr[1], d), w.v + phi[2] * dot(gr[2], d),
-          w.p + phi[3] * dot(gr[3], d)};
+  const double floor_rho = -(1.0 - kPositivityFloor) * w.rho, floor_p = -(1.0 - kPositivityFloor) * w.p;
+  return {w.rho + std::max(phi[0] * dot(gr[0], d), floor_rho), w.u + phi[1] * dot(gr[1], d),
+          w.v + phi[2] * dot(gr[2], d), w.p + std::max(phi[3] * dot(gr[3], d), floor_p)};
 }
 
 // Each variable's own free-stream size. The pressure scale is rho c^2 (= gamma p), not rho q^2
@@ -89,10 +100,9 @@ void compute_residual(const EulerProblem& problem, std::span<const Conserved> U,
     ws.phi.resize(nc);
     if (!disc.limiter) {
       std::fill(ws.phi.begin(), ws.phi.end(), LimiterValues{1.0, 1.0, 1.0, 1.0});
-    } else if (!(ws.freeze_limiter && ws.phi_ready)) {
-      venkatakrishnan_limiter(g, ws.W, ws.face_W, ws.grad, disc.venkat_k, limiter_scale(problem.reference),
+    } else {
+      venkatakrishnan_limiter(g, ws.W, ws.face_W, ws.grad, disc.limiter_threshold, limiter_scale(problem.reference),
                               ws.phi);
-      ws.phi_ready = true;
     }
   }
 
@@ -102,19 +112,12 @@ void compute_residual(const EulerProblem& problem, std::span<const Conserved> U,
     const Vec2 n = g.normal[f];
     const double len = g.length[f];
     Conserved UL = U[l];
-    if (second) {
-      const Primitive wl = reconstruct(ws.W[l], ws.grad[l], ws.phi[l], g.face_center[f] - g.centroid[l]);
-      // A reconstruction that leaves the physical states falls back to first order at this face.
-      if (wl.rho > 0.0 && wl.p > 0.0) UL = to_conserved(wl);
-    }
+    if (second) UL = to_conserved(reconstruct(ws.W[l], ws.grad[l], ws.phi[l], g.face_center[f] - g.centroid[l]));
     Conserved F;
     double speed;
     if (r != kNoCell) {
       Conserved UR = U[r];
-      if (second) {
-        const Primitive wr = reconstruct(ws.W[r], ws.grad[r], ws.phi[r], g.face_center[f] - g.centroid[r]);
-        if (wr.rho > 0.0 && wr.p > 0.0) UR = to_conserved(wr);
-      }
+      if (second) UR = to_conserved(reconstruct(ws.W[r], ws.grad[r], ws.phi[r], g.face_center[f] - g.centroid[r]));
       speed = numerical_flux(disc.flux, UL, UR, n, F);
     } else {
       const BoundaryCondition& bc = problem.boundary[g.faces.marker[f]];

@@ -5,6 +5,7 @@
 // from the first one and is valid, and bad input fails without a report.
 // Each cycle folder holds the mesh, the solution (a restart for `hymesh solve`) and the metric.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -20,10 +21,13 @@
 namespace fs = std::filesystem;
 
 namespace {
+// The program's exit status (0 done, 1 bad input, 2 failure, 3 a cycle's solve not converged).
 int run(const std::string& args) {
   const std::string cmd = std::string(HYMESH_BINARY) + " adapt " + args + " > /dev/null 2>&1";
-  return std::system(cmd.c_str());
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
+constexpr int kNotConverged = 3;
 fs::path fresh_dir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("hymesh_test_adapt_" + name + "_" +
                                                   std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
@@ -36,7 +40,7 @@ TEST(AdaptCommand, RampLoopWritesEveryCycle) {
   const fs::path out = fresh_dir("ramp");
   const std::string ramp = std::string(HYMESH_SOURCE_DIR) + "/cases/ramp30";
   ASSERT_EQ(run(ramp + " -o " + out.string() +
-                " --cycles 2 --complexity 400 --iterations 25 --threads 1 --no-pictures"),
+                " --cycles 2 --complexity 400 --iterations 100 --threads 1 --no-pictures"),
             0);
   std::ifstream in(out / "report.json");
   ASSERT_TRUE(in.good());
@@ -98,7 +102,7 @@ TEST(AdaptCommand, DragGoalSolvesAndWritesTheAdjoint) {
   const fs::path out = fresh_dir("ramp_goal");
   const std::string ramp = std::string(HYMESH_SOURCE_DIR) + "/cases/ramp30";
   ASSERT_EQ(run(ramp + " -o " + out.string() +
-                " --goal drag --cycles 2 --complexity 400 --iterations 25 --threads 1 --no-pictures"),
+                " --goal drag --cycles 2 --complexity 400 --iterations 100 --threads 1 --no-pictures"),
             0);
   const nlohmann::json report = nlohmann::json::parse(std::ifstream(out / "report.json"));
   EXPECT_EQ(report["adapt"]["goal"], "drag");
@@ -144,9 +148,10 @@ TEST(AdaptCommand, DragGoalSolvesAndWritesTheAdjoint) {
 TEST(AdaptCommand, UniformLevelsQuadrupleTheCells) {
   const fs::path out = fresh_dir("uniform");
   const std::string ramp = std::string(HYMESH_SOURCE_DIR) + "/cases/ramp30";
+  // Three iterations: the meshes are what is tested; the loop says its solves did not converge.
   ASSERT_EQ(run(ramp + " -o " + out.string() +
                 " --uniform 1,2 --iterations 3 --threads 1 --no-pictures"),
-            0);
+            kNotConverged);
   const nlohmann::json report = nlohmann::json::parse(std::ifstream(out / "report.json"));
   ASSERT_EQ(report["cycles"].size(), 2u);
   EXPECT_EQ(report["mode"], "uniform");
@@ -166,8 +171,8 @@ TEST(AdaptCommand, SurfaceLevelRefinesTheGeometry) {
   const fs::path plain = fresh_dir("plain"), fine = fresh_dir("fine");
   const std::string ramp = std::string(HYMESH_SOURCE_DIR) + "/cases/ramp30";
   const std::string common = " --cycles 1 --iterations 2 --threads 1 --no-pictures";
-  ASSERT_EQ(run(ramp + " -o " + plain.string() + common), 0);
-  ASSERT_EQ(run(ramp + " -o " + fine.string() + common + " --surface-level 2"), 0);
+  ASSERT_EQ(run(ramp + " -o " + plain.string() + common), kNotConverged);
+  ASSERT_EQ(run(ramp + " -o " + fine.string() + common + " --surface-level 2"), kNotConverged);
   const auto cells = [](const fs::path& d) {
     return nlohmann::json::parse(std::ifstream(d / "report.json"))["cycles"][0]["cells"].get<int>();
   };
@@ -198,8 +203,7 @@ TEST(AdaptCommand, DivergedCycleLeavesItsMeshAside) {
   std::stringstream text;
   text << in.rdbuf();
   std::string flow = text.str();
-  for (const auto& [from, to] : {std::pair<std::string, std::string>{"scheme = \"implicit\"", "scheme = \"explicit\""},
-                                 {"cfl = 5.0", "cfl = 50.0"}}) {
+  for (const auto& [from, to] : {std::pair<std::string, std::string>{"[flow]\n", "[flow]\nscheme = \"explicit\"\ncfl = 50.0\n"}}) {
     const auto at = flow.find(from);
     ASSERT_NE(at, std::string::npos) << from;
     flow.replace(at, from.size(), to);

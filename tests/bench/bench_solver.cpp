@@ -47,6 +47,7 @@
 #include "hymesh/jacobian.hpp"
 #include "hymesh/mesh_generators.hpp"
 #include "hymesh/pipeline.hpp"
+#include "hymesh/petsc_krylov.hpp"
 #include "hymesh/steady_solver.hpp"
 
 using namespace hymesh;
@@ -115,7 +116,6 @@ std::unique_ptr<Setup> make_setup(long key) {
   s->state.assign(s->geometry.num_cells(), to_conserved(p.reference));
   SolverOptions warm;
   warm.max_iterations = 5;
-  warm.cfl = 5.0;
   solve_steady(p, warm, s->state);
   s->setup_peak_mb = status_mb("VmHWM");
   return s;
@@ -144,7 +144,12 @@ void rk_stage(const std::vector<double>& dt_over_area, double a, const std::vect
     for (int k = 0; k < 4; ++k) U[c][k] = a * U0[c][k] + b * (U1[c][k] - dt_over_area[c] * R[c][k]);
 }
 
-void run(benchmark::State& st, TimeScheme scheme, long key) {
+// explicit: one SSP-RK3 step; handwritten / petsc: one implicit step's linear algebra at CFL 100
+// (first-order Jacobian, ILU(0), GMRES to 1e-2) with the hand-written block ILU(0) and GMRES of
+// block_sparse.hpp or with PETSc's (petsc_krylov.hpp), to compare the two on one core.
+enum class Kind { explicit_rk, handwritten, petsc };
+
+void run(benchmark::State& st, Kind scheme, long key) {
   const int threads = static_cast<int>(st.range(0));
   Setup& s = setup_for(key);
   omp_set_num_threads(threads);
@@ -161,8 +166,17 @@ void run(benchmark::State& st, TimeScheme scheme, long key) {
   std::vector<Conserved> U, U0, U1;
   // Reset before the solver's own arrays are allocated: they are part of its memory.
   reset_peak_memory();
-  if (scheme == TimeScheme::implicit_euler) {
+  std::unique_ptr<KrylovSolver> ksp;
+  if (scheme != Kind::explicit_rk) {
     J = cell_graph_pattern(s.geometry);
+    if (scheme == Kind::petsc) {
+      KrylovOptions ko;
+      ko.restart = go.restart;
+      ko.max_iterations = go.max_iterations;
+      ko.relative_tolerance = go.relative_tolerance;
+      ko.ilu_levels = 0;
+      ksp = std::make_unique<KrylovSolver>(J, ko);
+    }
     diag.resize(nc);
     rhs.resize(4 * static_cast<std::size_t>(nc));
     dU.resize(rhs.size());
@@ -175,7 +189,7 @@ void run(benchmark::State& st, TimeScheme scheme, long key) {
   long linear = 0;
   double t_res = 0.0, t_jac = 0.0, t_ilu = 0.0, t_gmres = 0.0;
   const auto iterate = [&] {
-    if (scheme == TimeScheme::explicit_rk) {
+    if (scheme == Kind::explicit_rk) {
       U0 = U;
       compute_residual(p, U, R, ws);
       for (Index c = 0; c < nc; ++c) dt_over_area[c] = 1.0 / ws.spectral[c];  // CFL 1
@@ -197,9 +211,12 @@ void run(benchmark::State& st, TimeScheme scheme, long key) {
       const auto t1 = Clock::now();
       assemble_jacobian(p, s.state, diag, J, jws);
       const auto t2 = Clock::now();
-      factorize_ilu0(J, ilu);
+      if (scheme == Kind::handwritten) factorize_ilu0(J, ilu);
+      else ksp->set_matrix(J);
       const auto t3 = Clock::now();
-      linear += gmres(J, ilu, rhs, dU, go, gws).iterations;
+      // PETSc factorises inside its first solve: its "ilu" share is the copy into its matrix.
+      linear += scheme == Kind::handwritten ? gmres(J, ilu, rhs, dU, go, gws).iterations
+                                            : ksp->solve({}, rhs, dU).iterations;
       const auto t4 = Clock::now();
       t_res += seconds(t0, t1);
       t_jac += seconds(t1, t2);
@@ -229,7 +246,7 @@ void run(benchmark::State& st, TimeScheme scheme, long key) {
   st.counters["peak_mb"] = peak;
   st.counters["setup_peak_mb"] = s.setup_peak_mb;
   st.counters["bytes_per_cell"] = (peak - s.base_mb) * 1024.0 * 1024.0 / cells;
-  if (scheme == TimeScheme::implicit_euler) {
+  if (scheme != Kind::explicit_rk) {
     const double total = t_res + t_jac + t_ilu + t_gmres;
     st.counters["gmres_its"] = benchmark::Counter(static_cast<double>(linear), benchmark::Counter::kAvgIterations);
     st.counters["us_per_cell_per_gmres_it"] = linear > 0 ? t_gmres * 1e6 / (cells * static_cast<double>(linear)) : 0.0;
@@ -248,9 +265,11 @@ int main(int argc, char** argv) {
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   // Size by size, so one mesh is alive at a time (see setup_for). Key 0: the hybrid mesh.
   const auto add = [](const std::string& mesh, long key) {
-    for (TimeScheme scheme : {TimeScheme::explicit_rk, TimeScheme::implicit_euler}) {
-      const std::string name =
-          std::string(scheme == TimeScheme::explicit_rk ? "BM_SolverExplicit/" : "BM_SolverImplicit/") + mesh;
+    for (Kind scheme : {Kind::explicit_rk, Kind::handwritten, Kind::petsc}) {
+      const std::string name = std::string(scheme == Kind::explicit_rk   ? "BM_SolverExplicit/"
+                                           : scheme == Kind::handwritten ? "BM_LinearHandwritten/"
+                                                                         : "BM_LinearPetsc/") +
+                               mesh;
       benchmark::RegisterBenchmark(name.c_str(), run, scheme, key)
           ->Arg(1)
           ->Arg(2)

@@ -7,13 +7,13 @@ HYMESH="$1"
 SRC="$2"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-"$HYMESH" adapt "$SRC/cases/ramp30" -o "$tmp/loop" --cycles 1 --iterations 15 --threads 1 --no-pictures
+"$HYMESH" adapt "$SRC/cases/ramp30" -o "$tmp/loop" --cycles 1 --iterations 100 --threads 1 --no-pictures
 d="$tmp/loop/cycle-0"
 for f in mesh.h5 mesh.xdmf solution.h5 solution.xdmf solution.vtu metric.h5 metric.xdmf report.json; do
   test -s "$d/$f" || { echo "missing $f"; exit 1; }
 done
 "$HYMESH" solve "$SRC/cases/ramp30" --mesh "$d/mesh.h5" --restart "$d/solution.h5" -o "$tmp/again" \
-  --iterations 2 --threads 1 --no-plots
+  --iterations 2 --threads 1 --no-plots || test $? -eq 3
 /usr/bin/python3 - "$d/residual.csv" "$tmp/again/residual.csv" "$d/metric.h5" "$d/mesh.h5" <<'PY'
 import csv, sys
 import h5py

@@ -10,10 +10,13 @@ HYMESH="$1"
 SRC="$2"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-"$HYMESH" adapt "$SRC/cases/naca0012" -o "$tmp/metric" --cycles 2 --iterations 30 --threads 1 \
+# Few iterations: the meshes are what is tested, so a loop that ends with unconverged solves
+# (exit 3) passes; any other failure does not.
+adapt() { "$HYMESH" adapt "$@" || test $? -eq 3; }
+adapt "$SRC/cases/naca0012" -o "$tmp/metric" --cycles 2 --iterations 30 --threads 1 \
   --no-pictures > "$tmp/metric.log"
 grep -q "wall .* segments from 257" "$tmp/metric.log" || { cat "$tmp/metric.log"; exit 1; }
-"$HYMESH" adapt "$SRC/cases/naca0012" -o "$tmp/geometry" --cycles 2 --iterations 30 --threads 1 \
+adapt "$SRC/cases/naca0012" -o "$tmp/geometry" --cycles 2 --iterations 30 --threads 1 \
   --no-pictures --surface-spacing geometry > /dev/null
 if "$HYMESH" adapt "$SRC/cases/naca0012" -o "$tmp/bad" --cycles 1 --surface-spacing walls \
   > "$tmp/bad.log" 2>&1; then
@@ -21,10 +24,10 @@ if "$HYMESH" adapt "$SRC/cases/naca0012" -o "$tmp/bad" --cycles 1 --surface-spac
 fi
 grep -q "surface-spacing" "$tmp/bad.log" || { cat "$tmp/bad.log"; exit 1; }
 test ! -e "$tmp/bad/report.json"
-"$HYMESH" adapt "$SRC/cases/naca0012" -o "$tmp/lean" --cycles 2 --iterations 30 --threads 1 \
+adapt "$SRC/cases/naca0012" -o "$tmp/lean" --cycles 2 --iterations 30 --threads 1 \
   --no-pictures --first-height metric --farfield-merge > /dev/null
 # The uniform sequence ignores both, so the geometry wall is no conflict there.
-"$HYMESH" adapt "$SRC/cases/naca0012_sharp" -o "$tmp/uniform" --uniform 1 --iterations 3 --threads 1 \
+adapt "$SRC/cases/naca0012_sharp" -o "$tmp/uniform" --uniform 1 --iterations 3 --threads 1 \
   --no-pictures --surface-spacing geometry > /dev/null
 for bad in "--first-height wall" "--first-height metric --surface-spacing geometry" \
            "--farfield-merge --surface-spacing geometry"; do

@@ -318,8 +318,6 @@ SolverOptions implicit_options(double orders, int iterations) {
   SolverOptions so;
   so.residual_drop_orders = orders;
   so.max_iterations = iterations;
-  so.cfl = 5.0;
-  so.cfl_max = 300.0;
   return so;
 }
 

@@ -42,7 +42,7 @@ struct AdaptOptions {
   // > 0 (a curved wall, surface.curve_corner_deg > 0): the wall's pieces turn by at most
   // wall_turn_deg at complexity wall_turn_complexity, and by that times
   // sqrt(wall_turn_complexity / N) at complexity N (wall_turn_limit): the polygon's corners make
-  // entropy the density Hessian does not see (docs/adapt/README.md, session 9), and a limit that
+  // entropy the density Hessian does not see (docs/adaptation.md), and a limit that
   // falls like the metric's spacings, N^(-1/2), refines the wall as the field. 0: off.
   double wall_turn_deg = 0.0;
   double wall_turn_complexity = 8000.0;

@@ -2,7 +2,7 @@
 // Metric-driven surface spacing: the adaptation loop's way to reach the wall.
 //
 // The split-tree follows the solution's metric, but the body's segments and the viscous layers
-// extruded from them follow the geometry whatever the metric asks (docs/adapt/README.md: the
+// extruded from them follow the geometry whatever the metric asks (docs/adaptation.md: the
 // adapted drag sequence stalled because the shock feet and the trailing edge, where the pressure
 // is integrated, kept the geometry's 0.01-chord wall cells). So each adapted cycle meshes a body
 // whose polygon is the case's own with its segments split where the metric asks:

@@ -4,7 +4,7 @@
 // corners: the vertices of a 256-segment NACA 0012 turn the wall by up to 8 degrees, and the
 // entropy those corners make next to the wall did not fall from uniform level 1 to 4 of our
 // hybrid meshes, where the O-grids (points on the analytic airfoil) lost 6-10x per level
-// (docs/adapt/README.md). Split on this curve, both the adapted and the uniformly
+// (docs/adaptation.md). Split on this curve, both the adapted and the uniformly
 // refined walls converge to one smooth shape.
 //
 // The curve is a cubic Hermite spline in chord length, C1 between corners: at a smooth vertex

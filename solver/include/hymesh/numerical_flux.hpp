@@ -5,7 +5,9 @@
 //
 //   roe      Roe's approximate Riemann solver (Roe 1981) with Harten's entropy fix on all waves:
 //            |lambda| -> (lambda^2 + delta^2) / (2 delta) when |lambda| < delta,
-//            delta = entropy_fix * (|u~.n| + c~).
+//            delta = entropy_fix * (|u~| + c~), the Roe average's speed: a delta made of
+//            |u~.n| would put a kink in every wave's |lambda| where u~.n changes sign, on every
+//            face along a streamline, and Newton's method stalls on such kinks.
 //   hllc     Toro's HLLC (Toro, Spruce, Speares 1994) with Einfeldt-Roe wave-speed estimates.
 //   rusanov  local Lax-Friedrichs: the simplest, most dissipative; used for its exact Jacobian.
 #include <optional>
@@ -21,7 +23,7 @@ std::optional<FluxScheme> flux_scheme_from_name(std::string_view name);
 
 struct FluxOptions {
   FluxScheme scheme = FluxScheme::roe;
-  double entropy_fix = 0.05;  // Harten's delta as a fraction of |u~.n| + c~ (Roe only)
+  double entropy_fix = 0.05;  // Harten's delta as a fraction of |u~| + c~ (Roe only)
 };
 
 // Writes the flux to F and returns the maximum wave speed |u.n| + c of the face.

@@ -39,7 +39,7 @@ struct Discretization {
   FluxOptions flux;
   int order = 2;              // 1: piecewise constant; 2: MUSCL on primitive variables
   bool limiter = true;        // Venkatakrishnan (second order only)
-  double venkat_k = 5.0;      // the limiter's K
+  double limiter_threshold = 0.05;  // kappa of limiter.hpp: eps = kappa q_ref
   GradientStencil stencil = GradientStencil::node;  // least-squares stencil (gradient.hpp)
   // Slip-wall faces as stencil points (their face state: the cell's pressure, normal velocity
   // removed). Off is more accurate at curved walls (see gradient.hpp) and lets NACA0012 on SU2's
@@ -74,8 +74,6 @@ struct ResidualWorkspace {
   std::vector<double> wall_pressure;    // per face: pressure used at wall faces
   LsqGradient lsq;
   bool lsq_ready = false;
-  bool freeze_limiter = false;          // keep phi from the last unfrozen evaluation
-  bool phi_ready = false;
 };
 
 // R (size num_cells) from U. OpenMP over faces then cells; the face fluxes are computed into a

@@ -1,0 +1,71 @@
+#pragma once
+// The implicit solver's linear algebra, on PETSc: a 4x4-block sparse preconditioning matrix
+// (BAIJ) on the cell graph, and a Krylov solver (KSP) for A x = b where A is either that matrix
+// or an operator given as a function (the matrix-free Jacobian of the full second-order
+// residual, newton_krylov.hpp).
+//
+// PETSc and MPI are started once per process, on first use, and stopped at exit. PETSc's
+// options database is read from the PETSC_OPTIONS environment variable: any KSP or PC setting
+// can be changed there under the prefix `hymesh_` (PETSC_OPTIONS="-hymesh_ksp_type fgmres
+// -hymesh_pc_type asm"), on top of the KrylovOptions below. PETSc's headers stay out of this
+// one.
+#include <functional>
+#include <memory>
+#include <span>
+#include <string>
+
+#include "hymesh/block_sparse.hpp"
+
+namespace hymesh {
+
+// Starts PETSc (and MPI, when not yet started) for this process; later calls do nothing.
+// Throws std::runtime_error when PETSc cannot start.
+void ensure_petsc();
+
+struct KrylovOptions {
+  std::string method = "gmres";        // a PETSc KSPType: gmres, fgmres, bcgs, ...
+  int restart = 30;                    // Krylov space size of (f)gmres
+  int max_iterations = 100;
+  double relative_tolerance = 1e-2;    // on the unpreconditioned residual (right preconditioning)
+  std::string preconditioner = "ilu";  // a PETSc PCType: ilu, asm, bjacobi, none, ...
+  int ilu_levels = 1;                  // fill levels of ILU(k)
+  // Ordering of the ILU factorisation (a PETSc MatOrderingType): how much fill ILU(k) drops
+  // depends on it, and cells arrive from a mesh file in no banded order (block_sparse.hpp).
+  std::string ordering = "rcm";
+};
+
+struct KrylovResult {
+  int iterations = 0;
+  double relative_residual = 1.0;  // ||b - A x|| / ||b|| reached
+  bool converged = false;          // relative_tolerance reached
+  bool failed = false;             // no usable solution (a failed preconditioner, a PETSc error): x = 0
+  std::string reason;              // PETSc's KSPConvergedReason, spelled out
+};
+
+class KrylovSolver {
+ public:
+  // The preconditioning matrix takes `pattern`'s sparsity (square, 4x4 blocks, sorted
+  // columns, every row holding its diagonal block). Throws InputError for unknown methods or
+  // a malformed pattern.
+  KrylovSolver(const BlockCsr& pattern, const KrylovOptions& options);
+  ~KrylovSolver();
+  KrylovSolver(const KrylovSolver&) = delete;
+  KrylovSolver& operator=(const KrylovSolver&) = delete;
+
+  // New values of the preconditioning matrix (same pattern as at construction); the
+  // preconditioner is rebuilt from them at the next solve.
+  void set_matrix(const BlockCsr& P);
+  void set_relative_tolerance(double rtol);
+
+  // Solves A x = b from x = 0: A the operator when given, else the matrix itself. Never
+  // throws for a solve that does not converge: the result says so.
+  KrylovResult solve(const LinearOperator& A, std::span<const double> b, std::span<double> x);
+  // Solves P^T x = b with the matrix (the adjoint system).
+  KrylovResult solve_transpose(std::span<const double> b, std::span<double> x);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace hymesh

@@ -1,0 +1,387 @@
+#include "hymesh/newton_krylov.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+
+#include "hymesh/error.hpp"
+#include "hymesh/jacobian.hpp"
+#include "hymesh/petsc_krylov.hpp"
+#include "hymesh/pseudo_transient.hpp"
+#include "parallel.hpp"
+
+namespace hymesh {
+
+std::array<double, 4> conserved_scales(const Primitive& ref) {
+  const double q = std::max(std::hypot(ref.u, ref.v), sound_speed(ref));
+  return {ref.rho, ref.rho * q, ref.rho * q, ref.rho * q * q};
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// A trial update is halved this many times at most to keep every cell physical.
+constexpr int kPhysicalHalvings = 4;
+// Smallest factor of a cell's local time step after one limited update.
+constexpr double kLocalCut = 0.1;
+
+class NewtonKrylov {
+ public:
+  NewtonKrylov(const EulerProblem& problem, const SolverOptions& opt)
+      : p_(problem),
+        g_(*problem.geometry),
+        opt_(opt),
+        nc_(g_.num_cells()),
+        n_(4 * static_cast<std::size_t>(nc_)),
+        s_(conserved_scales(problem.reference)),
+        J_(cell_graph_pattern(g_)),
+        krylov_(J_, opt.krylov),
+        pseudo_(opt.pseudo_time) {
+    R_.resize(nc_);
+    R_trial_.resize(nc_);
+    U_trial_.resize(nc_);
+    diag_.resize(nc_);
+    frac_.assign(nc_, 1.0);
+    JdU_.resize(n_);
+    cell_mismatch_.assign(nc_, 0.0);
+    cell_residual_.assign(nc_, 0.0);
+    local_.assign(nc_, 1.0);
+    rhs_.resize(n_);
+    dU_.resize(n_);
+  }
+
+  SolveResult run(std::vector<Conserved>& U);
+
+ private:
+  double limit_update(std::span<const Conserved> U);
+  double model_mismatch(std::span<const Conserved> U, double a);
+  void adapt_local_steps(bool measured);
+  void jacobian_product(std::span<const Conserved> U, std::span<const double> v, std::span<double> out);
+  void evaluate(std::span<const Conserved> U, std::span<Conserved> R, ResidualWorkspace& ws);
+  void matrix_free_product(std::span<const Conserved> U, std::span<const double> x, std::span<double> y);
+  KrylovResult solve_linear(std::span<const Conserved> U);
+  void update_vortex(double cl);
+
+  EulerProblem p_;
+  const FvGeometry& g_;
+  const SolverOptions& opt_;
+  const Index nc_;
+  const std::size_t n_;
+  const std::array<double, 4> s_;
+  BlockCsr J_;
+  JacobianWorkspace jac_ws_;
+  KrylovSolver krylov_;
+  PseudoTransientController pseudo_;
+  ResidualWorkspace ws_, ws_trial_;
+  std::vector<Conserved> R_, R_trial_, U_trial_;
+  std::vector<double> diag_, rhs_, dU_;
+  std::vector<double> frac_;   // per cell: the fraction of the update taken
+  std::vector<double> JdU_;    // J A dU where some cell's update was cut
+  std::vector<double> cell_mismatch_, cell_residual_;  // squared, per cell, of the last step
+  std::vector<Conserved> U_mf_, R_mf_;
+  ResidualWorkspace ws_mf_;
+  std::vector<double> local_;  // per cell: local pseudo-time step / the global CFL number's
+};
+
+void NewtonKrylov::evaluate(std::span<const Conserved> U, std::span<Conserved> R, ResidualWorkspace& ws) {
+  compute_residual(p_, U, R, ws);
+}
+
+// Per cell, the largest fraction a_c <= 1 of the update that lowers neither density nor
+// pressure by more than max_update_fraction of its value (into frac_); the smallest of them.
+double NewtonKrylov::limit_update(std::span<const Conserved> U) {
+  const double f = opt_.max_update_fraction;
+  double a_min = 1.0;
+#pragma omp parallel for reduction(min : a_min) schedule(static) if (nc_ > kMinParallelLoop)
+  for (Index c = 0; c < nc_; ++c) {
+    const double* d = dU_.data() + 4 * static_cast<std::size_t>(c);
+    double a = 1.0;
+    const double drop_rho = -d[0];
+    if (drop_rho > f * U[c][0]) a = std::min(a, f * U[c][0] / drop_rho);
+    const std::array<double, 4> dp_dU = pressure_gradient(U[c]);
+    const double drop_p = -(dp_dU[0] * d[0] + dp_dU[1] * d[1] + dp_dU[2] * d[2] + dp_dU[3] * d[3]);
+    const double p = pressure(U[c]);
+    if (drop_p > f * p) a = std::min(a, f * p / drop_p);
+    frac_[c] = a;
+    a_min = std::min(a_min, a);
+  }
+  return a_min;
+}
+
+// || R(U + a A dU) - R(U) - J a A dU || / || R(U) || (pseudo_transient.hpp), R_trial_ holding
+// R(U + a A dU), A = frac_, in the norm of the rates R / (A_c s_k). Where no cell was cut, the
+// linear system gives J a dU = -a (R + D dU) up to the Krylov residual; otherwise J a A dU takes
+// one more matrix-free product.
+double NewtonKrylov::model_mismatch(std::span<const Conserved> U, double a) {
+  const bool cut = std::any_of(frac_.begin(), frac_.end(), [](double x) { return x < 1.0; });
+  if (cut) {
+    std::vector<double>& step = rhs_;  // free after the linear solve
+    for (Index c = 0; c < nc_; ++c)
+      for (int k = 0; k < 4; ++k) {
+        const std::size_t i = 4 * static_cast<std::size_t>(c) + k;
+        step[i] = a * frac_[c] * dU_[i];
+      }
+    jacobian_product(U, step, JdU_);
+  }
+#pragma omp parallel for schedule(static) if (nc_ > kMinParallelLoop)
+  for (Index c = 0; c < nc_; ++c) {
+    double ec = 0.0, rc = 0.0;
+    for (int k = 0; k < 4; ++k) {
+      const std::size_t i = 4 * static_cast<std::size_t>(c) + k;
+      const double predicted = cut ? R_[c][k] + JdU_[i] : (1.0 - a) * R_[c][k] - a * diag_[c] * dU_[i];
+      const double w = 1.0 / (g_.area[c] * s_[k]);
+      ec += (R_trial_[c][k] - predicted) * (R_trial_[c][k] - predicted) * w * w;
+      rc += R_[c][k] * R_[c][k] * w * w;
+    }
+    cell_mismatch_[c] = ec;
+    cell_residual_[c] = rc;
+  }
+  // Summed serially: a fixed order keeps the CFL decisions independent of the thread count.
+  double e2 = 0.0, r2 = 0.0;
+  for (Index c = 0; c < nc_; ++c) {
+    e2 += cell_mismatch_[c];
+    r2 += cell_residual_[c];
+  }
+  return r2 > 0.0 ? std::sqrt(e2 / r2) : 0.0;
+}
+
+// Local pseudo-time steps: a cell whose own mismatch exceeds the larger of its residual and the
+// mesh's mean has its step shortened for the next iteration (by sqrt(target / ratio), the
+// mismatch growing with the square of the step), and so does one whose update was cut to stay
+// physical (by its fraction); every other cell's step is lengthened back by 2, up to the global
+// CFL number's. A shock moving through a few cells then slows down those cells alone, and the
+// rest of the mesh goes on at the CFL number the controller chose.
+void NewtonKrylov::adapt_local_steps(bool measured) {
+  double r_mean = 0.0;
+  for (Index c = 0; c < nc_; ++c) r_mean += cell_residual_[c];
+  r_mean /= static_cast<double>(nc_);
+  const double target = opt_.pseudo_time.target;
+#pragma omp parallel for schedule(static) if (nc_ > kMinParallelLoop)
+  for (Index c = 0; c < nc_; ++c) {
+    double factor = 2.0;
+    if (frac_[c] < 1.0) factor = std::max(frac_[c], kLocalCut);
+    if (measured) {
+      const double ratio = std::sqrt(cell_mismatch_[c] / std::max(cell_residual_[c], r_mean));
+      if (ratio > 1.0) factor = std::min(factor, std::max(kLocalCut, std::sqrt(target / ratio)));
+    }
+    local_[c] = std::min(1.0, local_[c] * factor);
+  }
+}
+
+// out = (R(U + e v) - R(U)) / e for a step v in conserved units (scratch: U_mf_, R_mf_, ws_mf_).
+void NewtonKrylov::jacobian_product(std::span<const Conserved> U, std::span<const double> v, std::span<double> out) {
+  double v2 = 0.0, u2 = 0.0;
+  for (Index c = 0; c < nc_; ++c)
+    for (int k = 0; k < 4; ++k) {
+      const double x = v[4 * static_cast<std::size_t>(c) + k] / s_[k];
+      v2 += x * x;
+      u2 += (U[c][k] / s_[k]) * (U[c][k] / s_[k]);
+    }
+  if (v2 == 0.0) {
+    std::fill(out.begin(), out.end(), 0.0);
+    return;
+  }
+  const double e = 1e-7 * (1.0 + std::sqrt(u2 / static_cast<double>(n_))) / std::sqrt(v2 / static_cast<double>(n_));
+  U_mf_.resize(nc_);
+  R_mf_.resize(nc_);
+  for (Index c = 0; c < nc_; ++c)
+    for (int k = 0; k < 4; ++k) U_mf_[c][k] = U[c][k] + e * v[4 * static_cast<std::size_t>(c) + k];
+  evaluate(U_mf_, R_mf_, ws_mf_);
+  for (Index c = 0; c < nc_; ++c)
+    for (int k = 0; k < 4; ++k) out[4 * static_cast<std::size_t>(c) + k] = (R_mf_[c][k] - R_[c][k]) / e;
+}
+
+void NewtonKrylov::update_vortex(double cl) {
+  for (auto& bc : p_.boundary)
+    if (bc.kind == BcKind::farfield && bc.vortex_correction) bc.vortex_cl = cl;
+}
+
+// y = (A S)^-1 (D + dR/dU) S x, D the pseudo-time diagonal, S the scales, A the cell areas:
+// one residual evaluation at U + e S x (into the trial workspace, free during the linear solve).
+void NewtonKrylov::matrix_free_product(std::span<const Conserved> U, std::span<const double> x,
+                                       std::span<double> y) {
+  double x2 = 0.0, u2 = 0.0;
+  for (std::size_t i = 0; i < n_; ++i) x2 += x[i] * x[i];
+  if (x2 == 0.0) {
+    std::fill(y.begin(), y.end(), 0.0);
+    return;
+  }
+  for (Index c = 0; c < nc_; ++c)
+    for (int k = 0; k < 4; ++k) u2 += (U[c][k] / s_[k]) * (U[c][k] / s_[k]);
+  // About sqrt(machine epsilon) relative to the scaled state (Knoll and Keyes 2004, eq. 11).
+  const double e = 1e-7 * (1.0 + std::sqrt(u2 / static_cast<double>(n_))) / std::sqrt(x2 / static_cast<double>(n_));
+#pragma omp parallel for schedule(static) if (nc_ > kMinParallelLoop)
+  for (Index c = 0; c < nc_; ++c)
+    for (int k = 0; k < 4; ++k) U_trial_[c][k] = U[c][k] + e * s_[k] * x[4 * static_cast<std::size_t>(c) + k];
+  evaluate(U_trial_, R_trial_, ws_trial_);
+#pragma omp parallel for schedule(static) if (nc_ > kMinParallelLoop)
+  for (Index c = 0; c < nc_; ++c)
+    for (int k = 0; k < 4; ++k) {
+      const std::size_t i = 4 * static_cast<std::size_t>(c) + k;
+      y[i] = (diag_[c] * x[i] + (R_trial_[c][k] - R_[c][k]) / (e * s_[k])) / g_.area[c];
+    }
+}
+
+// Assembles the preconditioner at the current CFL number and solves for the update dU_.
+KrylovResult NewtonKrylov::solve_linear(std::span<const Conserved> U) {
+  const double cfl = pseudo_.cfl();
+#pragma omp parallel for schedule(static) if (nc_ > kMinParallelLoop)
+  for (Index c = 0; c < nc_; ++c) diag_[c] = ws_.spectral[c] / (cfl * local_[c]);
+  assemble_jacobian(p_, U, diag_, J_, jac_ws_);
+  // Scaled blocks (A_row S)^-1 B S: entry (a, b) times s_b / (A_row s_a).
+#pragma omp parallel for schedule(static) if (nc_ > kMinParallelLoop)
+  for (Index row = 0; row < nc_; ++row)
+    for (Index k = J_.row_offsets[row]; k < J_.row_offsets[row + 1]; ++k)
+      for (int a = 0; a < 4; ++a)
+        for (int b = 0; b < 4; ++b) J_.blocks[k](a, b) *= s_[b] / (g_.area[row] * s_[a]);
+  krylov_.set_matrix(J_);
+  for (Index c = 0; c < nc_; ++c)
+    for (int k = 0; k < 4; ++k) rhs_[4 * static_cast<std::size_t>(c) + k] = -R_[c][k] / (g_.area[c] * s_[k]);
+  const LinearOperator A = [&](std::span<const double> x, std::span<double> y) { matrix_free_product(U, x, y); };
+  KrylovResult lin = krylov_.solve(A, rhs_, dU_);
+#pragma omp parallel for schedule(static) if (nc_ > kMinParallelLoop)
+  for (Index c = 0; c < nc_; ++c)
+    for (int k = 0; k < 4; ++k) dU_[4 * static_cast<std::size_t>(c) + k] *= s_[k];
+  return lin;
+}
+
+SolveResult NewtonKrylov::run(std::vector<Conserved>& U) {
+  const auto t0 = Clock::now();
+  const auto seconds = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
+  SolveResult result;
+  evaluate(U, R_, ws_);
+  Forces forces = compute_forces(p_, ws_, opt_.forces);
+  const bool vortex = std::any_of(p_.boundary.begin(), p_.boundary.end(), [](const BoundaryCondition& bc) {
+    return bc.kind == BcKind::farfield && bc.vortex_correction;
+  });
+  if (vortex) {
+    update_vortex(forces.cl);
+    evaluate(U, R_, ws_);
+  }
+  double res = residual_norm(g_, R_);
+  const double res0 = res;
+  result.initial_residual = res0;
+  const auto drop_of = [&](double r) { return res0 > 0.0 && r > 0.0 ? std::log10(res0 / r) : (r == 0.0 ? 16.0 : 0.0); };
+  for (int it = 0;; ++it) {
+    const Forces at_start = forces;
+    IterationRecord rec;
+    rec.iteration = it;
+    rec.residual = res;
+    rec.cl = forces.cl;
+    rec.cd = forces.cd;
+    rec.cm = forces.cm;
+    rec.cfl = pseudo_.cfl();
+    result.iterations = it;
+    result.final_residual = res;
+    result.drop_orders = drop_of(res);
+    result.forces = forces;
+    if (!std::isfinite(res)) {
+      result.diverged = true;
+      result.message = fmt::format("residual is not finite at iteration {}", it);
+      break;
+    }
+    if (result.drop_orders >= opt_.residual_drop_orders || res == 0.0) {
+      result.converged = true;
+      result.message = fmt::format("converged: residual dropped {:.2f} orders in {} iterations", result.drop_orders, it);
+      rec.time_s = seconds();
+      result.history.push_back(rec);
+      if (opt_.on_iteration) opt_.on_iteration(it, res, result.drop_orders, rec.cfl, forces);
+      break;
+    }
+    if (it >= opt_.max_iterations) {
+      result.message = fmt::format("NOT converged: stopped at the iteration limit {} with the residual {:.2f} "
+                                   "orders down (asked for {:.2f})",
+                                   it, result.drop_orders, opt_.residual_drop_orders);
+      rec.time_s = seconds();
+      result.history.push_back(rec);
+      if (opt_.on_iteration) opt_.on_iteration(it, res, result.drop_orders, rec.cfl, forces);
+      break;
+    }
+
+    const KrylovResult lin = solve_linear(U);
+    rec.linear_iterations = lin.iterations;
+    rec.linear_residual = lin.relative_residual;
+    if (lin.failed) {
+      // No update to try: the same step again at a smaller CFL number, whose larger diagonal
+      // makes the preconditioner's factorisation better posed.
+      rec.rejected = true;
+      rec.time_s = seconds();
+      result.history.push_back(rec);
+      if (!pseudo_.update(std::numeric_limits<double>::infinity(), 1.0, false)) {
+        result.diverged = true;
+        result.message = fmt::format("diverged at iteration {}: the linear solve failed ({}) even at CFL {:.3g}", it,
+                                     lin.reason, pseudo_.cfl());
+        break;
+      }
+      continue;
+    }
+    const double a_min = limit_update(U);
+    Index bad = kNoCell;
+    double a = 1.0;
+    for (int h = 0; h <= kPhysicalHalvings; ++h, a *= 0.5) {
+#pragma omp parallel for schedule(static) if (nc_ > kMinParallelLoop)
+      for (Index c = 0; c < nc_; ++c)
+        for (int k = 0; k < 4; ++k)
+          U_trial_[c][k] = U[c][k] + a * frac_[c] * dU_[4 * static_cast<std::size_t>(c) + k];
+      bad = first_unphysical_cell(U_trial_);
+      if (bad == kNoCell) break;
+    }
+    rec.update_fraction = a * a_min;
+    rec.limited_cells = static_cast<Index>(std::count_if(frac_.begin(), frac_.end(), [](double x) { return x < 1.0; }));
+    double res_trial = std::numeric_limits<double>::infinity();
+    double mismatch = std::numeric_limits<double>::infinity();
+    if (bad == kNoCell) {
+      evaluate(U_trial_, R_trial_, ws_trial_);
+      res_trial = residual_norm(g_, R_trial_);
+      mismatch = model_mismatch(U, a);
+    }
+    rec.model_mismatch = mismatch;
+    const bool take = bad == kNoCell && pseudo_.acceptable(res, res_trial, mismatch);
+    const bool go_on = pseudo_.update(mismatch, lin.relative_residual / opt_.krylov.relative_tolerance, take);
+    adapt_local_steps(bad == kNoCell);
+    if (take) {
+      U.swap(U_trial_);
+      R_.swap(R_trial_);
+      std::swap(ws_, ws_trial_);
+      forces = compute_forces(p_, ws_, opt_.forces);
+      if (vortex) {
+        update_vortex(forces.cl);
+        evaluate(U, R_, ws_);
+      }
+      res = residual_norm(g_, R_);
+    } else {
+      rec.rejected = true;
+      if (!go_on) {
+        result.diverged = true;
+        result.bad_cell = bad;
+        result.message =
+            bad != kNoCell
+                ? fmt::format("diverged at iteration {}: {} even at CFL {:.3g}", it,
+                              describe_bad_cell(g_, U_trial_, bad), pseudo_.cfl())
+                : fmt::format("diverged at iteration {}: every step raises the residual, even at CFL {:.3g}", it,
+                              pseudo_.cfl());
+        rec.time_s = seconds();
+        result.history.push_back(rec);
+        break;
+      }
+    }
+    rec.time_s = seconds();
+    result.history.push_back(rec);
+    if (opt_.on_iteration) opt_.on_iteration(it, rec.residual, drop_of(rec.residual), rec.cfl, at_start);
+  }
+  result.time_s = seconds();
+  return result;
+}
+
+}  // namespace
+
+SolveResult solve_newton_krylov(const EulerProblem& problem, const SolverOptions& options, std::vector<Conserved>& U) {
+  if (!(options.max_update_fraction > 0.0))
+    throw InputError("solver options", "max_update_fraction must be positive");
+  NewtonKrylov nk(problem, options);
+  return nk.run(U);
+}
+
+}  // namespace hymesh

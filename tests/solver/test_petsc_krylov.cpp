@@ -1,0 +1,149 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "hymesh/error.hpp"
+#include "hymesh/jacobian.hpp"
+#include "hymesh/petsc_krylov.hpp"
+#include "solver_test_problems.hpp"
+
+using namespace hymesh;
+
+namespace {
+
+// The first-order Jacobian of a coarse ramp with a pseudo-time diagonal: the kind of matrix the
+// solver preconditions with, non-symmetric and block-coupled.
+BlockCsr ramp_matrix(const test::RampCase& rc, double cfl) {
+  const Index nc = rc.geometry.num_cells();
+  std::vector<Conserved> U(nc, to_conserved(rc.problem.reference));
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> jitter(0.95, 1.05);
+  for (auto& u : U)
+    for (double& v : u) v *= jitter(rng);
+  ResidualWorkspace ws;
+  std::vector<Conserved> R(nc);
+  compute_residual(rc.problem, U, R, ws);
+  std::vector<double> diag(nc);
+  for (Index c = 0; c < nc; ++c) diag[c] = ws.spectral[c] / cfl;
+  BlockCsr J = cell_graph_pattern(rc.geometry);
+  assemble_jacobian(rc.problem, U, diag, J);
+  return J;
+}
+
+std::vector<double> random_vector(std::size_t n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> d;
+  std::vector<double> v(n);
+  for (double& x : v) x = d(rng);
+  return v;
+}
+
+double relative_error(const BlockCsr& A, std::span<const double> x, std::span<const double> b, bool transpose) {
+  std::vector<double> Ax(b.size(), 0.0);
+  if (!transpose) {
+    multiply(A, x, Ax);
+  } else {
+    for (Index i = 0; i < A.rows(); ++i)
+      for (Index k = A.row_offsets[i]; k < A.row_offsets[i + 1]; ++k)
+        for (int a = 0; a < 4; ++a)
+          for (int c = 0; c < 4; ++c) Ax[4 * A.cols[k] + c] += A.blocks[k](a, c) * x[4 * i + a];
+  }
+  double e = 0.0, n = 0.0;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    e += (Ax[i] - b[i]) * (Ax[i] - b[i]);
+    n += b[i] * b[i];
+  }
+  return std::sqrt(e / n);
+}
+
+}  // namespace
+
+TEST(PetscKrylov, SolvesTheBlockSystemToItsTolerance) {
+  auto rc = test::ramp_case(24, 16, 1);
+  const BlockCsr A = ramp_matrix(*rc, 1e3);
+  KrylovOptions o;
+  o.relative_tolerance = 1e-8;
+  o.max_iterations = 400;
+  KrylovSolver ksp(A, o);
+  ksp.set_matrix(A);
+  const std::vector<double> b = random_vector(4 * static_cast<std::size_t>(A.rows()), 1);
+  std::vector<double> x(b.size());
+  const KrylovResult r = ksp.solve({}, b, x);
+  ASSERT_TRUE(r.converged) << r.reason;
+  EXPECT_GT(r.iterations, 0);
+  EXPECT_LE(r.relative_residual, 1e-8);
+  EXPECT_LE(relative_error(A, x, b, false), 1e-7);
+}
+
+TEST(PetscKrylov, AnOperatorIsSolvedWithTheMatrixAsPreconditioner) {
+  auto rc = test::ramp_case(24, 16, 1);
+  const BlockCsr A = ramp_matrix(*rc, 1e2);
+  KrylovOptions o;
+  o.relative_tolerance = 1e-9;
+  o.max_iterations = 400;
+  KrylovSolver ksp(A, o);
+  // Precondition with a perturbed matrix, solve with the exact one given as an operator: the
+  // answer must be the exact matrix's.
+  BlockCsr P = A;
+  for (Block4& B : P.blocks) B *= 1.1;
+  ksp.set_matrix(P);
+  int products = 0;
+  const LinearOperator op = [&](std::span<const double> in, std::span<double> out) {
+    ++products;
+    multiply(A, in, out);
+  };
+  const std::vector<double> b = random_vector(4 * static_cast<std::size_t>(A.rows()), 2);
+  std::vector<double> x(b.size());
+  const KrylovResult r = ksp.solve(op, b, x);
+  ASSERT_TRUE(r.converged) << r.reason;
+  EXPECT_GE(products, r.iterations);
+  EXPECT_LE(relative_error(A, x, b, false), 1e-8);
+}
+
+TEST(PetscKrylov, TheTransposedSystem) {
+  auto rc = test::ramp_case(16, 8, 1);
+  const BlockCsr A = ramp_matrix(*rc, 1e2);
+  KrylovOptions o;
+  o.relative_tolerance = 1e-10;
+  o.max_iterations = 400;
+  KrylovSolver ksp(A, o);
+  ksp.set_matrix(A);
+  const std::vector<double> b = random_vector(4 * static_cast<std::size_t>(A.rows()), 3);
+  std::vector<double> x(b.size());
+  ASSERT_TRUE(ksp.solve_transpose(b, x).converged);
+  EXPECT_LE(relative_error(A, x, b, true), 1e-9);
+  EXPECT_GT(relative_error(A, x, b, false), 1e-3);  // it is not the untransposed solution
+}
+
+TEST(PetscKrylov, AnIterationLimitIsReportedNotThrown) {
+  auto rc = test::ramp_case(24, 16, 1);
+  const BlockCsr A = ramp_matrix(*rc, 1e6);
+  KrylovOptions o;
+  o.relative_tolerance = 1e-12;
+  o.max_iterations = 2;
+  o.preconditioner = "none";
+  KrylovSolver ksp(A, o);
+  ksp.set_matrix(A);
+  const std::vector<double> b = random_vector(4 * static_cast<std::size_t>(A.rows()), 4);
+  std::vector<double> x(b.size());
+  const KrylovResult r = ksp.solve({}, b, x);
+  EXPECT_FALSE(r.converged);
+  EXPECT_FALSE(r.failed);
+  EXPECT_EQ(r.iterations, 2);
+  EXPECT_GT(r.relative_residual, 1e-12);
+}
+
+TEST(PetscKrylov, UnknownMethodsAreInputErrors) {
+  auto rc = test::ramp_case(8, 4, 1);
+  const BlockCsr A = ramp_matrix(*rc, 1.0);
+  KrylovOptions o;
+  o.method = "nonsense";
+  EXPECT_THROW(KrylovSolver(A, o), InputError);
+  o = KrylovOptions{};
+  o.preconditioner = "nonsense";
+  EXPECT_THROW(KrylovSolver(A, o), InputError);
+  o = KrylovOptions{};
+  o.restart = 0;
+  EXPECT_THROW(KrylovSolver(A, o), InputError);
+}
