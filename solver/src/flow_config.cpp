@@ -1,5 +1,6 @@
 #include "hymesh/flow_config.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 #include <fstream>
@@ -102,7 +103,15 @@ FlowConfig parse_flow_config(const std::string& text, const std::filesystem::pat
   c.solver.residual_drop_orders = r.positive(*flow, "tolerance", 10.0);
   c.solver.krylov.relative_tolerance = r.positive(*flow, "linear_tolerance", c.solver.krylov.relative_tolerance);
   c.solver.krylov.max_iterations = r.integer(*flow, "linear_iterations", c.solver.krylov.max_iterations, 1, 100000);
-  if (auto s = r.string(*flow, "preconditioner")) c.solver.krylov.preconditioner = *s;
+  if (auto s = r.string(*flow, "preconditioner")) {
+    // The PETSc preconditioners that take the assembled block matrix as it is; any other PCType
+    // can still be chosen through PETSC_OPTIONS (petsc_krylov.hpp).
+    static const std::vector<std::string> known{"ilu", "asm", "bjacobi", "jacobi", "sor", "gamg", "lu", "none"};
+    if (std::find(known.begin(), known.end(), *s) == known.end())
+      throw InputError(r.at(*flow->get("preconditioner")),
+                       fmt::format("preconditioner '{}': use ilu, asm, bjacobi, jacobi, sor, gamg, lu or none", *s));
+    c.solver.krylov.preconditioner = *s;
+  }
   c.solver.krylov.ilu_levels = r.integer(*flow, "ilu_levels", c.solver.krylov.ilu_levels, 0, 10);
   c.reference.chord = r.positive(*flow, "chord", 1.0);
   c.reference.moment_center = r.point(*flow, "moment_center", {0.25 * c.reference.chord, 0.0});
