@@ -6,6 +6,7 @@
 
 #include "hymesh/error.hpp"
 #include "hymesh/jacobian.hpp"
+#include "hymesh/petsc_krylov.hpp"
 #include "hymesh/steady_solver.hpp"
 
 namespace hymesh {
@@ -61,8 +62,8 @@ AdjointResult solve_adjoint(const EulerProblem& problem, std::span<const Conserv
     throw InputError("adjoint", fmt::format("{} output derivatives for {} cells", output_gradient.size(), nc));
   if (const Index bad = first_unphysical_cell(U); bad != kNoCell)
     throw InputError("adjoint state", describe_bad_cell(g, U, bad));
-  if (!(opt.cfl > 0.0) || !(opt.drop_orders > 0.0) || opt.max_restarts < 1)
-    throw InputError("adjoint options", "cfl and drop_orders must be positive, max_restarts at least 1");
+  if (!(opt.cfl > 0.0) || !(opt.drop_orders > 0.0))
+    throw InputError("adjoint options", "cfl and drop_orders must be positive");
 
   // One residual evaluation for the spectral radii of the pseudo-time diagonal.
   ResidualWorkspace ws;
@@ -74,46 +75,28 @@ AdjointResult solve_adjoint(const EulerProblem& problem, std::span<const Conserv
   const BlockCsr T = transpose_blocks(J);
   BlockCsr P = T;
   for (Index c = 0; c < nc; ++c) P.blocks[P.diag[c]] += (ws.spectral[c] / opt.cfl) * Block4::Identity();
-  BlockIlu0 ilu;
-  factorize_ilu0(P, ilu);
 
   const std::size_t n = 4 * static_cast<std::size_t>(nc);
-  std::vector<double> rhs(n), psi(n, 0.0), dpsi(n), tpsi(n);
+  std::vector<double> rhs(n), psi(n, 0.0);
   for (Index c = 0; c < nc; ++c)
     for (int k = 0; k < 4; ++k) rhs[4 * static_cast<std::size_t>(c) + k] = -output_gradient[c][k];
-  const double r0 = norm2(rhs);
   AdjointResult result;
   result.psi.assign(static_cast<std::size_t>(nc), Conserved{0.0, 0.0, 0.0, 0.0});
-  if (r0 == 0.0) {  // an output the state does not change: psi = 0
+  if (norm2(rhs) == 0.0) {  // an output the state does not change: psi = 0
     result.converged = true;
     result.drop_orders = opt.drop_orders;
     return result;
   }
-  const double target = r0 * std::pow(10.0, -opt.drop_orders);
-  GmresWorkspace gws;
-  GmresOptions gopt = opt.gmres;
-  std::vector<double> r = rhs;
-  double rn = r0;
-  while (result.restarts < opt.max_restarts && rn > target) {
-    const GmresResult lin = gmres(T, ilu, r, dpsi, gopt, gws);
-    ++result.restarts;
-    result.linear_iterations += lin.iterations;
-    for (std::size_t i = 0; i < n; ++i) psi[i] += dpsi[i];
-    multiply(T, psi, tpsi);
-    for (std::size_t i = 0; i < n; ++i) r[i] = rhs[i] - tpsi[i];
-    const double before = rn;
-    rn = norm2(r);
-    if (!std::isfinite(rn)) break;
-    // A restart that gains less than a tenth of an order: restarted GMRES has stagnated.
-    if (rn > 0.794 * before) {
-      if (gopt.restart >= opt.max_restart_length) break;
-      gopt.restart = std::min(2 * gopt.restart, opt.max_restart_length);
-      gopt.max_iterations = std::max(gopt.max_iterations, 2 * gopt.restart);
-      ++result.krylov_growths;
-    }
-  }
-  result.drop_orders = std::isfinite(rn) && rn > 0.0 ? std::log10(r0 / rn) : (rn == 0.0 ? opt.drop_orders : 0.0);
-  result.converged = std::isfinite(rn) && rn <= target;
+  KrylovOptions ko = opt.krylov;
+  ko.relative_tolerance = std::pow(10.0, -opt.drop_orders);
+  KrylovSolver ksp(P, ko);
+  ksp.set_matrix(P);
+  const LinearOperator transposed = [&](std::span<const double> x, std::span<double> y) { multiply(T, x, y); };
+  const KrylovResult lin = ksp.solve(transposed, rhs, psi);
+  result.linear_iterations = lin.iterations;
+  result.converged = lin.converged;
+  result.drop_orders = lin.relative_residual > 0.0 ? -std::log10(lin.relative_residual) : opt.drop_orders;
+  result.message = lin.reason;
   for (Index c = 0; c < nc; ++c)
     for (int k = 0; k < 4; ++k) result.psi[c][k] = psi[4 * static_cast<std::size_t>(c) + k];
   result.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

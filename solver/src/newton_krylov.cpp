@@ -266,13 +266,7 @@ SolveResult NewtonKrylov::run(std::vector<Conserved>& U) {
   const auto drop_of = [&](double r) { return res0 > 0.0 && r > 0.0 ? std::log10(res0 / r) : (r == 0.0 ? 16.0 : 0.0); };
   for (int it = 0;; ++it) {
     const Forces at_start = forces;
-    IterationRecord rec;
-    rec.iteration = it;
-    rec.residual = res;
-    rec.cl = forces.cl;
-    rec.cd = forces.cd;
-    rec.cm = forces.cm;
-    rec.cfl = pseudo_.cfl();
+    IterationRecord rec = IterationRecord::at(it, res, forces, pseudo_.cfl());
     result.iterations = it;
     result.final_residual = res;
     result.drop_orders = drop_of(res);

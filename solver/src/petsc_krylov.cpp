@@ -221,31 +221,28 @@ void KrylovSolver::set_relative_tolerance(double rtol) {
   HYMESH_PETSC(KSPSetTolerances(impl_->ksp, rtol, 1e-300, 1e30, impl_->options.max_iterations));
 }
 
-KrylovResult KrylovSolver::solve(const LinearOperator& A, std::span<const double> b, std::span<double> x) {
+KrylovResult KrylovSolver::run(const LinearOperator* A, bool transpose, std::span<const double> b,
+                               std::span<double> x) {
   Impl& m = *impl_;
   if (b.size() != 4 * static_cast<std::size_t>(m.rows) || x.size() != b.size())
-    throw std::logic_error("KrylovSolver::solve: vectors of the wrong size");
-  m.op = A;
-  m.use_operators(static_cast<bool>(A));
+    throw std::logic_error("KrylovSolver: vectors of the wrong size");
+  const bool matrix_free = A != nullptr && static_cast<bool>(*A);
+  if (matrix_free) m.op = *A;
+  m.use_operators(matrix_free);
   HYMESH_PETSC(VecPlaceArray(m.b, b.data()));
   HYMESH_PETSC(VecPlaceArray(m.x, x.data()));
-  const PetscErrorCode code = KSPSolve(m.ksp, m.b, m.x);
+  const PetscErrorCode code = transpose ? KSPSolveTranspose(m.ksp, m.b, m.x) : KSPSolve(m.ksp, m.b, m.x);
   VecResetArray(m.b);
   VecResetArray(m.x);
   return m.finish(b, x, code);
 }
 
+KrylovResult KrylovSolver::solve(const LinearOperator& A, std::span<const double> b, std::span<double> x) {
+  return run(&A, false, b, x);
+}
+
 KrylovResult KrylovSolver::solve_transpose(std::span<const double> b, std::span<double> x) {
-  Impl& m = *impl_;
-  if (b.size() != 4 * static_cast<std::size_t>(m.rows) || x.size() != b.size())
-    throw std::logic_error("KrylovSolver::solve_transpose: vectors of the wrong size");
-  m.use_operators(false);
-  HYMESH_PETSC(VecPlaceArray(m.b, b.data()));
-  HYMESH_PETSC(VecPlaceArray(m.x, x.data()));
-  const PetscErrorCode code = KSPSolveTranspose(m.ksp, m.b, m.x);
-  VecResetArray(m.b);
-  VecResetArray(m.x);
-  return m.finish(b, x, code);
+  return run(nullptr, true, b, x);
 }
 
 }  // namespace hymesh

@@ -96,13 +96,7 @@ SolveResult solve_explicit(const EulerProblem& problem_in, const SolverOptions& 
     const Forces forces = compute_forces(problem, ws, opt.forces);
     for (auto& bc : problem.boundary)
       if (bc.kind == BcKind::farfield && bc.vortex_correction) bc.vortex_cl = forces.cl;
-    IterationRecord rec;
-    rec.iteration = it;
-    rec.residual = res;
-    rec.cl = forces.cl;
-    rec.cd = forces.cd;
-    rec.cm = forces.cm;
-    rec.cfl = opt.cfl;
+    IterationRecord rec = IterationRecord::at(it, res, forces, opt.cfl);
     rec.time_s = std::chrono::duration<double>(Clock::now() - t0).count();
     result.history.push_back(rec);
     result.iterations = it;

@@ -2,10 +2,11 @@
 //
 //   Explicit  one SSP-RK3 iteration: three second-order residual evaluations (Venkatakrishnan
 //             limiter on) and the three stage updates, at CFL 1.
-//   Implicit  one backward-Euler iteration: the second-order residual, the first-order Jacobian
-//             with the A/dt diagonal (CFL 100), block ILU(0) and ILU-preconditioned GMRES
-//             (default GmresOptions: relative tolerance 1e-2, restart 40); the update itself is
-//             left out (the state stays fixed, so every repetition does the same work).
+//   LinearPetsc  one implicit step's linear algebra: the second-order residual, the first-order
+//             Jacobian with the A/dt diagonal (CFL 100), PETSc's block ILU(0) and GMRES(40) to
+//             1e-2 (petsc_krylov.hpp); the update itself is left out (the state stays fixed, so
+//             every repetition does the same work). The Newton-Krylov solver's own steps apply
+//             the matrix-free second-order Jacobian instead of this matrix.
 //
 // Meshes: O-grids of about 10^4, 10^5 and 10^6 triangles (quads split in two, 100 chords) and the
 // hybrid mesh (quads in the layers, voxel polygons, stitched triangles) of cases/naca0012 built by
@@ -13,14 +14,14 @@
 // stream), so the limiter and the linear solver do realistic work. Each argument pair is
 // (cells, OpenMP threads); the thread count is set inside the benchmark, so one run covers 1 and 2.
 //
-//   build-*/tests/bench_solver [--benchmark_filter='Implicit/1000000'] [--benchmark_min_time=...]
+//   build-*/tests/bench_solver [--benchmark_filter='LinearPetsc/triangles:1000000'] [--benchmark_min_time=...]
 //
 // Counters:
 //   us_per_cell    wall-clock microseconds per cell per iteration (SU2 8.1: about 1.2 us per
 //                  triangle per single-grid implicit iteration on its 10,216-triangle mesh)
 //   cpu_us_per_cell  the same in process CPU time (all threads): on a shared, loaded machine the
 //                  better estimate of the unloaded single-thread cost
-//   gmres_its      GMRES iterations per implicit iteration
+//   gmres_its      GMRES iterations per implicit step
 //   us_per_cell_per_gmres_it  GMRES time per cell per Krylov iteration
 //   res/jac/ilu/gmres_pct  share of the implicit iteration in each part
 //   peak_mb        peak resident memory (VmHWM) during the timed loop: the mesh's finite-volume
@@ -144,10 +145,10 @@ void rk_stage(const std::vector<double>& dt_over_area, double a, const std::vect
     for (int k = 0; k < 4; ++k) U[c][k] = a * U0[c][k] + b * (U1[c][k] - dt_over_area[c] * R[c][k]);
 }
 
-// explicit: one SSP-RK3 step; handwritten / petsc: one implicit step's linear algebra at CFL 100
-// (first-order Jacobian, ILU(0), GMRES to 1e-2) with the hand-written block ILU(0) and GMRES of
-// block_sparse.hpp or with PETSc's (petsc_krylov.hpp), to compare the two on one core.
-enum class Kind { explicit_rk, handwritten, petsc };
+// explicit: one SSP-RK3 step; petsc: one implicit step's linear algebra at CFL 100 (first-order
+// Jacobian, ILU(0) in RCM order, GMRES(40) to 1e-2) on PETSc (petsc_krylov.hpp). Against the
+// hand-written block ILU(0) and GMRES it replaced: tests/bench/baselines/linear_handwritten_vs_petsc.json.
+enum class Kind { explicit_rk, petsc };
 
 void run(benchmark::State& st, Kind scheme, long key) {
   const int threads = static_cast<int>(st.range(0));
@@ -158,10 +159,7 @@ void run(benchmark::State& st, Kind scheme, long key) {
   ResidualWorkspace ws;
   std::vector<Conserved> R(nc);
   BlockCsr J;
-  BlockIlu0 ilu;
   JacobianWorkspace jws;
-  GmresWorkspace gws;
-  const GmresOptions go;
   std::vector<double> diag, rhs, dU, dt_over_area;
   std::vector<Conserved> U, U0, U1;
   // Reset before the solver's own arrays are allocated: they are part of its memory.
@@ -169,14 +167,12 @@ void run(benchmark::State& st, Kind scheme, long key) {
   std::unique_ptr<KrylovSolver> ksp;
   if (scheme != Kind::explicit_rk) {
     J = cell_graph_pattern(s.geometry);
-    if (scheme == Kind::petsc) {
-      KrylovOptions ko;
-      ko.restart = go.restart;
-      ko.max_iterations = go.max_iterations;
-      ko.relative_tolerance = go.relative_tolerance;
-      ko.ilu_levels = 0;
-      ksp = std::make_unique<KrylovSolver>(J, ko);
-    }
+    KrylovOptions ko;
+    ko.restart = 40;
+    ko.max_iterations = 80;
+    ko.relative_tolerance = 1e-2;
+    ko.ilu_levels = 0;
+    ksp = std::make_unique<KrylovSolver>(J, ko);
     diag.resize(nc);
     rhs.resize(4 * static_cast<std::size_t>(nc));
     dU.resize(rhs.size());
@@ -211,12 +207,10 @@ void run(benchmark::State& st, Kind scheme, long key) {
       const auto t1 = Clock::now();
       assemble_jacobian(p, s.state, diag, J, jws);
       const auto t2 = Clock::now();
-      if (scheme == Kind::handwritten) factorize_ilu0(J, ilu);
-      else ksp->set_matrix(J);
+      ksp->set_matrix(J);
       const auto t3 = Clock::now();
-      // PETSc factorises inside its first solve: its "ilu" share is the copy into its matrix.
-      linear += scheme == Kind::handwritten ? gmres(J, ilu, rhs, dU, go, gws).iterations
-                                            : ksp->solve({}, rhs, dU).iterations;
+      // PETSc factorises inside the solve: the "ilu" share is the copy into its matrix.
+      linear += ksp->solve({}, rhs, dU).iterations;
       const auto t4 = Clock::now();
       t_res += seconds(t0, t1);
       t_jac += seconds(t1, t2);
@@ -265,11 +259,9 @@ int main(int argc, char** argv) {
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   // Size by size, so one mesh is alive at a time (see setup_for). Key 0: the hybrid mesh.
   const auto add = [](const std::string& mesh, long key) {
-    for (Kind scheme : {Kind::explicit_rk, Kind::handwritten, Kind::petsc}) {
-      const std::string name = std::string(scheme == Kind::explicit_rk   ? "BM_SolverExplicit/"
-                                           : scheme == Kind::handwritten ? "BM_LinearHandwritten/"
-                                                                         : "BM_LinearPetsc/") +
-                               mesh;
+    for (Kind scheme : {Kind::explicit_rk, Kind::petsc}) {
+      const std::string name =
+          std::string(scheme == Kind::explicit_rk ? "BM_SolverExplicit/" : "BM_LinearPetsc/") + mesh;
       benchmark::RegisterBenchmark(name.c_str(), run, scheme, key)
           ->Arg(1)
           ->Arg(2)

@@ -112,7 +112,7 @@ TEST(Adjoint, PredictsTheDragChangeOfAnInflowMachChange) {
   const std::vector<Conserved> U = converged_state(p);
   const auto dc = force_coefficient_gradient(p, U, drag_direction(p.reference), ForceReference{});
   const AdjointResult adj = solve_adjoint(p, U, dc);
-  ASSERT_TRUE(adj.converged) << adj.drop_orders << " orders in " << adj.restarts << " restarts";
+  ASSERT_TRUE(adj.converged) << adj.drop_orders << " orders in " << adj.linear_iterations << " iterations";
 
   const double da = 2e-3;
   set_inflow_mach(p, 3.0 + da);
@@ -131,31 +131,35 @@ TEST(Adjoint, PredictsTheDragChangeOfAnInflowMachChange) {
   EXPECT_NEAR(predicted, measured, 1e-3 * std::abs(measured));
 }
 
-// A Krylov space too small for the problem stagnates; doubling it on stagnation converges, and
-// the solution is the one the default settings find.
-TEST(Adjoint, StagnatingRestartsGrowTheKrylovSpace) {
+// A Krylov solve cut short stops unconverged and says so; the default one is tighter than the
+// six orders it asks for and agrees with a solve to eight.
+TEST(Adjoint, AnUnconvergedSolveSaysSo) {
   auto rc = first_order_ramp();
   const EulerProblem& p = rc->problem;
   const std::vector<Conserved> U = converged_state(p);
   const auto dc = force_coefficient_gradient(p, U, drag_direction(p.reference), ForceReference{});
   const AdjointResult reference = solve_adjoint(p, U, dc);
+  ASSERT_TRUE(reference.converged) << reference.message;
+  EXPECT_GE(reference.drop_orders, 6.0);
   AdjointOptions tight;
-  tight.gmres = {2, 4, 1e-2};
-  tight.max_restarts = 200;
-  const AdjointResult grown = solve_adjoint(p, U, dc, tight);
-  ASSERT_TRUE(grown.converged) << grown.drop_orders;
-  EXPECT_GT(grown.krylov_growths, 0);
+  tight.drop_orders = 8.0;
+  const AdjointResult fine = solve_adjoint(p, U, dc, tight);
+  ASSERT_TRUE(fine.converged) << fine.message;
   double diff = 0.0, scale = 0.0;
   for (std::size_t c = 0; c < U.size(); ++c)
     for (int k = 0; k < 4; ++k) {
-      diff = std::max(diff, std::abs(grown.psi[c][k] - reference.psi[c][k]));
-      scale = std::max(scale, std::abs(reference.psi[c][k]));
+      diff = std::max(diff, std::abs(fine.psi[c][k] - reference.psi[c][k]));
+      scale = std::max(scale, std::abs(fine.psi[c][k]));
     }
   EXPECT_LT(diff, 1e-4 * scale);
-  tight.max_restart_length = 2;  // no room to grow: stops unconverged, and says so
-  const AdjointResult stuck = solve_adjoint(p, U, dc, tight);
+  AdjointOptions short_space;
+  short_space.krylov.restart = 2;
+  short_space.krylov.max_iterations = 6;
+  const AdjointResult stuck = solve_adjoint(p, U, dc, short_space);
   EXPECT_FALSE(stuck.converged);
-  EXPECT_EQ(stuck.krylov_growths, 0);
+  EXPECT_LT(stuck.drop_orders, 6.0);
+  EXPECT_EQ(stuck.linear_iterations, 6);
+  EXPECT_FALSE(stuck.message.empty());
 }
 
 TEST(Adjoint, WrongSizesAreRejected) {

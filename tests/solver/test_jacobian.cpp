@@ -5,6 +5,7 @@
 #include "hymesh/euler_flux.hpp"
 #include "hymesh/fv_geometry.hpp"
 #include "hymesh/jacobian.hpp"
+#include "hymesh/petsc_krylov.hpp"
 #include "hymesh/numerical_flux.hpp"
 #include "solver_test_meshes.hpp"
 #include "solver_test_problems.hpp"
@@ -118,7 +119,7 @@ TEST(Jacobian, AssembledMatrixMatchesResidualDifferences) {
   EXPECT_LT(err, 1e-5 * scale);
 }
 
-TEST(Jacobian, Ilu0OfABlockDiagonallyDominantMatrixSolvesWithGmres) {
+TEST(Jacobian, TheAssembledMatrixSolvesWithPetscGmres) {
   Mesh mesh = test::quad_mesh(6);
   const FvGeometry g = build_fv_geometry(mesh);
   EulerProblem p;
@@ -132,15 +133,16 @@ TEST(Jacobian, Ilu0OfABlockDiagonallyDominantMatrixSolvesWithGmres) {
   std::vector<double> diag(g.num_cells(), 0.5);
   BlockCsr J = cell_graph_pattern(g);
   assemble_jacobian(p, U, diag, J);
-  BlockIlu0 ilu;
-  factorize_ilu0(J, ilu);
   std::vector<double> b(4 * U.size()), x(b.size()), Ax(b.size());
   for (std::size_t i = 0; i < b.size(); ++i) b[i] = std::sin(0.1 * static_cast<double>(i));
-  GmresOptions opt;
+  KrylovOptions opt;
   opt.relative_tolerance = 1e-10;
   opt.max_iterations = 200;
-  GmresWorkspace gws;
-  const GmresResult r = gmres(J, ilu, b, x, opt, gws);
+  opt.ilu_levels = 0;
+  KrylovSolver ksp(J, opt);
+  ksp.set_matrix(J);
+  const KrylovResult r = ksp.solve({}, b, x);
+  EXPECT_TRUE(r.converged) << r.reason;
   EXPECT_LE(r.relative_residual, 1e-10);
   multiply(J, x, Ax);
   double err = 0.0, bn = 0.0;

@@ -12,20 +12,20 @@
 // Goal-oriented metrics use psi's gradient, a smooth property of the continuous adjoint, which
 // this approximation keeps; it does not give the second-order scheme's output error.
 //
-// Solution: restarted GMRES on the transposed Jacobian, preconditioned by the block ILU(0) of
-// the transpose plus a pseudo-time diagonal A_c / dt_c at CFL number `cfl` (the diagonal keeps the
-// factorization's pivots away from singular, as in the implicit scheme's steps; the operator
-// GMRES inverts has none, so the solution is the steady adjoint); each restart solves for the
-// correction of the current residual, until it has dropped `drop_orders` below |dC/dU|.
-// Restarted GMRES stagnates on the transposed convection operator of fine meshes (the 72k-cell
-// NACA 0012 M 0.8 cycle: GMRES(40) gained 0.4 orders in 160 iterations, GMRES(150) converged 6.8
-// orders in 1050), so a stagnating restart doubles the Krylov space. Defect correction with the
-// preconditioner's matrix instead (pseudo-time steps at CFL 1000) needed 302 steps there, 9x the
-// time.
+// Solution: GMRES on PETSc (petsc_krylov.hpp) on the transposed Jacobian, preconditioned by ILU of
+// the transpose plus a pseudo-time diagonal A_c / dt_c at CFL number `cfl` (the diagonal keeps
+// the factorisation's pivots away from singular, as in the solver's steps; the operator GMRES
+// inverts has none, so the solution is the steady adjoint), until the residual has dropped
+// `drop_orders` below |dC/dU|. The transposed convection operator of fine meshes needs a long
+// Krylov space: restarted with a short one, GMRES stagnates (the 72k-cell NACA 0012 M 0.8
+// cycle: GMRES(40) with ILU(0) gained 0.4 orders in 160 iterations, GMRES(150) converged 6.8
+// orders in 1050), hence the restart length of 150.
 #include <span>
+#include <string>
 #include <vector>
 
 #include "hymesh/block_sparse.hpp"
+#include "hymesh/petsc_krylov.hpp"
 #include "hymesh/forces.hpp"
 #include "hymesh/residual.hpp"
 
@@ -43,22 +43,18 @@ BlockCsr transpose_blocks(const BlockCsr& A);
 
 struct AdjointOptions {
   double drop_orders = 6.0;   // of |(dR/dU)^T psi + dC/dU| below |dC/dU|
-  int max_restarts = 60;
   double cfl = 1e3;           // of the preconditioner's pseudo-time diagonal
-  GmresOptions gmres{40, 80, 1e-2};
-  // A restart that gains less than a tenth of an order doubles the Krylov space (restart and
-  // iterations per restart), up to this restart length; stagnating there ends the solve.
-  int max_restart_length = 320;
+  // GMRES with ILU(1); relative_tolerance is set from drop_orders.
+  KrylovOptions krylov{"gmres", 150, 3000, 1e-6, "ilu", 1, "rcm"};
 };
 
 struct AdjointResult {
   std::vector<Conserved> psi;  // one per cell
   bool converged = false;
-  int restarts = 0;
-  int linear_iterations = 0;   // GMRES iterations in all
-  int krylov_growths = 0;      // times a stagnating restart doubled the restart length
+  int linear_iterations = 0;   // GMRES iterations
   double drop_orders = 0.0;    // reached
   double time_s = 0.0;
+  std::string message;         // how the Krylov solve ended (PETSc's reason)
 };
 
 // InputError for a state or gradient of the wrong size (validate_problem's errors too).

@@ -64,6 +64,7 @@ class KrylovSolver {
   KrylovResult solve_transpose(std::span<const double> b, std::span<double> x);
 
  private:
+  KrylovResult run(const LinearOperator* A, bool transpose, std::span<const double> b, std::span<double> x);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

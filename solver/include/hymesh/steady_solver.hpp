@@ -54,6 +54,17 @@ struct IterationRecord {
   double model_mismatch = 0.0;   // how far the step strayed from the linear model (pseudo_transient.hpp)
   bool rejected = false;         // the step was not taken (the CFL number was cut)
   double time_s = 0.0;
+  // The iteration's start: its residual, forces and CFL number.
+  static IterationRecord at(int iteration, double residual, const Forces& f, double cfl) {
+    IterationRecord r;
+    r.iteration = iteration;
+    r.residual = residual;
+    r.cl = f.cl;
+    r.cd = f.cd;
+    r.cm = f.cm;
+    r.cfl = cfl;
+    return r;
+  }
 };
 
 struct SolveResult {
