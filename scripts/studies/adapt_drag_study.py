@@ -10,10 +10,8 @@ Usage:
 
 Runs (each skipped when its report.json exists; one solve at a time, one thread, nice):
   OUT/naca0012_converged.toml   cases/naca0012/case.toml with the solver's iteration limit and
-                                tolerance raised so that every solve converges (the case's own
-                                400 iterations stop the hybrid meshes' solves at 4-9 orders), the
-                                limiter refreshed until the forces change < 1e-5 (up to 30
-                                times), and the adapted loop's force_tolerance 0
+                                tolerance raised so that every solve converges, and the adapted
+                                loop's force_tolerance 0
   OUT/uniform    hymesh adapt cases/naca0012 --flow OUT/naca0012_converged.toml --uniform LEVELS
                  every spacing of the case divided by each level (adapt/uniform_refinement.hpp):
                  segments split, layers' first height and growth divided, the base mesh's cell
@@ -65,21 +63,13 @@ def run(cmd):
 
 
 def converged_case(case, out, iterations, tolerance):
-    """The case file with every solve converged as far as the limiter freeze allows.
-
-    The limiter refreshes (solver/README.md) stop once the forces change less than
-    refresh_force_tolerance between two refresh points; the study asks for 1e-5 (the flow
-    tables' 1e-4 moved the curve-split level 2 by 0.1 count), with up to 30 refreshes, and the
-    adapted loop never stops early (force_tolerance 0). What the tolerance does not remove is the
-    start's mark on the frozen limiter: level 2 from a free stream gives CD 0.022321, from level
-    1's solution 0.022311, at either tolerance. Both sequences
-    here start each mesh from the previous one's solution."""
+    """The case file with every solve asked to converge to `tolerance` orders within `iterations`
+    Newton-Krylov iterations, and the adapted loop never stopping early (force_tolerance 0). Both
+    sequences here start each mesh from the previous one's solution."""
     text = open(os.path.join(case, "case.toml")).read()
     subs = [(r"(?m)^iterations = \d+.*$", f"iterations = {iterations}"),
             (r"(?m)^tolerance = [0-9.]+.*$", f"tolerance = {tolerance}"),
-            (r"(?m)^force_tolerance = .*$", "force_tolerance = 0"),
-            (r"(?m)^limiter_refreshes = .*$", "limiter_refreshes = 30"),
-            (r"(?m)^refresh_force_tolerance = .*$", "refresh_force_tolerance = 1.0e-5")]
+            (r"(?m)^force_tolerance = .*$", "force_tolerance = 0")]
     for pattern, line in subs[:2]:
         text, n = re.subn(pattern, line, text)
         if n != 1:
@@ -87,10 +77,9 @@ def converged_case(case, out, iterations, tolerance):
     for pattern, line in subs[2:]:
         text, n = re.subn(pattern, line, text)
         if n == 0:  # not in the case: add it to its table
-            table = "[adapt]" if line.startswith("force_") else "[flow]"
-            if table not in text:
-                raise SystemExit(f"{case}/case.toml: no {table} table")
-            text = text.replace(table + "\n", f"{table}\n{line}\n", 1)
+            if "[adapt]" not in text:
+                raise SystemExit(f"{case}/case.toml: no [adapt] table")
+            text = text.replace("[adapt]\n", f"[adapt]\n{line}\n", 1)
     path = os.path.join(out, os.path.basename(os.path.normpath(case)) + "_converged.toml")
     with open(path, "w") as f:
         f.write(f"# {case}/case.toml with the solver converged (scripts/studies/adapt_drag_study.py)\n")

@@ -124,18 +124,16 @@ def main():
         f"Written by `scripts/studies/naca_ogrid_study.py` (do not edit by hand). {AIRFOILS[args.airfoil]},",
         f"far field at {args.radius:g} chords without the point-vortex correction, Roe, second "
         "order, Venkatakrishnan limiter,",
-        "implicit from free stream with `cases/naca0012/flow_m05.toml` / `flow_m08.toml`; "
+        "Newton-Krylov from free stream with `cases/naca0012/flow_m05.toml` / `flow_m08.toml`; "
         "N intervals per surface and N radial cells",
         "(2N x N quads sharp, (2N + 1) x N blunt: its loop's 2N + 1 wall points include the base), one thread per run.",
         "Far-field points evenly spaced in angle by wall-point index (`mesher/include/hymesh/mesh_generators.hpp`; the",
         "cells more than 2 chords from mid-chord stay within 4.1:1 at N 64-512, where spreading them by arc length made 404:1 and 858:1 at N 256 and 512).",
         "",
-        "The flow tables refresh a frozen limiter until the forces change less than 1e-4 between two",
-        "refresh points (`limiter_refreshes`, solver/README.md); \"CL at the freeze\" is what the run",
-        "would have reported without that. A run marked \"(restarted)\" continued from an earlier",
-        "solution (its iterations, orders and seconds are its own; solver/README.md).",
+        "A run marked \"(restarted)\" continued from an earlier solution (its iterations, orders and",
+        "seconds are its own).",
         "",
-        "| M | N | cells | iterations | orders | solve s | CL | CD | limiter refreshes | CL at the freeze |",
+        "| M | N | cells | iterations | orders | converged | GMRES iterations | solve s | CL | CD |",
         "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for mach in machs:
@@ -150,17 +148,13 @@ def main():
                 lines.append(f"| 0.{mach[1]} | {level} | {r['cells']:,} | diverged: {r['message']} "
                              f"(CL {r['cl']:.5f} at that point) | | | | | | |")
                 continue
-            points = r.get("limiter_refresh_points", [])
-            refreshes = (f"{r['limiter_refreshes']} ({'settled' if r['limiter_settled'] else 'NOT settled'})"
-                         if "limiter_refreshes" in r else "-")
-            first = f"{points[0]['cl']:.5f}" if points else "-"
             # A run restarted from an earlier solution (solver/README.md says which and why)
             # counts only its own iterations, time and orders.
             its = f"{r['iterations']} (restarted)" if r.get("restart") else f"{r['iterations']}"
             lines.append(
                 f"| 0.{mach[1]} | {level} | {r['cells']:,} | {its} | "
-                f"{r['residual_drop_orders']:.2f} | {r['time_s']:.1f} | {r['cl']:.5f} | "
-                f"{r['cd']:.6f} | {refreshes} | {first} |")
+                f"{r['residual_drop_orders']:.2f} | {'yes' if r['converged'] else '**no**'} | "
+                f"{r.get('linear_iterations', 0):,} | {r['time_s']:.1f} | {r['cl']:.5f} | {r['cd']:.6f} |")
     lines += [
         "",
         "Richardson extrapolation from the three finest levels (refinement ratio 2):",
