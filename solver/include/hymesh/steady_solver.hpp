@@ -29,8 +29,8 @@ struct SolverOptions {
   TimeScheme scheme = TimeScheme::newton_krylov;
   int max_iterations = 200;
   double residual_drop_orders = 10.0;
-  // newton_krylov: the pseudo-time controller, the linear solver, and the largest relative
-  // change of density or pressure one update may make in any cell.
+  // newton_krylov: the pseudo-time controller, the linear solver, and the largest fraction of
+  // its value by which one update may lower a cell's density or pressure (newton_krylov.hpp).
   PseudoTransientOptions pseudo_time;
   KrylovOptions krylov;
   double max_update_fraction = 0.5;
