@@ -53,11 +53,10 @@ inline Primitive reconstruct(const Primitive& w, const PrimitiveGradient& gr, co
           w.v + phi[2] * dot(gr[2], d), w.p + std::max(phi[3] * dot(gr[3], d), floor_p)};
 }
 
-// Each variable's own free-stream size. The pressure scale is rho c^2 (= gamma p), not rho q^2
-// with the flow speed q: at M 3 that is 9 times larger, and eps = (K h)^1.5 rho q^2 then
-// exceeded the whole pressure field on coarse cells, so the limiter let the pressure undershoot
-// ahead of the ramp's shock into a steady Mach 8 expansion on triangles (solver/README.md).
-// Subsonic, q = c and nothing changes.
+// Each variable's own free-stream size, the q_ref of the limiter's threshold (limiter.hpp). The
+// pressure scale is rho c^2 (= gamma p), not rho q^2 with the flow speed q: at M 3 that is 9
+// times larger, and a threshold on that scale exceeds the whole pressure field on coarse cells,
+// so the limiter lets the pressure undershoot ahead of a shock. Subsonic, q = c.
 std::array<double, 4> limiter_scale(const Primitive& ref) {
   const double c = sound_speed(ref);
   const double q = std::max(std::hypot(ref.u, ref.v), c);
