@@ -58,7 +58,8 @@ class NewtonKrylov {
   double limit_update(std::span<const Conserved> U);
   double model_mismatch(std::span<const Conserved> U, double a);
   void adapt_local_steps(bool measured);
-  void jacobian_product(std::span<const Conserved> U, std::span<const double> v, std::span<double> out);
+  double perturb(std::span<const Conserved> U, std::span<const double> x, std::vector<Conserved>& Us,
+                 std::vector<Conserved>& Rs, ResidualWorkspace& ws);
   void evaluate(std::span<const Conserved> U, std::span<Conserved> R, ResidualWorkspace& ws);
   void matrix_free_product(std::span<const Conserved> U, std::span<const double> x, std::span<double> y);
   KrylovResult solve_linear(std::span<const Conserved> U);
@@ -83,6 +84,7 @@ class NewtonKrylov {
   std::vector<Conserved> U_mf_, R_mf_;
   ResidualWorkspace ws_mf_;
   std::vector<double> local_;  // per cell: local pseudo-time step / the global CFL number's
+  double u_rms_ = 0.0;         // RMS of the scaled state of the current step
 };
 
 void NewtonKrylov::evaluate(std::span<const Conserved> U, std::span<Conserved> R, ResidualWorkspace& ws) {
@@ -117,13 +119,16 @@ double NewtonKrylov::limit_update(std::span<const Conserved> U) {
 double NewtonKrylov::model_mismatch(std::span<const Conserved> U, double a) {
   const bool cut = std::any_of(frac_.begin(), frac_.end(), [](double x) { return x < 1.0; });
   if (cut) {
-    std::vector<double>& step = rhs_;  // free after the linear solve
+    std::vector<double>& step = rhs_;  // free after the linear solve; scaled like the Krylov unknowns
     for (Index c = 0; c < nc_; ++c)
       for (int k = 0; k < 4; ++k) {
         const std::size_t i = 4 * static_cast<std::size_t>(c) + k;
-        step[i] = a * frac_[c] * dU_[i];
+        step[i] = a * frac_[c] * dU_[i] / s_[k];
       }
-    jacobian_product(U, step, JdU_);
+    const double e = perturb(U, step, U_mf_, R_mf_, ws_mf_);
+    for (Index c = 0; c < nc_; ++c)
+      for (int k = 0; k < 4; ++k)
+        JdU_[4 * static_cast<std::size_t>(c) + k] = e == 0.0 ? 0.0 : (R_mf_[c][k] - R_[c][k]) / e;
   }
 #pragma omp parallel for schedule(static) if (nc_ > kMinParallelLoop)
   for (Index c = 0; c < nc_; ++c) {
@@ -170,52 +175,39 @@ void NewtonKrylov::adapt_local_steps(bool measured) {
   }
 }
 
-// out = (R(U + e v) - R(U)) / e for a step v in conserved units (scratch: U_mf_, R_mf_, ws_mf_).
-void NewtonKrylov::jacobian_product(std::span<const Conserved> U, std::span<const double> v, std::span<double> out) {
-  double v2 = 0.0, u2 = 0.0;
-  for (Index c = 0; c < nc_; ++c)
-    for (int k = 0; k < 4; ++k) {
-      const double x = v[4 * static_cast<std::size_t>(c) + k] / s_[k];
-      v2 += x * x;
-      u2 += (U[c][k] / s_[k]) * (U[c][k] / s_[k]);
-    }
-  if (v2 == 0.0) {
-    std::fill(out.begin(), out.end(), 0.0);
-    return;
-  }
-  const double e = 1e-7 * (1.0 + std::sqrt(u2 / static_cast<double>(n_))) / std::sqrt(v2 / static_cast<double>(n_));
-  U_mf_.resize(nc_);
-  R_mf_.resize(nc_);
-  for (Index c = 0; c < nc_; ++c)
-    for (int k = 0; k < 4; ++k) U_mf_[c][k] = U[c][k] + e * v[4 * static_cast<std::size_t>(c) + k];
-  evaluate(U_mf_, R_mf_, ws_mf_);
-  for (Index c = 0; c < nc_; ++c)
-    for (int k = 0; k < 4; ++k) out[4 * static_cast<std::size_t>(c) + k] = (R_mf_[c][k] - R_[c][k]) / e;
-}
 
 void NewtonKrylov::update_vortex(double cl) {
   for (auto& bc : p_.boundary)
     if (bc.kind == BcKind::farfield && bc.vortex_correction) bc.vortex_cl = cl;
 }
 
+// Us = U + e S x and Rs = R(Us) for the scaled direction x, e about sqrt(machine epsilon)
+// relative to the scaled state (Knoll and Keyes 2004, eq. 11); returns e, 0 when x = 0 (nothing
+// evaluated). u_rms_ is U's, set once per step.
+double NewtonKrylov::perturb(std::span<const Conserved> U, std::span<const double> x, std::vector<Conserved>& Us,
+                             std::vector<Conserved>& Rs, ResidualWorkspace& ws) {
+  double x2 = 0.0;
+  for (std::size_t i = 0; i < n_; ++i) x2 += x[i] * x[i];
+  if (x2 == 0.0) return 0.0;
+  const double e = 1e-7 * (1.0 + u_rms_) / std::sqrt(x2 / static_cast<double>(n_));
+  Us.resize(nc_);
+  Rs.resize(nc_);
+#pragma omp parallel for schedule(static) if (nc_ > kMinParallelLoop)
+  for (Index c = 0; c < nc_; ++c)
+    for (int k = 0; k < 4; ++k) Us[c][k] = U[c][k] + e * s_[k] * x[4 * static_cast<std::size_t>(c) + k];
+  evaluate(Us, Rs, ws);
+  return e;
+}
+
 // y = (A S)^-1 (D + dR/dU) S x, D the pseudo-time diagonal, S the scales, A the cell areas:
-// one residual evaluation at U + e S x (into the trial workspace, free during the linear solve).
+// one residual evaluation (into the trial workspace, free during the linear solve).
 void NewtonKrylov::matrix_free_product(std::span<const Conserved> U, std::span<const double> x,
                                        std::span<double> y) {
-  double x2 = 0.0, u2 = 0.0;
-  for (std::size_t i = 0; i < n_; ++i) x2 += x[i] * x[i];
-  if (x2 == 0.0) {
+  const double e = perturb(U, x, U_trial_, R_trial_, ws_trial_);
+  if (e == 0.0) {
     std::fill(y.begin(), y.end(), 0.0);
     return;
   }
-  for (Index c = 0; c < nc_; ++c)
-    for (int k = 0; k < 4; ++k) u2 += (U[c][k] / s_[k]) * (U[c][k] / s_[k]);
-  // About sqrt(machine epsilon) relative to the scaled state (Knoll and Keyes 2004, eq. 11).
-  const double e = 1e-7 * (1.0 + std::sqrt(u2 / static_cast<double>(n_))) / std::sqrt(x2 / static_cast<double>(n_));
-#pragma omp parallel for schedule(static) if (nc_ > kMinParallelLoop)
-  for (Index c = 0; c < nc_; ++c)
-    for (int k = 0; k < 4; ++k) U_trial_[c][k] = U[c][k] + e * s_[k] * x[4 * static_cast<std::size_t>(c) + k];
-  evaluate(U_trial_, R_trial_, ws_trial_);
 #pragma omp parallel for schedule(static) if (nc_ > kMinParallelLoop)
   for (Index c = 0; c < nc_; ++c)
     for (int k = 0; k < 4; ++k) {
@@ -227,6 +219,10 @@ void NewtonKrylov::matrix_free_product(std::span<const Conserved> U, std::span<c
 // Assembles the preconditioner at the current CFL number and solves for the update dU_.
 KrylovResult NewtonKrylov::solve_linear(std::span<const Conserved> U) {
   const double cfl = pseudo_.cfl();
+  double u2 = 0.0;
+  for (Index c = 0; c < nc_; ++c)
+    for (int k = 0; k < 4; ++k) u2 += (U[c][k] / s_[k]) * (U[c][k] / s_[k]);
+  u_rms_ = std::sqrt(u2 / static_cast<double>(n_));
 #pragma omp parallel for schedule(static) if (nc_ > kMinParallelLoop)
   for (Index c = 0; c < nc_; ++c) diag_[c] = ws_.spectral[c] / (cfl * local_[c]);
   assemble_jacobian(p_, U, diag_, J_, jac_ws_);
