@@ -43,6 +43,7 @@ set(mesher_sources
   src/check/validity.cpp
   # io: case, loop and mesh files
   src/io/case_file.cpp
+  src/io/case_override.cpp
   src/io/geometry_io.cpp
   src/io/io.cpp
   src/io/io_common.cpp

@@ -5,12 +5,15 @@
 // zoom windows. Unknown keys are errors naming the key; paths are relative to the case folder.
 #include <filesystem>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "hymesh/background_mesh.hpp"
+#include "hymesh/case_override.hpp"
 #include "hymesh/geometry.hpp"
+#include "hymesh/geometry_io.hpp"
 #include "hymesh/metric.hpp"
 #include "hymesh/split_tree.hpp"
 #include "hymesh/viscous.hpp"
@@ -35,6 +38,9 @@ struct CaseBody {
   // Not a case.toml key either: per point as layer_scale, the factor of the first height alone
   // (Loop::first_height_scale); empty: 1.
   std::vector<double> first_height_scale;
+  // Not a case.toml key: the body's loop held in memory, taken instead of reading `file` (which
+  // then only names it in messages), so that refined geometry reaches the mesher without a file.
+  std::optional<RawLoop> loop;
 };
 
 struct OuterBoundary {
@@ -45,6 +51,9 @@ struct OuterBoundary {
   // box only: per-side markers (empty: `boundary`)
   std::string left, right, bottom, top;
   std::filesystem::path file;  // file: the loop (its third column may name boundaries)
+  // Not a case.toml key: with kind file, the loop held in memory instead of reading `file`
+  // (which then only names it in messages), as CaseBody::loop.
+  std::optional<RawLoop> loop;
   std::optional<Vec2> center;  // circle centre (default: centre of the bodies' box)
 };
 
@@ -88,12 +97,18 @@ struct Case {
 
 // `path` is a case folder (holding case.toml) or a .toml file.
 Case read_case(const std::filesystem::path& path);
-// From text; `file` names it in messages and its folder resolves relative paths.
-Case parse_case(std::string_view text, const std::filesystem::path& file);
+// From text; `file` names it in messages and its folder resolves relative paths. `overrides`
+// replace the text's values before any check (case_override.hpp).
+Case parse_case(std::string_view text, const std::filesystem::path& file,
+                std::span<const CaseOverride> overrides = {});
 
 // Reads the body files, places them, and makes the outer boundary. Not yet validated: call
 // validate_geometry on the result.
 Geometry build_geometry(const Case& c);
+// The loops of a body, or of an outer boundary of kind file: the one held in memory when set,
+// else those of its file.
+LoopFile body_loops(const CaseBody& b);
+LoopFile outer_loops(const OuterBoundary& o);
 // The reference length: c.chord, else the x-extent of the bodies of `g`.
 double case_chord(const Case& c, const Geometry& g);
 

@@ -63,7 +63,8 @@ static_assert(sizeof(SplitNode) == 20, "the node pool stores 20 bytes per voxel"
 
 struct SplitTreeOptions {
   // Largest allowed width/height (or height/width) of a leaf. The tree makes powers of two, so the
-  // effective limit is 2^floor(log2(limit)); 1 gives a quad-tree.
+  // effective limit is 2^floor(log2(limit)); 1 gives a quad-tree. From 1 to
+  // kMaxAspectRatioLimit (check_aspect_ratio_limit).
   double aspect_ratio_limit = 4.0;
   // Refinement toward the metric stops at this spacing (it does not stop the required
   // constraints). 0: none.
@@ -79,6 +80,12 @@ struct SplitTreeOptions {
 
 // log2 of the effective aspect-ratio limit (the largest allowed |lx - ly|).
 int max_level_difference(const SplitTreeOptions& options);
+
+// The leaves' level difference is stored in 3 bits: at most 7, an aspect ratio of 2^7.
+inline constexpr double kMaxAspectRatioLimit = 128.0;
+// InputError at `where` unless 1 <= limit <= kMaxAspectRatioLimit: the one check of the limit,
+// for the case reader (where: file:line) and the tree (where: "mesh options").
+void check_aspect_ratio_limit(double limit, const std::string& where);
 
 class SplitTree {
 public:

@@ -6,10 +6,12 @@
 #include <fmt/format.h>
 #include <initializer_list>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <toml++/toml.h>
 
+#include "hymesh/case_override.hpp"
 #include "hymesh/error.hpp"
 
 namespace hymesh {
@@ -18,6 +20,9 @@ struct TomlReader {
   std::string file;
 
   std::string at(const toml::node& n) const {
+    // A value put in from outside the file (apply_overrides) is named by where it came from.
+    const auto& origin = n.source().path;
+    if (origin && !origin->empty() && *origin != file) return *origin;
     return file_line(file, static_cast<long>(n.source().begin.line));
   }
 
@@ -60,5 +65,30 @@ struct TomlReader {
     return n->value<bool>().value();
   }
 };
+
+// Each override's value replaces (or adds) its key in `root`, tables created as needed. Its
+// nodes keep the override's origin as their source, so TomlReader::at names the option.
+inline void apply_overrides(toml::table& root, std::span<const CaseOverride> overrides) {
+  for (const CaseOverride& o : overrides) {
+    toml::table parsed;
+    try {
+      parsed = toml::parse(o.key + " = " + o.value, o.origin);
+    } catch (const toml::parse_error& e) {
+      throw InputError(o.origin, fmt::format("'{}' is not a value for '{}': {}", o.value, o.key,
+                                             e.description()));
+    }
+    toml::table* t = &root;
+    std::string_view rest = o.table;
+    while (!rest.empty()) {
+      const std::size_t dot = rest.find('.');
+      const std::string part(rest.substr(0, dot));
+      rest = dot == std::string_view::npos ? std::string_view{} : rest.substr(dot + 1);
+      if (!t->contains(part)) t->insert(part, toml::table{});
+      t = (*t)[part].as_table();
+      if (!t) throw InputError(o.origin, fmt::format("'{}' in the case file is not a table", part));
+    }
+    parsed.get(o.key)->visit([&](auto&& v) { t->insert_or_assign(o.key, std::move(v)); });
+  }
+}
 
 }  // namespace hymesh

@@ -95,37 +95,14 @@ Mesh split_tree_polygons(int level, const FamilyOptions& o) {
 }
 
 
-// A folder of its own under the system's temporary directory, removed with everything in it when
-// the object goes (also on an exception): the hybrid family's loop files live there.
-class ScratchFolder {
-public:
-  ScratchFolder() {
-    std::random_device entropy;
-    const std::filesystem::path tmp = std::filesystem::temp_directory_path();
-    for (int attempt = 0; attempt < 64; ++attempt) {
-      const std::uint64_t tag = (static_cast<std::uint64_t>(entropy()) << 32) ^ entropy();
-      path_ = tmp / fmt::format("hymesh-hybrid-{:016x}", tag);
-      if (std::filesystem::create_directory(path_)) return;
-    }
-    throw std::runtime_error(
-        fmt::format("mesh family 'hybrid': cannot create a scratch folder in {}", tmp.string()));
-  }
-  ScratchFolder(const ScratchFolder&) = delete;
-  ScratchFolder& operator=(const ScratchFolder&) = delete;
-  ~ScratchFolder() {
-    std::error_code ignored;  // a folder left behind in the temporary directory is harmless
-    std::filesystem::remove_all(path_, ignored);
-  }
-  const std::filesystem::path& path() const { return path_; }
-
-private:
-  std::filesystem::path path_;
-};
-
-void write_loop(const std::filesystem::path& file, const std::vector<Vec2>& points) {
-  write_file_atomically(file, [&](std::ostream& os) {
-    for (const Vec2& p : points) os << fmt::format("{:.17g} {:.17g}\n", p.x, p.y);
-  });
+// A loop held in memory as the loop-file reader would give it: every point unnamed, so that
+// its segments take the body's or the outer boundary's marker.
+RawLoop held_loop(const std::vector<Vec2>& points) {
+  RawLoop loop;
+  loop.points = points;
+  loop.lines.assign(points.size(), 0);
+  loop.segment_names.assign(points.size(), "");
+  return loop;
 }
 
 // n points of equal arc length (to the accuracy of a 2^16-interval table of the arc length) on
@@ -195,24 +172,22 @@ Mesh hybrid_mesh(int level, const FamilyOptions& o) {
   for (Index i = nx; i > 0; --i) outer.push_back({o.domain.lo.x + w * i / nx, o.domain.hi.y});
   for (Index j = ny; j > 0; --j) outer.push_back({o.domain.lo.x, o.domain.lo.y + ht * j / ny});
 
-  const ScratchFolder scratch;
   Case c;
   c.name = fmt::format("mms_hybrid_level{}", level);
-  c.dir = scratch.path();
-  c.file = scratch.path() / "case.toml";  // named in messages only; never written
+  c.file = "mms hybrid family";  // names the case in messages; its loops are held in memory
   CaseBody body;
-  body.file = scratch.path() / "ellipse.dat";
+  body.file = "mms hybrid family: ellipse";
   body.name = "ellipse";
   body.boundary = o.wall_marker;
   body.first_height = 0.25 * wall_spacing;
   // (1 + r_k)^(2^k) = 1.5: the stack of level k + 1 puts two layers where level k has one.
   body.growth = std::pow(1.5, scale) - 1.0;
-  write_loop(body.file, ellipse);
+  body.loop = held_loop(ellipse);
   c.bodies.push_back(body);
   c.outer.kind = OuterBoundary::Kind::file;
-  c.outer.file = scratch.path() / "outer.dat";
+  c.outer.file = "mms hybrid family: outer rectangle";
   c.outer.boundary = o.marker;
-  write_loop(c.outer.file, outer);
+  c.outer.loop = held_loop(outer);
   // Root voxel of side 2 * side: its leaves of h_k are aligned with the rectangle, and the band
   // between the rectangle and the root (half a side) keeps outer_sources' spacing (a quarter of
   // the band) at or above h_0 for base >= 2, so it never overrides the level's spacing.

@@ -24,7 +24,18 @@ Loop loop_from_raw(const RawLoop& raw, const std::string& source, const std::str
   return l;
 }
 
+LoopFile held_or_read(const std::optional<RawLoop>& loop, const std::filesystem::path& file) {
+  if (!loop) return read_loop_file(file);
+  LoopFile f;
+  f.path = file.string();
+  f.loops.push_back(*loop);
+  return f;
+}
+
 }  // namespace
+
+LoopFile body_loops(const CaseBody& b) { return held_or_read(b.loop, b.file); }
+LoopFile outer_loops(const OuterBoundary& o) { return held_or_read(o.loop, o.file); }
 
 double case_chord(const Case& c, const Geometry& g) {
   if (c.chord) return *c.chord;
@@ -38,7 +49,7 @@ Geometry build_geometry(const Case& c) {
   Geometry g;
   std::vector<Loop> bodies;
   for (const CaseBody& b : c.bodies) {
-    const LoopFile f = read_loop_file(b.file);
+    const LoopFile f = body_loops(b);
     for (std::size_t k = 0; k < f.loops.size(); ++k) {
       const std::string name = f.loops.size() == 1 ? fmt::format("body '{}'", b.name)
                                                    : fmt::format("body '{}' loop {}", b.name, k);
@@ -95,7 +106,7 @@ Geometry build_geometry(const Case& c) {
       }
     }
   } else {
-    const LoopFile f = read_loop_file(o.file);
+    const LoopFile f = outer_loops(o);
     if (f.loops.size() != 1)
       throw InputError(o.file.string(), fmt::format("the outer boundary file must hold one loop, "
                                                     "it holds {}", f.loops.size()));

@@ -210,9 +210,7 @@ void read_mesh(const Reader& r, const toml::table& t, Case& c) {
           "[mesh]");
   CaseMeshOptions& m = c.mesh;
   m.tree.aspect_ratio_limit = r.number(t, "aspect_ratio_limit", 4.0);
-  if (!(m.tree.aspect_ratio_limit >= 1.0 && m.tree.aspect_ratio_limit <= 128.0))
-    throw InputError(r.at(*t.get("aspect_ratio_limit")),
-                     "'aspect_ratio_limit' must be between 1 and 128");
+  if (const toml::node* n = t.get("aspect_ratio_limit")) check_aspect_ratio_limit(m.tree.aspect_ratio_limit, r.at(*n));
   m.tree.min_spacing = r.non_negative(t, "min_spacing", 0.0);
   if (t.get("max_spacing")) m.tree.max_spacing = r.positive(t, "max_spacing", 1.0);
   m.tree.corner_gradation = r.boolean(t, "corner_gradation", true);
@@ -251,7 +249,8 @@ void read_mesh(const Reader& r, const toml::table& t, Case& c) {
 
 }  // namespace
 
-Case parse_case(std::string_view text, const std::filesystem::path& file) {
+Case parse_case(std::string_view text, const std::filesystem::path& file,
+               std::span<const CaseOverride> overrides) {
   Reader r{{file.string()}};
   toml::table root;
   try {
@@ -260,6 +259,7 @@ Case parse_case(std::string_view text, const std::filesystem::path& file) {
     throw InputError(file_line(file.string(), static_cast<long>(e.source().begin.line)),
                      std::string(e.description()));
   }
+  apply_overrides(root, overrides);
   Case c;
   c.file = file;
   c.dir = file.parent_path();

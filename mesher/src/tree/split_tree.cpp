@@ -27,10 +27,14 @@ double seconds_since(Clock::time_point t0) {
 
 }  // namespace
 
+void check_aspect_ratio_limit(double limit, const std::string& where) {
+  if (!(limit >= 1.0 && limit <= kMaxAspectRatioLimit))
+    throw InputError(where, fmt::format("'aspect_ratio_limit' must be between 1 and {}, got {}",
+                                        kMaxAspectRatioLimit, limit));
+}
+
 int max_level_difference(const SplitTreeOptions& options) {
-  if (!(options.aspect_ratio_limit >= 1.0))
-    throw InputError("mesh options", fmt::format("aspect_ratio_limit must be at least 1, got {}",
-                                                 options.aspect_ratio_limit));
+  check_aspect_ratio_limit(options.aspect_ratio_limit, "mesh options");
   return std::min(7, static_cast<int>(std::floor(std::log2(options.aspect_ratio_limit) + 1e-9)));
 }
 
