@@ -44,7 +44,8 @@ struct Reader : TomlReader {
 
 }  // namespace
 
-FlowConfig parse_flow_config(const std::string& text, const std::filesystem::path& file) {
+FlowConfig parse_flow_config(const std::string& text, const std::filesystem::path& file,
+                             std::span<const CaseOverride> overrides) {
   Reader r{{file.string()}};
   toml::table root;
   try {
@@ -55,6 +56,7 @@ FlowConfig parse_flow_config(const std::string& text, const std::filesystem::pat
   }
   const toml::table* flow = root["flow"].as_table();
   if (!flow) throw InputError(file.string(), "no [flow] table (the flow conditions for `hymesh solve`)");
+  apply_overrides(root, overrides);
   FlowConfig c;
   c.file = file;
   r.allow(*flow,

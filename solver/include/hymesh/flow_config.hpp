@@ -4,9 +4,11 @@
 // documented in cases/README.md ("Flow"). Unknown keys are errors naming file and line.
 #include <filesystem>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
+#include "hymesh/case_override.hpp"
 #include "hymesh/forces.hpp"
 #include "hymesh/steady_solver.hpp"
 
@@ -49,7 +51,9 @@ struct FlowConfig {
 // `path`: a case folder (its case.toml) or a .toml file. Throws InputError naming file:line for
 // a missing [flow] table, unknown keys, wrong types or values out of range.
 FlowConfig read_flow_config(const std::filesystem::path& path);
-FlowConfig parse_flow_config(const std::string& text, const std::filesystem::path& file);
+// `overrides` replace the text's values before any check (case_override.hpp).
+FlowConfig parse_flow_config(const std::string& text, const std::filesystem::path& file,
+                             std::span<const CaseOverride> overrides = {});
 
 // The problem on `geometry`: every marker of the mesh needs a [flow.boundary.NAME] entry
 // (InputError naming the marker otherwise; entries naming markers the mesh lacks are errors too).
