@@ -312,15 +312,14 @@ void grade_layer_factors(std::vector<double>& factors, double ratio) {
 }
 
 Case surface_refined_case(const Case& base, const Mesh& mesh, std::span<const Metric> metric,
-                          const SurfaceSpacingOptions& options, const std::filesystem::path& dir,
-                          SurfaceSpacingStats* stats) {
+                          const SurfaceSpacingOptions& options, SurfaceSpacingStats* stats) {
   Case c = base;
   SurfaceSpacingStats st;
   st.first_height = std::numeric_limits<double>::infinity();
   std::vector<double> normal, height_factors;
   for (CaseBody& b : c.bodies) {
     if (b.first_height > 0.0) st.first_height = std::min(st.first_height, b.first_height);
-    const LoopFile f = read_loop_file(b.file);
+    const LoopFile f = body_loops(b);
     if (f.loops.size() != 1)
       throw InputError(b.file.string(),
                        fmt::format("metric surface spacing needs one loop per body file, found {}",
@@ -361,14 +360,7 @@ Case surface_refined_case(const Case& base, const Mesh& mesh, std::span<const Me
       else if (pieces[i] > 1 && !turned[i]) ++st.graded_segments;
       st.max_pieces_per_segment = std::max(st.max_pieces_per_segment, static_cast<double>(pieces[i]));
     }
-    std::filesystem::create_directories(dir);
-    const std::filesystem::path out = dir / fmt::format("{}_surface.dat", b.file.stem().string());
-    write_split_loop_file(b.file, pieces, out,
-                          options.curve_corner_deg > 0.0
-                              ? "with its segments split by the solution's metric on the loop's curve (hymesh adapt)"
-                              : "with its segments split by the solution's metric (hymesh adapt)",
-                          options.curve_corner_deg);
-    b.file = out;
+    b.loop = split_loop(f, pieces, options.curve_corner_deg);
     b.layer_scale.clear();
     if (options.split_layers) {
       const std::size_t n = pieces.size();
@@ -422,20 +414,18 @@ Case surface_refined_case(const Case& base, const Mesh& mesh, std::span<const Me
       }
       if (st.outer_pieces != st.outer_segments) {
         const std::vector<Vec2> split = split_loop_segments(outer.points, pieces);
-        std::filesystem::create_directories(dir);
-        const std::filesystem::path out = dir / "outer_surface.dat";
-        write_file_atomically(out, [&](std::ostream& os) {
-          os << "# the case's outer boundary with its segments split (and far-field segments merged) by the "
-                "solution's metric (hymesh adapt)\n";
-          std::size_t k = 0;
-          for (std::size_t i = 0; i < n; ++i)
-            for (Index j = 0; j < pieces[i]; ++j, ++k)
-              if (starts[i])
-                os << fmt::format("{:.17g} {:.17g} {}\n", split[k].x, split[k].y,
-                                  g.markers[static_cast<std::size_t>(outer.segment_marker[i])]);
-        });
+        RawLoop kept;
+        std::size_t k = 0;
+        for (std::size_t i = 0; i < n; ++i)
+          for (Index j = 0; j < pieces[i]; ++j, ++k)
+            if (starts[i]) {
+              kept.points.push_back(split[k]);
+              kept.lines.push_back(0);
+              kept.segment_names.push_back(g.markers[static_cast<std::size_t>(outer.segment_marker[i])]);
+            }
         c.outer.kind = OuterBoundary::Kind::file;
-        c.outer.file = out;
+        c.outer.file = "the case's outer boundary split by the solution's metric";
+        c.outer.loop = std::move(kept);
         // The mesher holds the voxels beside the outer loop to a quarter of the free band between
         // it and the root box (pipeline.cpp, outer_sources: the carving needs room there), 2.5
         // chords for a 100-chord circle at the case's 5 % margin: merged segments longer than

@@ -37,57 +37,63 @@ std::vector<Vec2> split_loop_segments(const std::vector<Vec2>& points,
   return out;
 }
 
-void write_split_loop_file(const std::filesystem::path& source, std::span<const Index> pieces,
-                           const std::filesystem::path& out, std::string_view how, double corner_deg) {
-  const LoopFile f = read_loop_file(source);
-  if (f.loops.size() != 1)
-    throw InputError(source.string(),
+RawLoop split_loop(const LoopFile& source, std::span<const Index> pieces, double corner_deg) {
+  if (source.loops.size() != 1)
+    throw InputError(source.path,
                      fmt::format("splitting segments needs one loop per file, found {}",
-                                 f.loops.size()));
-  const RawLoop& loop = f.loops.front();
+                                 source.loops.size()));
+  const RawLoop& loop = source.loops.front();
   if (pieces.size() != loop.points.size())
-    throw InputError(source.string(),
+    throw InputError(source.path,
                      fmt::format("{} segment counts for a loop of {} segments", pieces.size(),
                                  loop.points.size()));
   for (std::size_t i = 0; i < pieces.size(); ++i)
     if (pieces[i] < 1)
-      throw InputError(file_line(source.string(), loop.lines[i]),
+      throw InputError(file_line(source.path, loop.lines[i]),
                        fmt::format("segment split into {} pieces", pieces[i]));
-  std::vector<Vec2> split;
+  RawLoop out;
   try {
-    split = corner_deg > 0.0 ? split_loop_on_curve(loop.points, pieces, corner_deg)
-                             : split_loop_segments(loop.points, pieces);
+    out.points = corner_deg > 0.0 ? split_loop_on_curve(loop.points, pieces, corner_deg)
+                                  : split_loop_segments(loop.points, pieces);
   } catch (const InputError& e) {
-    throw InputError(source.string(), e.what());  // the curve's complaint, named by its file
+    throw InputError(source.path, e.what());  // the curve's complaint, named by its file
   }
+  out.lines.reserve(out.points.size());
+  out.segment_names.reserve(out.points.size());
+  for (std::size_t i = 0; i < loop.points.size(); ++i)
+    for (Index j = 0; j < pieces[i]; ++j) {
+      out.lines.push_back(loop.lines[i]);
+      out.segment_names.push_back(loop.segment_names[i]);
+    }
+  return out;
+}
+
+void write_loop_file(const std::filesystem::path& out, const RawLoop& loop, std::string_view how) {
   write_file_atomically(out, [&](std::ostream& os) {
-    os << fmt::format("# {} {}\n", source.filename().string(), how);
-    std::size_t k = 0;
-    for (std::size_t i = 0; i < loop.points.size(); ++i)
-      for (Index j = 0; j < pieces[i]; ++j, ++k) {
-        os << fmt::format("{:.17g} {:.17g}", split[k].x, split[k].y);
-        if (j == 0 && !loop.segment_names[i].empty()) os << ' ' << loop.segment_names[i];
-        os << '\n';
-      }
+    os << fmt::format("# {}\n", how);
+    // A name on a point names the segment starting there and the following unnamed ones (the
+    // reader's rule), so a name is written where it changes.
+    std::string current;
+    for (std::size_t k = 0; k < loop.points.size(); ++k) {
+      os << fmt::format("{:.17g} {:.17g}", loop.points[k].x, loop.points[k].y);
+      if (loop.segment_names[k] != current && !loop.segment_names[k].empty())
+        os << ' ' << loop.segment_names[k];
+      current = loop.segment_names[k];
+      os << '\n';
+    }
   });
 }
 
 namespace {
 
-std::filesystem::path write_uniformly_split_loop_file(const std::filesystem::path& file, int m,
-                                                      const std::filesystem::path& dir, double corner_deg) {
-  const std::size_t n = read_loop_file(file).loops.front().points.size();
-  const std::filesystem::path out = dir / fmt::format("{}_x{}.dat", file.stem().string(), m);
-  write_split_loop_file(file, std::vector<Index>(n, static_cast<Index>(m)), out,
-                        fmt::format("with every segment split into {} (hymesh adapt --uniform){}", m,
-                                    corner_deg > 0.0 ? ", new points on the loop's curve" : ""),
-                        corner_deg);
-  return out;
+RawLoop uniformly_split_loop(const LoopFile& source, int m, double corner_deg) {
+  const std::size_t n = source.loops.empty() ? 0 : source.loops.front().points.size();
+  return split_loop(source, std::vector<Index>(n, static_cast<Index>(m)), corner_deg);
 }
 
 }  // namespace
 
-Case uniformly_refined_case(const Case& base, int m, const std::filesystem::path& dir, double corner_deg) {
+Case uniformly_refined_case(const Case& base, int m, double corner_deg) {
   // The split-tree only halves: a level that is not a power of two would round the background's
   // spacing to the next power of two below while the surface took the exact factor.
   if (m < 1 || (m & (m - 1)) != 0)
@@ -98,9 +104,8 @@ Case uniformly_refined_case(const Case& base, int m, const std::filesystem::path
                      "uniform refinement cannot scale the spacing of a [[spacing_mesh]]");
   Case c = base;
   if (m == 1) return c;
-  std::filesystem::create_directories(dir);
   for (CaseBody& b : c.bodies) {
-    b.file = write_uniformly_split_loop_file(b.file, m, dir, corner_deg);
+    b.loop = uniformly_split_loop(body_loops(b), m, corner_deg);
     b.first_height /= m;
     b.growth /= m;
   }
@@ -112,7 +117,7 @@ Case uniformly_refined_case(const Case& base, int m, const std::filesystem::path
       c.outer.segments = (c.outer.segments > 0 ? c.outer.segments : 16) * m;
       break;
     case OuterBoundary::Kind::file:
-      c.outer.file = write_uniformly_split_loop_file(c.outer.file, m, dir, 0.0);
+      c.outer.loop = uniformly_split_loop(outer_loops(c.outer), m, 0.0);
       break;
   }
   c.viscous.max_layers *= m;

@@ -25,14 +25,6 @@ using namespace hymesh;
 
 namespace {
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() /
-                     ("hymesh_test_surface_" + name + "_" +
-                      std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
-  fs::remove_all(d);
-  return d;
-}
-
 // The gradation property segment_pieces promises (surface_spacing.hpp) for every pair of
 // neighbours of the closed loop.
 void expect_graded(std::span<const Vec2> loop, std::span<const Index> pieces, double beta) {
@@ -161,9 +153,8 @@ TEST(SurfaceSpacing, RefinedNacaCaseMeshesValidly) {
   for (Index c = 0; c < m.num_cells(); ++c)
     metric[c] = isotropic_metric(near_foot(cell_centroid(m, c)) ? 1e-3 : 1.0);
 
-  const fs::path dir = fresh_dir("naca");
   SurfaceSpacingStats st;
-  const Case refined = surface_refined_case(base, m, metric, {}, dir, &st);
+  const Case refined = surface_refined_case(base, m, metric, {}, &st);
   EXPECT_EQ(refined.bodies[0].first_height, base.bodies[0].first_height);
   EXPECT_EQ(st.unmeasured_segments, 0);
   EXPECT_EQ(st.segments, 257);
@@ -172,8 +163,8 @@ TEST(SurfaceSpacing, RefinedNacaCaseMeshesValidly) {
   EXPECT_LT(st.split_segments + st.graded_segments, 60);  // only around the foot
   EXPECT_GT(st.pieces, st.segments);
 
-  const RawLoop original = read_loop_file(base.bodies[0].file).loops.at(0);
-  const RawLoop split = read_loop_file(refined.bodies[0].file).loops.at(0);
+  const RawLoop original = body_loops(base.bodies[0]).loops.at(0);
+  const RawLoop split = body_loops(refined.bodies[0]).loops.at(0);
   ASSERT_EQ(static_cast<Index>(split.points.size()), st.pieces);
   // Every original point, in order; every new one on the original polygon.
   std::size_t k = 0;
@@ -209,7 +200,6 @@ TEST(SurfaceSpacing, RefinedNacaCaseMeshesValidly) {
   for (Region r : pr.mesh.cell_region) viscous += r == Region::viscous;
   for (Region r : m.cell_region) viscous_base += r == Region::viscous;
   EXPECT_GT(viscous, viscous_base);  // the layers follow the finer surface
-  fs::remove_all(dir);
 }
 
 // The outer loop where the metric reaches it (the wake at the far field): a metric asking for
@@ -224,14 +214,13 @@ TEST(SurfaceSpacing, OuterBoundarySplitsWhereTheMetricReachesIt) {
   for (Index c = 0; c < m.num_cells(); ++c)
     metric[c] = isotropic_metric(cell_centroid(m, c).x > 90.0 ? 0.5 : 50.0);
 
-  const fs::path dir = fresh_dir("outer");
   SurfaceSpacingStats st;
-  const Case refined = surface_refined_case(base, m, metric, {}, dir, &st);
+  const Case refined = surface_refined_case(base, m, metric, {}, &st);
   EXPECT_EQ(st.split_segments, 0);  // the body's segments are all finer than 50
   EXPECT_EQ(st.outer_segments, 128);
   EXPECT_GT(st.outer_pieces, 128 + 20);
   ASSERT_EQ(refined.outer.kind, OuterBoundary::Kind::file);
-  const RawLoop split = read_loop_file(refined.outer.file).loops.at(0);
+  const RawLoop split = outer_loops(refined.outer).loops.at(0);
   ASSERT_EQ(static_cast<Index>(split.points.size()), st.outer_pieces);
   for (const std::string& name : split.segment_names) EXPECT_EQ(name, "farfield");
   const Geometry circle = build_geometry(base);
@@ -261,7 +250,7 @@ TEST(SurfaceSpacing, OuterBoundarySplitsWhereTheMetricReachesIt) {
   SurfaceSpacingOptions off;
   off.outer = false;
   SurfaceSpacingStats st_off;
-  const Case kept = surface_refined_case(base, m, metric, off, fresh_dir("outer_off"), &st_off);
+  const Case kept = surface_refined_case(base, m, metric, off, &st_off);
   EXPECT_EQ(kept.outer.kind, OuterBoundary::Kind::circle);
   EXPECT_EQ(st_off.outer_pieces, 0);
 }
@@ -315,15 +304,14 @@ TEST(SurfaceSpacing, FarFieldSegmentsMergeWhereTheMetricIsCoarse) {
     metric[c] = isotropic_metric(norm(cell_centroid(m, c)) > 30.0 ? 20.0 : 0.5);
   SurfaceSpacingOptions opt;
   opt.merge_markers = {"farfield"};
-  const fs::path dir = fresh_dir("merge");
   SurfaceSpacingStats st;
-  const Case merged = surface_refined_case(base, m, metric, opt, dir, &st);
+  const Case merged = surface_refined_case(base, m, metric, opt, &st);
   EXPECT_EQ(st.outer_segments, 128);
   EXPECT_LT(st.outer_pieces, 64);
   EXPECT_GT(st.outer_pieces, 20);  // 20-chord pieces: at least 2 pi 100 / 20 = 31
   EXPECT_EQ(st.outer_merged, 128 - st.outer_pieces);
   ASSERT_EQ(merged.outer.kind, OuterBoundary::Kind::file);
-  const RawLoop loop = read_loop_file(merged.outer.file).loops.at(0);
+  const RawLoop loop = outer_loops(merged.outer).loops.at(0);
   ASSERT_EQ(static_cast<Index>(loop.points.size()), st.outer_pieces);
   const Geometry circle = build_geometry(base);
   const std::vector<Vec2>& original = circle.loops.front().points;
@@ -360,10 +348,9 @@ TEST(SurfaceSpacing, FarFieldSegmentsMergeWhereTheMetricIsCoarse) {
 
   opt.merge_markers = {"inflow"};
   SurfaceSpacingStats none;
-  surface_refined_case(base, m, metric, opt, fresh_dir("merge_none"), &none);
+  surface_refined_case(base, m, metric, opt, &none);
   EXPECT_EQ(none.outer_pieces, 128);
   EXPECT_EQ(none.outer_merged, 0);
-  fs::remove_all(dir);
 }
 
 // The same foot split on the loop's curve (curve_corner_deg, loop_curve.hpp): the new points
@@ -377,15 +364,14 @@ TEST(SurfaceSpacing, CurveSplitLeavesThePolygonAndIsMeasuredOnTheNextCycle) {
   std::vector<Metric> metric(m.num_cells());
   for (Index c = 0; c < m.num_cells(); ++c)
     metric[c] = isotropic_metric(norm(cell_centroid(m, c) - foot) < 0.03 ? 1e-3 : 1.0);
-  const fs::path dir = fresh_dir("curve");
   SurfaceSpacingOptions opt;
   opt.curve_corner_deg = kDefaultWallCornerDeg;
   SurfaceSpacingStats st;
-  const Case refined = surface_refined_case(base, m, metric, opt, dir, &st);
+  const Case refined = surface_refined_case(base, m, metric, opt, &st);
   EXPECT_GT(st.split_segments, 0);
 
-  const RawLoop original = read_loop_file(base.bodies[0].file).loops.at(0);
-  const RawLoop split = read_loop_file(refined.bodies[0].file).loops.at(0);
+  const RawLoop original = body_loops(base.bodies[0]).loops.at(0);
+  const RawLoop split = body_loops(refined.bodies[0]).loops.at(0);
   const std::size_t n = original.points.size();
   int off_polygon = 0;
   for (const Vec2& p : split.points) {
@@ -418,7 +404,6 @@ TEST(SurfaceSpacing, CurveSplitLeavesThePolygonAndIsMeasuredOnTheNextCycle) {
   EXPECT_EQ(unmeasured_curve, 0);
   // Metric spacing 1: the lengths add up to the wall's length (the blunt NACA 0012's ~2.04).
   EXPECT_NEAR(total, 2.04, 0.02);
-  fs::remove_all(dir);
 }
 
 // A regular 24-gon turns by 15 degrees at every vertex: a 5-degree limit asks three pieces of
@@ -508,7 +493,6 @@ TEST(SurfaceSpacing, MetricFirstHeightThinsTheLayers) {
   opt.curve_corner_deg = kDefaultWallCornerDeg;
   opt.outer = false;
   opt.metric_first_height = true;
-  const fs::path dir = fresh_dir("first_height");
   const auto viscous_cells = [](const Mesh& mesh) {
     Index n = 0;
     for (Index c = 0; c < mesh.num_cells(); ++c) n += mesh.cell_region[c] == Region::viscous;
@@ -516,9 +500,9 @@ TEST(SurfaceSpacing, MetricFirstHeightThinsTheLayers) {
   };
   SurfaceSpacingStats st;
   const Case coarse = surface_refined_case(base, m, std::vector<Metric>(m.num_cells(), isotropic_metric(0.002)),
-                                           opt, dir / "coarse", &st);
+                                           opt, &st);
   const std::vector<double>& g = coarse.bodies[0].first_height_scale;
-  ASSERT_EQ(g.size(), read_loop_file(coarse.bodies[0].file).loops.at(0).points.size());
+  ASSERT_EQ(g.size(), body_loops(coarse.bodies[0]).loops.at(0).points.size());
   EXPECT_GT(st.median_first_height_factor, 10.0);
   EXPECT_GE(st.min_first_height_factor, 1.0);
   EXPECT_LE(st.max_first_height_factor, 20.0 * (1 + 1e-9));
@@ -527,17 +511,16 @@ TEST(SurfaceSpacing, MetricFirstHeightThinsTheLayers) {
   EXPECT_TRUE(v.ok()) << (v.problems.empty() ? "" : v.problems.front());
   opt.metric_first_height = false;
   const Case kept = surface_refined_case(base, m, std::vector<Metric>(m.num_cells(), isotropic_metric(0.002)),
-                                         opt, dir / "kept");
+                                         opt);
   EXPECT_TRUE(kept.bodies[0].first_height_scale.empty());
   const Mesh layered = run_pipeline(kept, Stage::full).mesh;
   EXPECT_LT(viscous_cells(thin), viscous_cells(layered) / 3) << viscous_cells(thin) << " of " << viscous_cells(layered);
   opt.metric_first_height = true;
 
   const Case same = surface_refined_case(base, m, std::vector<Metric>(m.num_cells(), isotropic_metric(1e-5)),
-                                         opt, dir / "fine", &st);
+                                         opt, &st);
   for (double f : same.bodies[0].first_height_scale) EXPECT_EQ(f, 1.0);
   EXPECT_EQ(st.max_first_height_factor, 1.0);
-  fs::remove_all(dir);
 }
 
 TEST(SurfaceSpacing, TurningLimitRemovesTheLeadingEdgeCorners) {
@@ -547,18 +530,17 @@ TEST(SurfaceSpacing, TurningLimitRemovesTheLeadingEdgeCorners) {
   SurfaceSpacingOptions opt;
   opt.curve_corner_deg = kDefaultWallCornerDeg;
   opt.outer = false;
-  const fs::path dir = fresh_dir("turn");
   SurfaceSpacingStats plain, turned;
-  surface_refined_case(base, m, metric, opt, dir / "plain", &plain);
+  surface_refined_case(base, m, metric, opt, &plain);
   EXPECT_EQ(plain.pieces, plain.segments);
   opt.max_turn_deg = 1.0;
-  const Case refined = surface_refined_case(base, m, metric, opt, dir / "turn", &turned);
+  const Case refined = surface_refined_case(base, m, metric, opt, &turned);
   EXPECT_GT(turned.turn_segments, 20);
   EXPECT_EQ(turned.split_segments, 0);
   EXPECT_GT(turned.pieces, turned.segments + 50);
   EXPECT_LT(turned.pieces, 2 * turned.segments);  // the flat middle stays whole
 
-  const RawLoop split = read_loop_file(refined.bodies[0].file).loops.at(0);
+  const RawLoop split = body_loops(refined.bodies[0]).loops.at(0);
   const std::vector<double> turn = loop_turning_deg(split.points);
   double largest = 0.0;
   int above = 0;
@@ -567,7 +549,7 @@ TEST(SurfaceSpacing, TurningLimitRemovesTheLeadingEdgeCorners) {
       largest = std::max(largest, t);
       above += t > 1.0 * 1.25;
     }
-  const std::vector<double> before = loop_turning_deg(read_loop_file(base.bodies[0].file).loops.at(0).points);
+  const std::vector<double> before = loop_turning_deg(body_loops(base.bodies[0]).loops.at(0).points);
   double largest_before = 0.0;
   for (double t : before)
     if (t < kDefaultWallCornerDeg) largest_before = std::max(largest_before, t);
@@ -594,7 +576,7 @@ TEST(SurfaceSpacing, TurningLimitRemovesTheLeadingEdgeCorners) {
     return top;
   };
   opt.split_layers = true;
-  const Case layered = surface_refined_case(base, m, metric, opt, dir / "layers");
+  const Case layered = surface_refined_case(base, m, metric, opt);
   ASSERT_EQ(layered.bodies[0].layer_scale.size(), split.points.size());
   const std::vector<double>& f = layered.bodies[0].layer_scale;
   EXPECT_LT(*std::min_element(f.begin(), f.end()), 0.2);
@@ -609,6 +591,5 @@ TEST(SurfaceSpacing, TurningLimitRemovesTheLeadingEdgeCorners) {
   EXPECT_GT(h_split, 0.7 * h_base) << h_thin << " " << h_base;
 
   opt.curve_corner_deg = 0.0;
-  EXPECT_THROW(surface_refined_case(base, m, metric, opt, dir / "polygon"), InputError);
-  fs::remove_all(dir);
+  EXPECT_THROW(surface_refined_case(base, m, metric, opt), InputError);
 }

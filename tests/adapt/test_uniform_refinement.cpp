@@ -17,16 +17,6 @@
 namespace fs = std::filesystem;
 using namespace hymesh;
 
-namespace {
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() /
-                     ("hymesh_test_uniform_" + name + "_" +
-                      std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
-  fs::remove_all(d);
-  return d;
-}
-}  // namespace
-
 TEST(UniformRefinement, SplitSegmentsKeepThePolygon) {
   const std::vector<Vec2> square{{0, 0}, {2, 0}, {2, 1}, {0, 1}};
   const auto split = split_loop_segments(square, 4);
@@ -48,8 +38,7 @@ TEST(UniformRefinement, SplitSegmentsKeepThePolygon) {
 
 TEST(UniformRefinement, RefinedCaseDividesEverySpacing) {
   const Case base = read_case(fs::path(HYMESH_SOURCE_DIR) / "cases/naca0012");
-  const fs::path dir = fresh_dir("naca");
-  const Case c = uniformly_refined_case(base, 4, dir);
+  const Case c = uniformly_refined_case(base, 4);
   ASSERT_EQ(c.bodies.size(), base.bodies.size());
   EXPECT_DOUBLE_EQ(c.bodies[0].first_height, base.bodies[0].first_height / 4);
   EXPECT_DOUBLE_EQ(c.bodies[0].growth, base.bodies[0].growth / 4);
@@ -57,8 +46,8 @@ TEST(UniformRefinement, RefinedCaseDividesEverySpacing) {
   EXPECT_DOUBLE_EQ(c.mesh.tree.min_spacing, base.mesh.tree.min_spacing / 4);
   EXPECT_EQ(c.viscous.max_layers, 4 * base.viscous.max_layers);
   // The written body file reads back as the same polygon with four times the points.
-  const LoopFile original = read_loop_file(base.bodies[0].file);
-  const LoopFile split = read_loop_file(c.bodies[0].file);
+  const LoopFile original = body_loops(base.bodies[0]);
+  const LoopFile split = body_loops(c.bodies[0]);
   ASSERT_EQ(split.loops.size(), 1u);
   ASSERT_EQ(split.loops[0].points.size(), 4 * original.loops[0].points.size());
   for (std::size_t i = 0; i < original.loops[0].points.size(); ++i) {
@@ -66,17 +55,15 @@ TEST(UniformRefinement, RefinedCaseDividesEverySpacing) {
     EXPECT_EQ(split.loops[0].points[4 * i].y, original.loops[0].points[i].y);
   }
   EXPECT_EQ(base.bodies[0].file.parent_path(), base.dir);  // the base case is untouched
-  fs::remove_all(dir);
 }
 
 // The ramp's outer loop is a file with boundary names: every split point lies on a segment of
 // the same name.
 TEST(UniformRefinement, OuterLoopFileKeepsItsBoundaryNames) {
   const Case base = read_case(fs::path(HYMESH_SOURCE_DIR) / "cases/ramp30");
-  const fs::path dir = fresh_dir("ramp");
-  const Case c = uniformly_refined_case(base, 2, dir);
-  const RawLoop a = read_loop_file(base.outer.file).loops.at(0);
-  const RawLoop b = read_loop_file(c.outer.file).loops.at(0);
+  const Case c = uniformly_refined_case(base, 2);
+  const RawLoop a = outer_loops(base.outer).loops.at(0);
+  const RawLoop b = outer_loops(c.outer).loops.at(0);
   ASSERT_EQ(b.points.size(), 2 * a.points.size());
   auto name_of = [](const RawLoop& l, std::size_t i) {
     // A point without a name continues the previous segment's (geometry_io.hpp).
@@ -85,18 +72,15 @@ TEST(UniformRefinement, OuterLoopFileKeepsItsBoundaryNames) {
     return std::string();
   };
   for (std::size_t i = 0; i < b.points.size(); ++i) EXPECT_EQ(name_of(b, i), name_of(a, i / 2)) << i;
-  fs::remove_all(dir);
 }
 
 TEST(UniformRefinement, RefusesLevelsTheTreeCannotMake) {
   const Case base = read_case(fs::path(HYMESH_SOURCE_DIR) / "cases/naca0012");
-  const fs::path dir = fresh_dir("bad");
-  EXPECT_THROW(uniformly_refined_case(base, 3, dir), InputError);
-  EXPECT_THROW(uniformly_refined_case(base, 0, dir), InputError);
+  EXPECT_THROW(uniformly_refined_case(base, 3), InputError);
+  EXPECT_THROW(uniformly_refined_case(base, 0), InputError);
   Case with_mesh = base;
   with_mesh.spacing_meshes.push_back({});
-  EXPECT_THROW(uniformly_refined_case(with_mesh, 2, dir), InputError);
-  fs::remove_all(dir);
+  EXPECT_THROW(uniformly_refined_case(with_mesh, 2), InputError);
 }
 
 // The sources are the implied metrics with every spacing times the factor: on a uniform quad
@@ -127,10 +111,9 @@ TEST(UniformRefinement, CurveSplitConvergesToTheAirfoil) {
   // the loop's curve: the originals kept, the trailing edge still a corner, and the new points on
   // the airfoil ~100x closer than the polygon's midpoints (measured 3.7e-6 against 4.5e-4).
   const Case base = read_case(fs::path(HYMESH_SOURCE_DIR) / "cases/naca0012_sharp");
-  const fs::path dir = fresh_dir("curve");
-  const Case c = uniformly_refined_case(base, 2, dir, 30.0);
-  const RawLoop original = read_loop_file(base.bodies[0].file).loops.at(0);
-  const RawLoop split = read_loop_file(c.bodies[0].file).loops.at(0);
+  const Case c = uniformly_refined_case(base, 2, 30.0);
+  const RawLoop original = body_loops(base.bodies[0]).loops.at(0);
+  const RawLoop split = body_loops(c.bodies[0]).loops.at(0);
   ASSERT_EQ(split.points.size(), 2 * original.points.size());
   const auto thickness = [](double x) {
     return 0.594689181 * (0.298222773 * std::sqrt(x) - 0.127125232 * x - 0.357907906 * x * x +
@@ -147,5 +130,4 @@ TEST(UniformRefinement, CurveSplitConvergesToTheAirfoil) {
   }
   EXPECT_LT(curve_error, 0.02 * polygon_error) << curve_error << " " << polygon_error;
   EXPECT_EQ(loop_corners(split.points, 30.0)[0], 1);  // the trailing-edge point (1, 0)
-  fs::remove_all(dir);
 }

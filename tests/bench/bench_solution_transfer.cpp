@@ -27,8 +27,7 @@ const hymesh::Mesh& level_mesh(int m) {
     if (base.num_cells() == 0) base = hymesh::run_pipeline(c).mesh;
     hymesh::PipelineOptions po;
     po.extra_sources = hymesh::scaled_mesh_sources(base, 1.0 / m);
-    const fs::path dir = fs::temp_directory_path() / "hymesh_bench_transfer";
-    it->second = hymesh::run_pipeline(hymesh::uniformly_refined_case(c, m, dir), hymesh::Stage::full, po).mesh;
+    it->second = hymesh::run_pipeline(hymesh::uniformly_refined_case(c, m), hymesh::Stage::full, po).mesh;
   }
   return it->second;
 }

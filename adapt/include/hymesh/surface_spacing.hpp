@@ -162,20 +162,19 @@ struct SurfaceSpacingStats {
   Index outer_merged = 0;  // outer segments that merge_markers merged away
 };
 
-// The case with every body's loop file rewritten into `dir` (created if needed) as
-// `<stem>_surface.dat`, its segments split by segment_pieces on the metric `metric` of `mesh`
-// (the previous cycle's mesh and the metric its solution asks for), each body segment's metric
-// length raised to turn_pieces when options.max_turn_deg > 0, each body's layer_scale set
-// when options.split_layers and its first_height_scale when options.metric_first_height.
-// Bodies without a loop on the mesh's boundary, or with no wall edges matched, keep their
-// segments. With options.outer the outer boundary's segments are split the same way (and, with
-// merge_markers, merged by merged_outer_points, measured across the previous cycle's chords),
-// its loop (generated or read) written to `dir/outer_surface.dat` with its boundary names and
-// the case's outer made that file (kept as it is when nothing splits or merges); after a merge
-// the case's mesh.outer_margin grows the root box so that the free band outside the loop is
-// four of its longest segments wide. A body file must hold one loop (InputError otherwise).
+// The case with every body's loop held in memory (CaseBody::loop) with its segments split by
+// segment_pieces on the metric `metric` of `mesh` (the previous cycle's mesh and the metric its
+// solution asks for), each body segment's metric length raised to turn_pieces when
+// options.max_turn_deg > 0, each body's layer_scale set when options.split_layers and its
+// first_height_scale when options.metric_first_height. Bodies without a loop on the mesh's
+// boundary, or with no wall edges matched, keep their segments. With options.outer the outer
+// boundary's segments are split the same way (and, with merge_markers, merged by
+// merged_outer_points, measured across the previous cycle's chords), its loop (generated or read)
+// held in memory with its boundary names as an outer of kind file (kept as it is when nothing
+// splits or merges); after a merge the case's mesh.outer_margin grows the root box so that the
+// free band outside the loop is four of its longest segments wide. A body's loops must be one
+// (InputError otherwise).
 Case surface_refined_case(const Case& base, const Mesh& mesh, std::span<const Metric> metric,
-                          const SurfaceSpacingOptions& options, const std::filesystem::path& dir,
-                          SurfaceSpacingStats* stats = nullptr);
+                          const SurfaceSpacingOptions& options, SurfaceSpacingStats* stats = nullptr);
 
 }  // namespace hymesh

@@ -3,7 +3,7 @@
 // judged against (issue 8: "uniformly refined meshes of the same kind"). Level m is the case
 // meshed by the same pipeline with every spacing divided by m:
 //
-//  - every geometry segment split into m equal pieces (the loop files are rewritten), the new
+//  - every geometry segment split into m equal pieces (the loops held in memory), the new
 //    points on the polygon or, with corner_deg > 0, on a curve through its vertices
 //    (loop_curve.hpp; the adapted cycles' wall splits take the same choice, so both sequences
 //    converge to one geometry: on the polygon that is the polygon's, corners and all), the
@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "hymesh/case_file.hpp"
+#include "hymesh/geometry_io.hpp"
 #include "hymesh/mesh.hpp"
 #include "hymesh/metric.hpp"
 
@@ -32,11 +33,10 @@ namespace hymesh {
 // The case at level m, a power of two (the split-tree only halves: another factor would round
 // the background to the next power of two below while the surface took the exact factor);
 // InputError otherwise, or for a case with [[spacing_mesh]] entries.
-// Body and outer loop files are written split into `dir` (created if needed) as
-// `<stem>_x<m>.dat` and the returned case points at them; the base case is unchanged.
-// corner_deg > 0: the new wall points lie on the loop's curve (loop_curve.hpp) with corners
-// above that turning angle kept; 0: on the polygon.
-Case uniformly_refined_case(const Case& base, int m, const std::filesystem::path& dir, double corner_deg = 0.0);
+// The split body and outer loops are held in memory (CaseBody::loop, OuterBoundary::loop); the
+// base case is unchanged. corner_deg > 0: the new wall points lie on the loop's curve
+// (loop_curve.hpp) with corners above that turning angle kept; 0: on the polygon.
+Case uniformly_refined_case(const Case& base, int m, double corner_deg = 0.0);
 
 // Each segment of a closed loop split into m equal pieces, in loop order (the closing segment
 // too): m times the points, the originals at every m-th position.
@@ -44,14 +44,17 @@ std::vector<Vec2> split_loop_segments(const std::vector<Vec2>& points, int m);
 // The same with pieces[i] (>= 1) equal pieces for segment i, which starts at points[i].
 std::vector<Vec2> split_loop_segments(const std::vector<Vec2>& points, std::span<const Index> pieces);
 
-// Writes the single loop of the loop file `source` to `out` with segment i split into pieces[i]
-// equal pieces (one per segment of the loop as read_loop_file gives it), `how` in the header
-// comment. A name on an original point names the segment starting there; the inserted points
-// carry none, so they take the segment's name by the reader's rule (geometry_io.hpp).
-// InputError if the file holds more than one loop or `pieces` does not match it.
+// The single loop of `source` (a body's or outer boundary's loops, body_loops / outer_loops)
+// with segment i split into pieces[i] equal pieces. Every piece keeps its segment's boundary
+// name and source line, so markers and messages are those of the original segment.
+// InputError if `source` holds more than one loop or `pieces` does not match it.
 // corner_deg as for uniformly_refined_case.
-void write_split_loop_file(const std::filesystem::path& source, std::span<const Index> pieces,
-                           const std::filesystem::path& out, std::string_view how, double corner_deg = 0.0);
+RawLoop split_loop(const LoopFile& source, std::span<const Index> pieces, double corner_deg = 0.0);
+
+// Writes `loop` as a loop file (`x y [boundary]` lines) with `how` in the header comment: the
+// geometry an adapted cycle was meshed from, for a look or a rerun. Read back it is the same loop,
+// but for an unnamed segment after a named one, which the reader gives the name before it.
+void write_loop_file(const std::filesystem::path& out, const RawLoop& loop, std::string_view how);
 
 // The implied metric (metric.hpp) of every non-viscous cell of `base` with all spacings
 // multiplied by `factor` (> 0), each over the cell's bounding box. Cells whose implied metric is
