@@ -27,7 +27,8 @@ double number(const std::string& file, const toml::table& t, std::string_view ke
 }
 }  // namespace
 
-AdaptOptions parse_adapt_config(const std::string& text, const std::string& file) {
+AdaptOptions parse_adapt_config(const std::string& text, const std::string& file,
+                                std::span<const CaseOverride> overrides, bool uniform) {
   toml::table root;
   try {
     root = toml::parse(text, file);
@@ -35,6 +36,7 @@ AdaptOptions parse_adapt_config(const std::string& text, const std::string& file
     throw InputError(file_line(file, static_cast<long>(e.source().begin.line)),
                      std::string(e.description()));
   }
+  apply_overrides(root, overrides);
   AdaptOptions o;
   const toml::table* t = root["adapt"].as_table();
   if (!t) return o;
@@ -127,17 +129,16 @@ AdaptOptions parse_adapt_config(const std::string& text, const std::string& file
   }
   o.surface.first_height_gradation =
       number(file, *t, "first_height_gradation", o.surface.first_height_gradation, 1.0, false);
+  // Both act where the adapted cycles rebuild the wall from the metric.
+  if (!uniform && o.farfield_merge && !o.surface_from_metric)
+    throw InputError(at(file, *t->get("farfield_merge")),
+                     "'farfield_merge' needs surface_spacing = \"metric\": the outer loop is rebuilt "
+                     "where the wall is split");
+  if (!uniform && o.surface.metric_first_height && !o.surface_from_metric)
+    throw InputError(at(file, *t->get("first_height")),
+                     "'first_height' = \"metric\" needs surface_spacing = \"metric\": the first "
+                     "heights are set where the wall is split");
   return o;
-}
-
-AdaptOptions read_adapt_config(const std::filesystem::path& path) {
-  const std::filesystem::path file =
-      std::filesystem::is_directory(path) ? path / "case.toml" : path;
-  std::ifstream in(file);
-  if (!in) throw InputError(file.string(), "cannot open");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_adapt_config(ss.str(), file.string());
 }
 
 }  // namespace hymesh

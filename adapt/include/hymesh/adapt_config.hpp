@@ -29,15 +29,19 @@
 //
 // Unknown keys and values out of range are InputErrors naming file and line.
 #include <filesystem>
+#include <span>
 #include <string>
 
 #include "hymesh/adapt_loop.hpp"
+#include "hymesh/case_override.hpp"
 
 namespace hymesh {
 
-// `path`: a case folder (its case.toml) or a .toml file. A file without an [adapt] table gives
-// the defaults.
-AdaptOptions read_adapt_config(const std::filesystem::path& path);
-AdaptOptions parse_adapt_config(const std::string& text, const std::string& file);
+// A file without an [adapt] table gives the defaults; adapt_case.hpp reads the file.
+// `overrides` replace the text's values before any check (case_override.hpp). first_height =
+// "metric" and farfield_merge need surface_spacing = "metric", except with `uniform` (the
+// uniform sequence, which uses none of them).
+AdaptOptions parse_adapt_config(const std::string& text, const std::string& file,
+                                std::span<const CaseOverride> overrides = {}, bool uniform = false);
 
 }  // namespace hymesh
