@@ -1,6 +1,6 @@
 #!/bin/bash
 # hymesh adapt splits the body's segments where the solution's metric asks (adapt/surface_spacing.hpp):
-# the adapted cycle's wall is the written polygon (every original point kept, the new ones on
+# the adapted cycle's wall is the polygon it writes (every original point kept, the new ones on
 # the original segments), its report records the split, and --surface-spacing geometry keeps the
 # case's polygon. A bad --surface-spacing value is an error with exit 1 and no report.
 # --first-height metric and --farfield-merge are recorded in the report with their factors and
@@ -49,7 +49,7 @@ s = rep["cycles"][1]["surface_spacing"]
 assert s["segments"] == 257 and s["unmeasured_segments"] == 0, s
 assert s["pieces"] >= 257 and s["first_height"] == 1e-4, s
 orig = np.loadtxt(original, comments="#")
-split = np.loadtxt(os.path.join(tmp, "metric", "geometry", "cycle-1", "naca0012_blunt_surface.dat"),
+split = np.loadtxt(os.path.join(tmp, "metric", "cycle-1", "geometry", "body_naca0012.dat"),
                    comments="#", usecols=(0, 1))
 assert len(split) == s["pieces"], (len(split), s["pieces"])
 # The original points in order, each once.

@@ -1,0 +1,35 @@
+#pragma once
+// An adaptation run of a case, as `hymesh adapt` makes it: the loop (adapt_loop.hpp) with the
+// cycle's mesh (cycle_mesh.hpp), solve and adjoint (cycle_solve.hpp), files (cycle_output.hpp)
+// and pictures (cycle_pictures.hpp), a progress line per cycle on stdout, and DIR/report.json
+// listing every cycle (cells, cl, cd, cm, time_s and each stage's time) after the run's settings.
+//
+// The uniform sequence (CyclePlan::uniform_levels) replaces the adaptation by uniformly refined
+// meshes of the same kind: one cycle per level, started from the previous level's transferred
+// solution, no early stop and no adjoint; everything else (solves, outputs, report) is the same,
+// so both sequences compare one to one.
+#include <filesystem>
+
+#include "hymesh/adapt_case.hpp"
+#include "hymesh/adapt_loop.hpp"
+#include "hymesh/cycle_mesh.hpp"
+
+namespace hymesh {
+
+struct AdaptRunOptions {
+  std::filesystem::path out;  // DIR: cycle-K/ folders and report.json
+  CyclePlan plan;
+  bool pictures = true;
+};
+
+// The schedule of the uniform sequence: one cycle per level, no early stop, the complexities
+// (which then only size the metric field each cycle still writes) one fewer than the levels, and
+// the density goal (the levels make no use of the metric).
+AdaptOptions uniform_schedule(AdaptOptions options, std::size_t levels);
+
+// Runs the loop; a cycle whose solve diverges stops it with a std::runtime_error after writing
+// DIR/cycle-K-failed/. NotConvergedError (after the report is written) when a cycle's solve did
+// not converge.
+AdaptResult run_adapt_case(AdaptCase c, const AdaptRunOptions& run);
+
+}  // namespace hymesh
