@@ -28,11 +28,18 @@ hymesh_test_dir(solver hymesh_solver)
 hymesh_test_dir(adapt hymesh_adapt)
 
 # Tests that drive the hymesh program and real outside clients (gmsh, meshio): tests/cli/*.sh.
+# Those that take more than 20 s also carry the label `slow`, so that `ctest -LE slow` is the quick
+# subset; scripts/test runs every test.
+set(slow_cli_tests adapt_surface_spacing)
 file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
 foreach(script ${cli_tests})
   get_filename_component(name ${script} NAME_WE)
   add_test(NAME cli_${name} COMMAND bash ${script} $<TARGET_FILE:hymesh> ${PROJECT_SOURCE_DIR})
-  set_tests_properties(cli_${name} PROPERTIES LABELS cli)
+  set(labels cli)
+  if(name IN_LIST slow_cli_tests)
+    list(APPEND labels slow)
+  endif()
+  set_tests_properties(cli_${name} PROPERTIES LABELS "${labels}")
 endforeach()
 
 # Every link and repository path in the README and the documents exists: tests/docs/check_links.py.
