@@ -92,6 +92,7 @@ void run_solve(const SolveArgs& a) {
   const fs::path out(a.out);
   const bool tty = isatty(fileno(stdout)) != 0;
   SolverOptions so = cfg.solver;
+  so.first_order_start = a.restart.empty();
   if (tty)
     so.on_iteration = [](int it, double res, double drop, double cfl, const Forces& f) {
       if (it % 10 == 0)
@@ -112,13 +113,7 @@ void run_solve(const SolveArgs& a) {
     for (const WallPoint& w : r.wall_cp)
       os << fmt::format("{},{},{:.10g},{:.10g},{:.10g}\n", g.markers[w.marker], w.face, w.x.x, w.x.y, w.cp);
   });
-  write_file_atomically(out / "residual.csv", [&](std::ostream& os) {
-    os << "iteration,residual,cl,cd,cm,cfl,linear_iterations,time_s,linear_residual,update_fraction,limited_cells,model_mismatch,rejected\n";
-    for (const IterationRecord& h : r.history)
-      os << fmt::format("{},{:.10g},{:.10g},{:.10g},{:.10g},{:.6g},{},{:.6g},{:.3g},{:.3g},{},{:.3g},{}\n",
-                        h.iteration, h.residual, h.cl, h.cd, h.cm, h.cfl, h.linear_iterations, h.time_s,
-                        h.linear_residual, h.update_fraction, h.limited_cells, h.model_mismatch, h.rejected ? 1 : 0);
-  });
+  write_file_atomically(out / "residual.csv", [&](std::ostream& os) { write_iteration_history(os, r.history); });
   nlohmann::json j;
   j["case"] = cfg.file.string();
   j["mesh"] = a.mesh.empty() ? std::string("[flow.mesh] ") + cfg.mesh->generator : a.mesh;
@@ -131,6 +126,7 @@ void run_solve(const SolveArgs& a) {
   j["cd"] = r.forces.cd;
   j["cm"] = r.forces.cm;
   j["iterations"] = r.iterations;
+  j["first_order_iterations"] = r.first_order_iterations;  // of "iterations": the first-order start's
   j["residual_initial"] = r.initial_residual;
   j["residual_final"] = r.final_residual;
   j["residual_drop_orders"] = r.drop_orders;

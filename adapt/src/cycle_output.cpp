@@ -31,12 +31,7 @@ void write_cycle_mesh(const fs::path& path, const Mesh& mesh, int cycle,
 }
 
 void write_residual_csv(const fs::path& path, std::span<const IterationRecord> history) {
-  write_file_atomically(path, [&](std::ostream& os) {
-    os << "iteration,residual,cl,cd,cm,cfl,linear_iterations,time_s\n";
-    for (const IterationRecord& h : history)
-      os << fmt::format("{},{:.10g},{:.10g},{:.10g},{:.10g},{:.6g},{},{:.6g}\n", h.iteration,
-                        h.residual, h.cl, h.cd, h.cm, h.cfl, h.linear_iterations, h.time_s);
-  });
+  write_file_atomically(path, [&](std::ostream& os) { write_iteration_history(os, history); });
 }
 
 void write_metric_file(const fs::path& path, const CycleData& d) {
@@ -141,6 +136,7 @@ nlohmann::json write_cycle_files(const fs::path& out, const CycleData& d, const 
   j["transfer_residual_orders"] = s.transfer_orders;
   j["solver_message"] = s.solve.message;
   j["linear_iterations"] = s.solve.linear_iterations();
+  j["first_order_iterations"] = s.solve.first_order_iterations;
   j["rejected_steps"] = s.solve.rejected_steps();
   j["cells_by_region"] = listed["cells_by_region"];
   j["quality"] = quality_json(d.mesh);

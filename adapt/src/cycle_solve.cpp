@@ -45,6 +45,7 @@ CycleSolution solve_cycle(const FlowConfig& flow, const Mesh& mesh, std::vector<
   if (state.empty()) {
     state.assign(s.geometry.num_cells(), to_conserved(problem.reference));
   } else {
+    so.first_order_start = false;
     const std::vector<Conserved> cold(s.geometry.num_cells(), to_conserved(problem.reference));
     const double r_cold = residual_norm(s.geometry, compute_residual(problem, cold));
     const double r_start = residual_norm(s.geometry, compute_residual(problem, state));

@@ -59,14 +59,15 @@ def one(args, name, case, mesh, form, work):
 
 
 def table(rows):
-    out = ["| case | form | cells | iterations | orders | converged | linear its | solve s | CL | CD |",
-           "|---|---|---|---|---|---|---|---|---|---|"]
+    out = ["| case | form | cells | iterations | of them first order | orders | converged | linear its | solve s | CL | CD |",
+           "|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         if "error" in r:
-            out.append(f"| {r['name']} | {r['form']} | - | - | - | {r['error']} | - | - | - | - |")
+            out.append(f"| {r['name']} | {r['form']} | - | - | - | - | {r['error']} | - | - | - | - |")
             continue
         status = "yes" if r["converged"] else ("diverged" if r["diverged"] else "**no**")
-        out.append(f"| {r['name']} | {r['form']} | {r['cells']:,} | {r['iterations']} | {r['residual_drop_orders']:.2f} | "
+        out.append(f"| {r['name']} | {r['form']} | {r['cells']:,} | {r['iterations']} | {r.get('first_order_iterations', 0)} | "
+                   f"{r['residual_drop_orders']:.2f} | "
                    f"{status} | {r.get('linear_iterations', 0):,} | {r['time_s']:.1f} | {r['cl']:.6f} | {r['cd']:.6f} |")
     return "\n".join(out)
 

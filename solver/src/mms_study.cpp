@@ -64,6 +64,7 @@ MmsMeshResult run_mms_on_mesh(const Mesh& mesh, const ManufacturedSolution& mms,
   SolverOptions so;
   so.scheme = TimeScheme::newton_krylov;
   so.max_iterations = options.max_iterations;
+  so.first_order_start = false;  // the exact averages are the better start
   so.residual_drop_orders =
       std::max(1.0, options.residual_drop_orders - std::log10(cold_residual / warm_residual));
   const std::clock_t cpu0 = std::clock();

@@ -52,7 +52,9 @@ class NewtonKrylov {
     dU_.resize(n_);
   }
 
-  SolveResult run(std::vector<Conserved>& U);
+  // Iterates from U, numbering the iterations from first_iteration (the iteration limit counts
+  // them all) and measuring the residual's drop from reference (<= 0: from U's own residual).
+  SolveResult run(std::vector<Conserved>& U, int first_iteration, double reference);
 
  private:
   double limit_update(std::span<const Conserved> U);
@@ -176,10 +178,7 @@ void NewtonKrylov::adapt_local_steps(bool measured) {
 }
 
 
-void NewtonKrylov::update_vortex(double cl) {
-  for (auto& bc : p_.boundary)
-    if (bc.kind == BcKind::farfield && bc.vortex_correction) bc.vortex_cl = cl;
-}
+void NewtonKrylov::update_vortex(double cl) { set_vortex_lift(p_, cl); }
 
 // Us = U + e S x and Rs = R(Us) for the scaled direction x, e about sqrt(machine epsilon)
 // relative to the scaled state (Knoll and Keyes 2004, eq. 11); returns e, 0 when x = 0 (nothing
@@ -243,26 +242,20 @@ KrylovResult NewtonKrylov::solve_linear(std::span<const Conserved> U) {
   return lin;
 }
 
-SolveResult NewtonKrylov::run(std::vector<Conserved>& U) {
+SolveResult NewtonKrylov::run(std::vector<Conserved>& U, int first_iteration, double reference) {
   const auto t0 = Clock::now();
   const auto seconds = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
   SolveResult result;
-  evaluate(U, R_, ws_);
-  Forces forces = compute_forces(p_, ws_, opt_.forces);
-  const bool vortex = std::any_of(p_.boundary.begin(), p_.boundary.end(), [](const BoundaryCondition& bc) {
-    return bc.kind == BcKind::farfield && bc.vortex_correction;
-  });
-  if (vortex) {
-    update_vortex(forces.cl);
-    evaluate(U, R_, ws_);
-  }
+  Forces forces = evaluate_at_own_lift(p_, opt_.forces, U, R_, ws_);
+  const bool vortex = has_vortex_correction(p_);
   double res = residual_norm(g_, R_);
-  const double res0 = res;
+  const double res0 = reference > 0.0 ? reference : res;
   result.initial_residual = res0;
   const auto drop_of = [&](double r) { return res0 > 0.0 && r > 0.0 ? std::log10(res0 / r) : (r == 0.0 ? 16.0 : 0.0); };
-  for (int it = 0;; ++it) {
+  for (int it = first_iteration;; ++it) {
     const Forces at_start = forces;
     IterationRecord rec = IterationRecord::at(it, res, forces, pseudo_.cfl());
+    rec.order = p_.disc.order;
     result.iterations = it;
     result.final_residual = res;
     result.drop_orders = drop_of(res);
@@ -365,13 +358,76 @@ SolveResult NewtonKrylov::run(std::vector<Conserved>& U) {
   return result;
 }
 
+// The second-order problem solved from the converged first-order solution (newton_krylov.hpp):
+// both phases share the iteration limit and are numbered as one run; the drop is measured from
+// the second-order residual of the initial state, as a solve without the first phase would.
+SolveResult solve_from_first_order(const EulerProblem& problem, const SolverOptions& options,
+                                   std::vector<Conserved>& U) {
+  double reference = 0.0;
+  {
+    EulerProblem second = problem;
+    std::vector<Conserved> R(U.size());
+    ResidualWorkspace ws;
+    evaluate_at_own_lift(second, options.forces, U, R, ws);
+    reference = residual_norm(*problem.geometry, R);
+  }
+  const std::vector<Conserved> initial = U;
+  SolveResult first;
+  {
+    EulerProblem first_order = problem;
+    first_order.disc.order = 1;
+    NewtonKrylov nk(first_order, options);
+    first = nk.run(U, 0, 0.0);
+  }
+  if (!first.converged && !first.diverged) {
+    first.message = "first-order start: " + first.message;
+    return first;
+  }
+  // A first-order solve that cannot be kept physical leaves no start worth having: the second
+  // order then starts from the initial state, with what is left of the iteration limit.
+  if (first.diverged) U = initial;
+  SolveResult result;
+  {
+    NewtonKrylov nk(problem, options);
+    result = nk.run(U, first.iterations, reference);
+  }
+  for (IterationRecord& h : result.history) h.time_s += first.time_s;
+  result.history.insert(result.history.begin(), first.history.begin(), first.history.end());
+  result.first_order_iterations = first.iterations;
+  result.time_s += first.time_s;
+  if (first.diverged) result.message += fmt::format(" (the first-order start diverged: {})", first.message);
+  return result;
+}
+
 }  // namespace
+
+void set_vortex_lift(EulerProblem& p, double cl) {
+  for (auto& bc : p.boundary)
+    if (bc.kind == BcKind::farfield && bc.vortex_correction) bc.vortex_cl = cl;
+}
+
+bool has_vortex_correction(const EulerProblem& p) {
+  return std::any_of(p.boundary.begin(), p.boundary.end(),
+                     [](const BoundaryCondition& bc) { return bc.kind == BcKind::farfield && bc.vortex_correction; });
+}
+
+Forces evaluate_at_own_lift(EulerProblem& p, const ForceReference& ref, std::span<const Conserved> U,
+                            std::span<Conserved> R, ResidualWorkspace& ws) {
+  compute_residual(p, U, R, ws);
+  Forces forces = compute_forces(p, ws, ref);
+  if (has_vortex_correction(p)) {
+    set_vortex_lift(p, forces.cl);
+    compute_residual(p, U, R, ws);
+  }
+  return forces;
+}
 
 SolveResult solve_newton_krylov(const EulerProblem& problem, const SolverOptions& options, std::vector<Conserved>& U) {
   if (!(options.max_update_fraction > 0.0))
     throw InputError("solver options", "max_update_fraction must be positive");
+  if (options.first_order_start && problem.disc.order >= 2) return solve_from_first_order(problem, options, U);
   NewtonKrylov nk(problem, options);
-  return nk.run(U);
+  return nk.run(U, 0, 0.0);
 }
 
 }  // namespace hymesh

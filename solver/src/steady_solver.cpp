@@ -32,6 +32,15 @@ std::string describe_bad_cell(const FvGeometry& g, std::span<const Conserved> U,
   return fmt::format("cell {} at ({:.6g}, {:.6g}): {}", c, g.centroid[c].x, g.centroid[c].y, what);
 }
 
+void write_iteration_history(std::ostream& os, std::span<const IterationRecord> history) {
+  os << "iteration,order,residual,cl,cd,cm,cfl,linear_iterations,time_s,linear_residual,update_fraction,"
+        "limited_cells,model_mismatch,rejected\n";
+  for (const IterationRecord& h : history)
+    os << fmt::format("{},{},{:.10g},{:.10g},{:.10g},{:.10g},{:.6g},{},{:.6g},{:.3g},{:.3g},{},{:.3g},{}\n", h.iteration,
+                      h.order, h.residual, h.cl, h.cd, h.cm, h.cfl, h.linear_iterations, h.time_s, h.linear_residual,
+                      h.update_fraction, h.limited_cells, h.model_mismatch, h.rejected ? 1 : 0);
+}
+
 int SolveResult::linear_iterations() const {
   int n = 0;
   for (const IterationRecord& h : history) n += h.linear_iterations;

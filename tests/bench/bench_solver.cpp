@@ -117,6 +117,7 @@ std::unique_ptr<Setup> make_setup(long key) {
   s->state.assign(s->geometry.num_cells(), to_conserved(p.reference));
   SolverOptions warm;
   warm.max_iterations = 5;
+  warm.first_order_start = false;  // the benchmark times second-order iterations
   solve_steady(p, warm, s->state);
   s->setup_peak_mb = status_mb("VmHWM");
   return s;

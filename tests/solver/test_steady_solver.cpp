@@ -35,6 +35,47 @@ TEST(SteadySolver, NewtonKrylovConvergesTheRampFromFreeStreamAndFindsTheShock) {
   EXPECT_NEAR((sum / count * q + inf.p) / inf.p, 6.356, 0.1 * 6.356);
 }
 
+TEST(SteadySolver, TheFirstOrderStartEndsAtTheSameSolutionAndCountsBothPhases) {
+  auto rc = ramp_case(36, 24, 2);
+  const std::vector<Conserved> cold(rc->geometry.num_cells(), to_conserved(rc->problem.reference));
+  SolverOptions with;
+  SolverOptions without;
+  without.first_order_start = false;
+  std::vector<Conserved> U = cold, V = cold;
+  const SolveResult a = solve_steady(rc->problem, with, U);
+  const SolveResult b = solve_steady(rc->problem, without, V);
+  ASSERT_TRUE(a.converged) << a.message;
+  ASSERT_TRUE(b.converged) << b.message;
+  // Both drops are measured from the second-order residual of the free stream.
+  EXPECT_DOUBLE_EQ(a.initial_residual, b.initial_residual);
+  EXPECT_GE(a.drop_orders, 10.0);
+  EXPECT_NEAR(a.forces.cd, b.forces.cd, 1e-8 * std::abs(b.forces.cd));
+  EXPECT_NEAR(a.forces.cl, b.forces.cl, 1e-8 * std::abs(b.forces.cl));
+  // The first-order records first, numbered from 0, then the second order's, numbered on.
+  ASSERT_GT(a.first_order_iterations, 0);
+  EXPECT_EQ(b.first_order_iterations, 0);
+  int first = 0;
+  while (first < static_cast<int>(a.history.size()) && a.history[first].order == 1) ++first;
+  EXPECT_EQ(a.history[first - 1].iteration, a.first_order_iterations);
+  EXPECT_EQ(a.history[first].iteration, a.first_order_iterations);
+  for (std::size_t k = first; k < a.history.size(); ++k) EXPECT_EQ(a.history[k].order, 2);
+  EXPECT_EQ(a.history.back().iteration, a.iterations);
+  EXPECT_GT(a.iterations, a.first_order_iterations);
+  for (std::size_t k = 1; k < a.history.size(); ++k) EXPECT_GE(a.history[k].time_s, a.history[k - 1].time_s);
+}
+
+TEST(SteadySolver, AFirstOrderStartThatUsesTheWholeLimitSaysSo) {
+  auto rc = ramp_case(24, 16, 2);
+  std::vector<Conserved> U(rc->geometry.num_cells(), to_conserved(rc->problem.reference));
+  SolverOptions so;
+  so.max_iterations = 2;
+  const SolveResult r = solve_steady(rc->problem, so, U);
+  EXPECT_FALSE(r.converged);
+  EXPECT_FALSE(r.diverged);
+  EXPECT_NE(r.message.find("first-order start"), std::string::npos) << r.message;
+  for (const IterationRecord& h : r.history) EXPECT_EQ(h.order, 1);
+}
+
 TEST(SteadySolver, TheLastIterationsAreNewtonsMethod) {
   // Once the transient is over the CFL number runs away and the residual falls by orders per
   // step: a solver that stays in pseudo-time (a capped CFL number, a lagged Jacobian) drops a

@@ -19,6 +19,15 @@
 // state must then be physical in every cell (the update is halved until it is). A step that
 // cannot be made physical, or that raises the residual past the controller's bound, is
 // rejected and retried at a smaller CFL number.
+//
+// A second-order solve with SolverOptions::first_order_start (a cold start) first solves the
+// first-order problem to the same tolerance and starts from its solution. From the free stream
+// the second-order iteration spends most of its steps moving shocks that form in the wrong
+// place: a captured shock moves by a fraction of a cell per step, because the limiter's switch
+// across it is what the linear model cannot predict, and the pseudo-time steps of the shock's
+// cells stay short while it moves. The first-order problem has no limiter, converges in
+// Newton's method's few steps (its preconditioner is its exact Jacobian) and puts the shocks
+// near their second-order places. solver/README.md has the counts with and without it.
 #include <span>
 #include <vector>
 
@@ -32,5 +41,12 @@ SolveResult solve_newton_krylov(const EulerProblem& problem, const SolverOptions
 // Magnitudes of the four conserved variables in the free stream `ref`: rho, rho q, rho q,
 // rho q^2 with q = max(|u|, c).
 std::array<double, 4> conserved_scales(const Primitive& ref);
+
+// The far field's point vortex (where a far-field condition has it on) set to the lift cl.
+void set_vortex_lift(EulerProblem& p, double cl);
+bool has_vortex_correction(const EulerProblem& p);
+// R(U) into R and ws with the far field's vortex at U's own lift (set in p); returns U's forces.
+Forces evaluate_at_own_lift(EulerProblem& p, const ForceReference& ref, std::span<const Conserved> U,
+                            std::span<Conserved> R, ResidualWorkspace& ws);
 
 }  // namespace hymesh

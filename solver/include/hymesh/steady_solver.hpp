@@ -12,6 +12,8 @@
 // cannot be kept physical ends the run: the state is left at the last good iterate and the
 // result names the cell.
 #include <functional>
+#include <ostream>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -34,6 +36,10 @@ struct SolverOptions {
   PseudoTransientOptions pseudo_time;
   KrylovOptions krylov;
   double max_update_fraction = 0.5;
+  // newton_krylov, second order: solve the first-order problem first and start from its
+  // solution (newton_krylov.hpp). For cold starts; callers that warm-start (a restart, a
+  // transferred solution) turn it off, since it would undo the second-order state.
+  bool first_order_start = true;
   // explicit_rk: the CFL number and the stages.
   double cfl = 1.0;
   int rk_stages = 3;
@@ -54,6 +60,7 @@ struct IterationRecord {
   double model_mismatch = 0.0;   // how far the step strayed from the linear model (pseudo_transient.hpp)
   bool rejected = false;         // the step was not taken (the CFL number was cut)
   double time_s = 0.0;
+  int order = 2;                 // the discretisation's order this iteration solved
   // The iteration's start: its residual, forces and CFL number.
   static IterationRecord at(int iteration, double residual, const Forces& f, double cfl) {
     IterationRecord r;
@@ -79,6 +86,7 @@ struct SolveResult {
   double time_s = 0.0;
   Forces forces;
   std::vector<IterationRecord> history;
+  int first_order_iterations = 0;  // of `iterations`, those of the first-order start
   std::vector<WallPoint> wall_cp;  // at the final state
   int linear_iterations() const;
   int rejected_steps() const;
@@ -95,6 +103,9 @@ SolveResult solve_steady(const EulerProblem& problem, const SolverOptions& optio
 struct NotConvergedError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+
+// The history as CSV: a header line, then one line per record (residual.csv of the commands).
+void write_iteration_history(std::ostream& os, std::span<const IterationRecord> history);
 
 // First cell (lowest index) whose state is not physical, or kNoCell.
 Index first_unphysical_cell(std::span<const Conserved> U);
