@@ -64,18 +64,6 @@ TEST(SteadySolver, TheFirstOrderStartEndsAtTheSameSolutionAndCountsBothPhases) {
   for (std::size_t k = 1; k < a.history.size(); ++k) EXPECT_GE(a.history[k].time_s, a.history[k - 1].time_s);
 }
 
-TEST(SteadySolver, AFirstOrderStartThatUsesTheWholeLimitSaysSo) {
-  auto rc = ramp_case(24, 16, 2);
-  std::vector<Conserved> U(rc->geometry.num_cells(), to_conserved(rc->problem.reference));
-  SolverOptions so;
-  so.max_iterations = 2;
-  const SolveResult r = solve_steady(rc->problem, so, U);
-  EXPECT_FALSE(r.converged);
-  EXPECT_FALSE(r.diverged);
-  EXPECT_NE(r.message.find("first-order start"), std::string::npos) << r.message;
-  for (const IterationRecord& h : r.history) EXPECT_EQ(h.order, 1);
-}
-
 TEST(SteadySolver, TheLastIterationsAreNewtonsMethod) {
   // Once the transient is over the CFL number runs away and the residual falls by orders per
   // step: a solver that stays in pseudo-time (a capped CFL number, a lagged Jacobian) drops a
@@ -102,6 +90,9 @@ TEST(SteadySolver, AStopAtTheIterationLimitIsNotConvergence) {
   EXPECT_FALSE(r.converged);
   EXPECT_FALSE(r.diverged);
   EXPECT_EQ(r.iterations, 3);
+  // The limit came during the first-order start, and the message says so.
+  EXPECT_NE(r.message.find("first-order start"), std::string::npos) << r.message;
+  for (const IterationRecord& h : r.history) EXPECT_EQ(h.order, 1);
   EXPECT_NE(r.message.find("NOT converged"), std::string::npos) << r.message;
   EXPECT_EQ(first_unphysical_cell(U), kNoCell);
 }
