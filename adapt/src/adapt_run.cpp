@@ -64,7 +64,7 @@ AdaptCallbacks callbacks(RunState& s) {
     s.listed[r.cycle] = write_cycle_files(s.run.out, d, extra);
     if (s.run.pictures)
       write_cycle_pictures(s.run.out / fmt::format("cycle-{}", r.cycle), s.c.geometry, r.cycle, mesh, state,
-                           metric, s.solution.adjoint);
+                           metric, s.solution.outcome.adjoint);
   };
   cb.progress = [&s](const CycleRecord& r) {
     const auto it = s.surface.find(r.cycle);

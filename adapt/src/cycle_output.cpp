@@ -37,7 +37,7 @@ void write_residual_csv(const fs::path& path, std::span<const IterationRecord> h
 void write_metric_file(const fs::path& path, const CycleData& d) {
   MeshData md;
   md.mesh = d.mesh;
-  md.fields = metric_fields(d.metric, d.solution.adjoint);
+  md.fields = metric_fields(d.metric, d.solution.outcome.adjoint);
   md.metadata = {{"program", "hymesh adapt"},
                  {"cycle", std::to_string(d.record.cycle)},
                  {"complexity", fmt::format("{}", d.record.metric_stats.complexity)}};

@@ -11,7 +11,7 @@ namespace hymesh {
 
 namespace {
 
-// The drag's adjoint on the solution, into s.adjoint and the outcome's adjoint figures.
+// The drag's adjoint on the solution and its solve's figures, into the outcome.
 void solve_drag_adjoint(const EulerProblem& problem, std::span<const Conserved> state,
                         const FlowConfig& flow, int cycle, CycleSolution& s) {
   const auto dcd = force_coefficient_gradient(problem, state, drag_direction(problem.reference),
@@ -30,7 +30,6 @@ void solve_drag_adjoint(const EulerProblem& problem, std::span<const Conserved> 
   if (!adj.converged)
     s.note = fmt::format("cycle {}: the drag adjoint reached {:.1f} orders ({} GMRES iterations); its "
                          "metric uses it as it is", cycle, adj.drop_orders, adj.linear_iterations);
-  s.adjoint = adj.psi;
   o.adjoint = std::move(adj.psi);
 }
 

@@ -65,7 +65,6 @@ class NewtonKrylov {
   void evaluate(std::span<const Conserved> U, std::span<Conserved> R, ResidualWorkspace& ws);
   void matrix_free_product(std::span<const Conserved> U, std::span<const double> x, std::span<double> y);
   KrylovResult solve_linear(std::span<const Conserved> U);
-  void update_vortex(double cl);
 
   EulerProblem p_;
   const FvGeometry& g_;
@@ -178,7 +177,6 @@ void NewtonKrylov::adapt_local_steps(bool measured) {
 }
 
 
-void NewtonKrylov::update_vortex(double cl) { set_vortex_lift(p_, cl); }
 
 // Us = U + e S x and Rs = R(Us) for the scaled direction x, e about sqrt(machine epsilon)
 // relative to the scaled state (Knoll and Keyes 2004, eq. 11); returns e, 0 when x = 0 (nothing
@@ -254,8 +252,7 @@ SolveResult NewtonKrylov::run(std::vector<Conserved>& U, int first_iteration, do
   const auto drop_of = [&](double r) { return res0 > 0.0 && r > 0.0 ? std::log10(res0 / r) : (r == 0.0 ? 16.0 : 0.0); };
   for (int it = first_iteration;; ++it) {
     const Forces at_start = forces;
-    IterationRecord rec = IterationRecord::at(it, res, forces, pseudo_.cfl());
-    rec.order = p_.disc.order;
+    IterationRecord rec = IterationRecord::at(it, res, forces, pseudo_.cfl(), p_.disc.order);
     result.iterations = it;
     result.final_residual = res;
     result.drop_orders = drop_of(res);
@@ -330,7 +327,7 @@ SolveResult NewtonKrylov::run(std::vector<Conserved>& U, int first_iteration, do
       std::swap(ws_, ws_trial_);
       forces = compute_forces(p_, ws_, opt_.forces);
       if (vortex) {
-        update_vortex(forces.cl);
+        set_vortex_lift(p_, forces.cl);
         evaluate(U, R_, ws_);
       }
       res = residual_norm(g_, R_);

@@ -105,7 +105,7 @@ SolveResult solve_explicit(const EulerProblem& problem_in, const SolverOptions& 
     const Forces forces = compute_forces(problem, ws, opt.forces);
     for (auto& bc : problem.boundary)
       if (bc.kind == BcKind::farfield && bc.vortex_correction) bc.vortex_cl = forces.cl;
-    IterationRecord rec = IterationRecord::at(it, res, forces, opt.cfl);
+    IterationRecord rec = IterationRecord::at(it, res, forces, opt.cfl, problem.disc.order);
     rec.time_s = std::chrono::duration<double>(Clock::now() - t0).count();
     result.history.push_back(rec);
     result.iterations = it;

@@ -33,7 +33,7 @@ TEST(CycleSolve, TransferredStartsConvergeToTheColdStartsLevel) {
   EXPECT_EQ(cold.transfer_orders, 0.0);
   EXPECT_EQ(static_cast<Index>(state.size()), mesh.num_cells());
   EXPECT_EQ(cold.outcome.cd, cold.solve.forces.cd);
-  EXPECT_TRUE(cold.adjoint.empty());
+  EXPECT_TRUE(cold.outcome.adjoint.empty());
 
   // The converged state, disturbed a little: it starts orders below the free stream.
   for (Conserved& u : state) u[0] *= 1.0 + 1e-6;
@@ -52,9 +52,8 @@ TEST(CycleSolve, DragGoalReturnsTheAdjoint) {
   const Mesh mesh = generate_flow_mesh(*flow.mesh);
   std::vector<Conserved> state;
   const CycleSolution s = solve_cycle(flow, mesh, state, MetricGoal::drag, 0);
-  ASSERT_EQ(static_cast<Index>(s.adjoint.size()), mesh.num_cells());
-  EXPECT_EQ(s.outcome.adjoint.size(), s.adjoint.size());
+  ASSERT_EQ(static_cast<Index>(s.outcome.adjoint.size()), mesh.num_cells());
   EXPECT_GT(s.outcome.adjoint_iterations, 0);
-  for (const Conserved& psi : s.adjoint)
+  for (const Conserved& psi : s.outcome.adjoint)
     for (double v : psi) ASSERT_TRUE(std::isfinite(v));
 }

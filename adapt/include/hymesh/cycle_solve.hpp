@@ -23,8 +23,8 @@ struct CycleSolution {
   FvGeometry geometry;  // what it was solved on (its markers name the wall Cp's faces)
   // How many orders below a free-stream start the transferred state began (0 for a cold start).
   double transfer_orders = 0.0;
-  std::vector<Conserved> adjoint;  // MetricGoal::drag: one per cell; else empty
-  // What the loop records: forces, iterations, drop including the transfer's, the adjoint's.
+  // What the loop records: forces, iterations, drop including the transfer's, and with
+  // MetricGoal::drag the adjoint (one per cell; else empty) and how its solve went.
   SolveOutcome outcome;
   // Said to the user: a drag adjoint that did not converge is used as it is.
   std::string note;

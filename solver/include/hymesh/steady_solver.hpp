@@ -61,8 +61,8 @@ struct IterationRecord {
   bool rejected = false;         // the step was not taken (the CFL number was cut)
   double time_s = 0.0;
   int order = 2;                 // the discretisation's order this iteration solved
-  // The iteration's start: its residual, forces and CFL number.
-  static IterationRecord at(int iteration, double residual, const Forces& f, double cfl) {
+  // The iteration's start: its residual, forces and CFL number, and the order it solves.
+  static IterationRecord at(int iteration, double residual, const Forces& f, double cfl, int order) {
     IterationRecord r;
     r.iteration = iteration;
     r.residual = residual;
@@ -70,6 +70,7 @@ struct IterationRecord {
     r.cd = f.cd;
     r.cm = f.cm;
     r.cfl = cfl;
+    r.order = order;
     return r;
   }
 };
