@@ -15,6 +15,7 @@
 #include "hymesh/pipeline.hpp"
 #include "hymesh/segment_tree.hpp"
 #include "hymesh/split_tree.hpp"
+#include "naca0012_tree_input.hpp"
 
 using namespace hymesh;
 
@@ -62,26 +63,13 @@ void BM_BoxTree(benchmark::State& state) {
 }
 
 void BM_MetricConformityNaca0012(benchmark::State& state) {
-  const auto file = std::filesystem::path(__FILE__).parent_path().parent_path().parent_path() /
-                    "cases" / "naca0012" / "case.toml";
-  if (!std::filesystem::exists(file)) {
-    state.SkipWithError(("no case file " + file.string()).c_str());
+  const auto in = bench::naca0012_tree_input(4.0);
+  if (!in) {
+    state.SkipWithError(("no case file " + bench::naca0012_case_file().string()).c_str());
     return;
   }
-  const Case c = read_case(file);
-  const Geometry g = build_geometry(c);
-  const Box root = background_root_box(g, c.mesh.root_margin);
-  constexpr double f = 4.0;
-  std::vector<MetricSource> sources = case_sources(c, g);
-  for (MetricSource& s : sources) {
-    s.m.a *= f * f;
-    s.m.b *= f * f;
-    s.m.c *= f * f;
-  }
-  SplitTreeOptions o = c.mesh.tree;
-  o.min_spacing /= f;
-  const SplitTree tree = build_split_tree(root, sources, o);
-  for (auto _ : state) benchmark::DoNotOptimize(check_metric_conformity(tree, sources, o).size());
+  const SplitTree tree = build_split_tree(in->root, in->sources, in->options);
+  for (auto _ : state) benchmark::DoNotOptimize(check_metric_conformity(tree, in->sources, in->options).size());
 }
 
 }  // namespace

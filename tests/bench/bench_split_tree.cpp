@@ -14,6 +14,7 @@
 #include "hymesh/case_file.hpp"
 #include "hymesh/pipeline.hpp"
 #include "hymesh/split_tree.hpp"
+#include "naca0012_tree_input.hpp"
 
 using namespace hymesh;
 
@@ -58,33 +59,17 @@ void BM_CircleSegments(benchmark::State& state) {
   report(state, st);
 }
 
-// The naca0012 case's own sources, root box and tree options (aspect limit 4, minimum spacing),
-// with every spacing divided by the argument: factor 1 is the case as it meshes, larger factors
-// the same gradation pattern at 10^5 and 10^6 leaves.
+// The naca0012 case's tree input with every spacing divided by the argument
+// (naca0012_tree_input.hpp).
 void BM_CaseNaca0012(benchmark::State& state) {
-  // The case folder is found from this file's place in the source tree.
-  const auto file =
-      std::filesystem::path(__FILE__).parent_path().parent_path().parent_path() / "cases" /
-      "naca0012" / "case.toml";
-  if (!std::filesystem::exists(file)) {
-    state.SkipWithError(("no case file " + file.string()).c_str());
+  const auto in = bench::naca0012_tree_input(static_cast<double>(state.range(0)));
+  if (!in) {
+    state.SkipWithError(("no case file " + bench::naca0012_case_file().string()).c_str());
     return;
   }
-  const Case c = read_case(file);
-  const Geometry g = build_geometry(c);
-  const Box root = background_root_box(g, c.mesh.root_margin);
-  const double f = static_cast<double>(state.range(0));
-  std::vector<MetricSource> sources = case_sources(c, g);
-  for (MetricSource& s : sources) {
-    s.m.a *= f * f;
-    s.m.b *= f * f;
-    s.m.c *= f * f;
-  }
-  SplitTreeOptions o = c.mesh.tree;
-  o.min_spacing /= f;
   SplitTreeStats st;
   for (auto _ : state) {
-    SplitTree t = build_split_tree(root, sources, o, &st);
+    SplitTree t = build_split_tree(in->root, in->sources, in->options, &st);
     benchmark::DoNotOptimize(t.num_leaves());
   }
   report(state, st);

@@ -31,12 +31,20 @@ BlockCsr ramp_matrix(const test::RampCase& rc, double cfl) {
   return J;
 }
 
-std::vector<double> random_vector(std::size_t n, unsigned seed) {
+// A right-hand side of normal random numbers for A's unknowns.
+std::vector<double> random_rhs(const BlockCsr& A, unsigned seed) {
   std::mt19937 rng(seed);
   std::normal_distribution<double> d;
-  std::vector<double> v(n);
+  std::vector<double> v(4 * static_cast<std::size_t>(A.rows()));
   for (double& x : v) x = d(rng);
   return v;
+}
+
+KrylovOptions to_tolerance(double relative_tolerance, int max_iterations) {
+  KrylovOptions o;
+  o.relative_tolerance = relative_tolerance;
+  o.max_iterations = max_iterations;
+  return o;
 }
 
 double relative_error(const BlockCsr& A, std::span<const double> x, std::span<const double> b, bool transpose) {
@@ -62,12 +70,10 @@ double relative_error(const BlockCsr& A, std::span<const double> x, std::span<co
 TEST(PetscKrylov, SolvesTheBlockSystemToItsTolerance) {
   auto rc = test::ramp_case(24, 16, 1);
   const BlockCsr A = ramp_matrix(*rc, 1e3);
-  KrylovOptions o;
-  o.relative_tolerance = 1e-8;
-  o.max_iterations = 400;
+  KrylovOptions o = to_tolerance(1e-8, 400);
   KrylovSolver ksp(A, o);
   ksp.set_matrix(A);
-  const std::vector<double> b = random_vector(4 * static_cast<std::size_t>(A.rows()), 1);
+  const std::vector<double> b = random_rhs(A, 1);
   std::vector<double> x(b.size());
   const KrylovResult r = ksp.solve({}, b, x);
   ASSERT_TRUE(r.converged) << r.reason;
@@ -79,9 +85,7 @@ TEST(PetscKrylov, SolvesTheBlockSystemToItsTolerance) {
 TEST(PetscKrylov, AnOperatorIsSolvedWithTheMatrixAsPreconditioner) {
   auto rc = test::ramp_case(24, 16, 1);
   const BlockCsr A = ramp_matrix(*rc, 1e2);
-  KrylovOptions o;
-  o.relative_tolerance = 1e-9;
-  o.max_iterations = 400;
+  KrylovOptions o = to_tolerance(1e-9, 400);
   KrylovSolver ksp(A, o);
   // Precondition with a perturbed matrix, solve with the exact one given as an operator: the
   // answer must be the exact matrix's.
@@ -93,7 +97,7 @@ TEST(PetscKrylov, AnOperatorIsSolvedWithTheMatrixAsPreconditioner) {
     ++products;
     multiply(A, in, out);
   };
-  const std::vector<double> b = random_vector(4 * static_cast<std::size_t>(A.rows()), 2);
+  const std::vector<double> b = random_rhs(A, 2);
   std::vector<double> x(b.size());
   const KrylovResult r = ksp.solve(op, b, x);
   ASSERT_TRUE(r.converged) << r.reason;
@@ -104,12 +108,10 @@ TEST(PetscKrylov, AnOperatorIsSolvedWithTheMatrixAsPreconditioner) {
 TEST(PetscKrylov, TheTransposedSystem) {
   auto rc = test::ramp_case(16, 8, 1);
   const BlockCsr A = ramp_matrix(*rc, 1e2);
-  KrylovOptions o;
-  o.relative_tolerance = 1e-10;
-  o.max_iterations = 400;
+  KrylovOptions o = to_tolerance(1e-10, 400);
   KrylovSolver ksp(A, o);
   ksp.set_matrix(A);
-  const std::vector<double> b = random_vector(4 * static_cast<std::size_t>(A.rows()), 3);
+  const std::vector<double> b = random_rhs(A, 3);
   std::vector<double> x(b.size());
   ASSERT_TRUE(ksp.solve_transpose(b, x).converged);
   EXPECT_LE(relative_error(A, x, b, true), 1e-9);
@@ -119,13 +121,11 @@ TEST(PetscKrylov, TheTransposedSystem) {
 TEST(PetscKrylov, AnIterationLimitIsReportedNotThrown) {
   auto rc = test::ramp_case(24, 16, 1);
   const BlockCsr A = ramp_matrix(*rc, 1e6);
-  KrylovOptions o;
-  o.relative_tolerance = 1e-12;
-  o.max_iterations = 2;
+  KrylovOptions o = to_tolerance(1e-12, 2);
   o.preconditioner = "none";
   KrylovSolver ksp(A, o);
   ksp.set_matrix(A);
-  const std::vector<double> b = random_vector(4 * static_cast<std::size_t>(A.rows()), 4);
+  const std::vector<double> b = random_rhs(A, 4);
   std::vector<double> x(b.size());
   const KrylovResult r = ksp.solve({}, b, x);
   EXPECT_FALSE(r.converged);
