@@ -44,6 +44,7 @@ set(mesher_sources
   # io: case, loop and mesh files
   src/io/case_file.cpp
   src/io/case_override.cpp
+  src/io/text_file.cpp
   src/io/geometry_io.cpp
   src/io/io.cpp
   src/io/io_common.cpp

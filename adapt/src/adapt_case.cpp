@@ -2,23 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 #include "hymesh/error.hpp"
+#include "hymesh/text_file.hpp"
 #include "hymesh/split_tree.hpp"
 
 namespace hymesh {
 
 namespace {
-
-std::string read_text(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file.string(), "cannot open the case file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // [flow] (with its sub-tables) and [adapt] are the flow file's; every other table the case file's.
 bool flow_table(const std::string& table) {
@@ -65,12 +56,10 @@ AdaptCase parse_adapt_case(const std::string& case_text, const std::filesystem::
 }
 
 AdaptCase read_adapt_case(const AdaptCaseSource& source) {
-  const std::filesystem::path case_file = std::filesystem::is_directory(source.case_path)
-                                              ? source.case_path / "case.toml"
-                                              : source.case_path;
+  const std::filesystem::path case_file = case_file_of(source.case_path);
   const std::filesystem::path flow_file = source.flow_path.empty() ? case_file : source.flow_path;
-  const std::string case_text = read_text(case_file);
-  const std::string flow_text = flow_file == case_file ? case_text : read_text(flow_file);
+  const std::string case_text = read_text_file(case_file, "case file");
+  const std::string flow_text = flow_file == case_file ? case_text : read_text_file(flow_file, "case file");
   return parse_adapt_case(case_text, case_file, flow_text, flow_file, source.overrides, source.uniform);
 }
 

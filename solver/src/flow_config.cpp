@@ -3,12 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
-#include <fstream>
 #include <numbers>
-#include <sstream>
 #include <toml++/toml.h>
 
+#include "hymesh/case_file.hpp"
 #include "hymesh/error.hpp"
+#include "hymesh/text_file.hpp"
 #include "hymesh/mesh_generators.hpp"
 #include "hymesh/toml_reader.hpp"
 
@@ -191,12 +191,8 @@ FlowConfig parse_flow_config(const std::string& text, const std::filesystem::pat
 }
 
 FlowConfig read_flow_config(const std::filesystem::path& path) {
-  const std::filesystem::path file = std::filesystem::is_directory(path) ? path / "case.toml" : path;
-  std::ifstream in(file);
-  if (!in) throw InputError(file.string(), "cannot open the case file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_flow_config(ss.str(), file);
+  const std::filesystem::path file = case_file_of(path);
+  return parse_flow_config(read_text_file(file, "case file"), file);
 }
 
 EulerProblem make_problem(const FlowConfig& config, const FvGeometry& geometry) {

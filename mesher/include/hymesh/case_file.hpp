@@ -97,6 +97,8 @@ struct Case {
 
 // `path` is a case folder (holding case.toml) or a .toml file.
 Case read_case(const std::filesystem::path& path);
+// The case file `path` names: a case folder's case.toml, or `path` itself.
+std::filesystem::path case_file_of(const std::filesystem::path& path);
 // From text; `file` names it in messages and its folder resolves relative paths. `overrides`
 // replace the text's values before any check (case_override.hpp).
 Case parse_case(std::string_view text, const std::filesystem::path& file,

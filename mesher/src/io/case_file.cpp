@@ -2,12 +2,11 @@
 
 #include <cmath>
 #include <fmt/format.h>
-#include <fstream>
 #include <limits>
-#include <sstream>
 #include <toml++/toml.h>
 
 #include "hymesh/error.hpp"
+#include "hymesh/text_file.hpp"
 #include "hymesh/toml_reader.hpp"
 
 namespace hymesh {
@@ -293,14 +292,13 @@ Case parse_case(std::string_view text, const std::filesystem::path& file,
   return c;
 }
 
+std::filesystem::path case_file_of(const std::filesystem::path& path) {
+  return std::filesystem::is_directory(path) ? path / "case.toml" : path;
+}
+
 Case read_case(const std::filesystem::path& path) {
-  std::filesystem::path file = path;
-  if (std::filesystem::is_directory(path)) file = path / "case.toml";
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file.string(), "cannot open the case file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_case(ss.str(), file);
+  const std::filesystem::path file = case_file_of(path);
+  return parse_case(read_text_file(file, "case file"), file);
 }
 
 }  // namespace hymesh

@@ -3,12 +3,11 @@
 #include <charconv>
 #include <cmath>
 #include <fmt/format.h>
-#include <fstream>
 #include <map>
-#include <sstream>
 #include <utility>
 
 #include "hymesh/error.hpp"
+#include "hymesh/text_file.hpp"
 
 namespace hymesh {
 
@@ -235,11 +234,7 @@ LoopFile parse_loop_file(std::string_view text, const std::string& path) {
 }
 
 LoopFile read_loop_file(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string(), "cannot open the geometry file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_loop_file(ss.str(), path.string());
+  return parse_loop_file(read_text_file(path, "geometry file"), path.string());
 }
 
 }  // namespace hymesh
