@@ -89,7 +89,7 @@ AdjointResult solve_adjoint(const EulerProblem& problem, std::span<const Conserv
   }
   KrylovOptions ko = opt.krylov;
   ko.relative_tolerance = std::pow(10.0, -opt.drop_orders);
-  KrylovSolver ksp(P, ko);
+  KrylovSolver ksp(P, ko, preconditioner_levels(g, ko.preconditioner));
   ksp.set_matrix(P);
   const LinearOperator transposed = [&](std::span<const double> x, std::span<double> y) { multiply(T, x, y); };
   const KrylovResult lin = ksp.solve(transposed, rhs, psi);

@@ -108,11 +108,14 @@ FlowConfig parse_flow_config(const std::string& text, const std::filesystem::pat
   if (auto s = r.string(*flow, "preconditioner")) {
     // The PETSc preconditioners that take the assembled block matrix as it is; any other PCType
     // can still be chosen through PETSC_OPTIONS (petsc_krylov.hpp).
-    static const std::vector<std::string> known{"ilu", "asm", "bjacobi", "jacobi", "sor", "gamg", "lu", "none"};
+    // mg is the agglomeration multigrid (agglomeration.hpp).
+    static const std::vector<std::string> known{"ilu", "mg", "asm", "bjacobi", "jacobi", "sor", "lu", "none"};
     if (std::find(known.begin(), known.end(), *s) == known.end())
       throw InputError(r.at(*flow->get("preconditioner")),
-                       fmt::format("preconditioner '{}': use ilu, asm, bjacobi, jacobi, sor, gamg, lu or none", *s));
+                       fmt::format("preconditioner '{}': use ilu, mg, asm, bjacobi, jacobi, sor, lu or none", *s));
     c.solver.krylov.preconditioner = *s;
+    // The multigrid's Krylov smoothers need a flexible outer method (petsc_krylov.hpp).
+    if (*s == "mg") c.solver.krylov.method = "fgmres";
   }
   c.solver.krylov.ilu_levels = r.integer(*flow, "ilu_levels", c.solver.krylov.ilu_levels, 0, 10);
   c.reference.chord = r.positive(*flow, "chord", 1.0);

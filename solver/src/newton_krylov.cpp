@@ -37,7 +37,7 @@ class NewtonKrylov {
         n_(4 * static_cast<std::size_t>(nc_)),
         s_(conserved_scales(problem.reference)),
         J_(cell_graph_pattern(g_)),
-        krylov_(J_, opt.krylov),
+        krylov_(J_, opt.krylov, preconditioner_levels(g_, opt.krylov.preconditioner, g_.area)),
         pseudo_(opt.pseudo_time) {
     R_.resize(nc_);
     R_trial_.resize(nc_);

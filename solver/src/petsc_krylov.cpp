@@ -90,6 +90,68 @@ void ensure_petsc() {
   });
 }
 
+namespace {
+
+// A sequential BAIJ matrix (block size 4) of the pattern's sparsity, values zero.
+Mat create_block_matrix(const BlockCsr& pattern) {
+  std::vector<PetscInt> ia(pattern.row_offsets.begin(), pattern.row_offsets.end());
+  std::vector<PetscInt> ja(pattern.cols.begin(), pattern.cols.end());
+  const PetscInt n = 4 * static_cast<PetscInt>(pattern.rows());
+  Mat A = nullptr;
+  HYMESH_PETSC(MatCreate(PETSC_COMM_SELF, &A));
+  HYMESH_PETSC(MatSetSizes(A, n, n, n, n));
+  HYMESH_PETSC(MatSetType(A, MATSEQBAIJ));
+  HYMESH_PETSC(MatSeqBAIJSetPreallocationCSR(A, 4, ia.data(), ja.data(), nullptr));
+  HYMESH_PETSC(MatSetOption(A, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE));
+  return A;
+}
+
+// A's values from B (same pattern); assembly marks A changed, so that the next solve rebuilds
+// the preconditioners built on it.
+void copy_blocks(const BlockCsr& B, Mat A) {
+  PetscScalar* a = nullptr;
+  HYMESH_PETSC(MatSeqBAIJGetArray(A, &a));
+  // PETSc keeps BAIJ blocks column-major in CSR order; ours are row-major in the same order.
+  const Index nb = static_cast<Index>(B.blocks.size());
+#pragma omp parallel for schedule(static) if (nb > kMinParallelLoop)
+  for (Index k = 0; k < nb; ++k) {
+    const Block4& M = B.blocks[k];
+    PetscScalar* d = a + 16 * static_cast<std::size_t>(k);
+    for (int j = 0; j < 4; ++j)
+      for (int i = 0; i < 4; ++i) d[4 * j + i] = M(i, j);
+  }
+  HYMESH_PETSC(MatSeqBAIJRestoreArray(A, &a));
+  HYMESH_PETSC(MatAssemblyBegin(A, MAT_FINAL_ASSEMBLY));
+  HYMESH_PETSC(MatAssemblyEnd(A, MAT_FINAL_ASSEMBLY));
+}
+
+// The piecewise constant interpolation from a level's agglomerates to its nodes: one block per
+// row, in the agglomerate's column, the identity times the row's weight (empty: 1). Given as
+// the restriction, PETSc applies its transpose.
+Mat create_interpolation(const AgglomerationLevel& level, std::span<const double> weights = {}) {
+  const PetscInt rows = static_cast<PetscInt>(level.coarse_of.size());
+  std::vector<PetscInt> ia(rows + 1), ja(level.coarse_of.begin(), level.coarse_of.end());
+  for (PetscInt i = 0; i <= rows; ++i) ia[i] = i;
+  std::vector<PetscScalar> v(16 * static_cast<std::size_t>(rows), 0.0);
+  for (PetscInt i = 0; i < rows; ++i)
+    for (int k = 0; k < 4; ++k) v[16 * static_cast<std::size_t>(i) + 5 * k] = weights.empty() ? 1.0 : weights[i];
+  Mat P = nullptr;
+  HYMESH_PETSC(MatCreate(PETSC_COMM_SELF, &P));
+  HYMESH_PETSC(MatSetSizes(P, 4 * rows, 4 * level.coarse_nodes, 4 * rows, 4 * level.coarse_nodes));
+  HYMESH_PETSC(MatSetType(P, MATSEQBAIJ));
+  HYMESH_PETSC(MatSetOption(P, MAT_ROW_ORIENTED, PETSC_FALSE));
+  HYMESH_PETSC(MatSeqBAIJSetPreallocationCSR(P, 4, ia.data(), ja.data(), v.data()));
+  return P;
+}
+
+void set_ilu(PC pc, const KrylovOptions& o) {
+  HYMESH_PETSC(PCSetType(pc, PCILU));
+  HYMESH_PETSC(PCFactorSetLevels(pc, o.ilu_levels));
+  HYMESH_PETSC(PCFactorSetMatOrderingType(pc, o.ordering.c_str()));
+}
+
+}  // namespace
+
 struct KrylovSolver::Impl {
   PetscInt rows = 0;  // block rows
   Mat P = nullptr;
@@ -99,6 +161,13 @@ struct KrylovSolver::Impl {
   LinearOperator op;
   bool shell_in_use = false;
   KrylovOptions options;
+  // Multigrid: the agglomerations, each coarse level's matrix in our layout and PETSc's, and
+  // the interpolations (interpolation[k] from level k + 1 to level k, level 0 the finest).
+  std::vector<AgglomerationLevel> levels;
+  std::vector<double> row_weights;
+  std::vector<BlockCsr> coarse;
+  std::vector<Mat> coarse_mats, interpolation;
+  Mat weighted_restriction = nullptr;  // of the finest level, when its rows have weights
 
   ~Impl() {
     if (b) VecDestroy(&b);
@@ -106,7 +175,12 @@ struct KrylovSolver::Impl {
     if (ksp) KSPDestroy(&ksp);
     if (shell) MatDestroy(&shell);
     if (P) MatDestroy(&P);
+    for (Mat& A : coarse_mats) MatDestroy(&A);
+    for (Mat& A : interpolation) MatDestroy(&A);
+    if (weighted_restriction) MatDestroy(&weighted_restriction);
   }
+
+  void setup_multigrid(PC pc, const BlockCsr& pattern);
 
   void use_operators(bool matrix_free) {
     if (matrix_free == shell_in_use && ksp) return;
@@ -150,25 +224,63 @@ struct KrylovSolver::Impl {
   }
 };
 
-KrylovSolver::KrylovSolver(const BlockCsr& pattern, const KrylovOptions& options) : impl_(std::make_unique<Impl>()) {
+void KrylovSolver::Impl::setup_multigrid(PC pc, const BlockCsr& pattern) {
+  const PetscInt L = static_cast<PetscInt>(levels.size()) + 1;
+  for (std::size_t k = 0; k < levels.size(); ++k) {
+    const BlockCsr& finer = k == 0 ? pattern : coarse[k - 1];
+    if (levels[k].coarse_of.size() != static_cast<std::size_t>(finer.rows()))
+      throw std::logic_error("KrylovSolver: an agglomeration level does not match the level above it");
+    coarse.push_back(coarse_pattern(finer, levels[k]));
+    coarse_mats.push_back(create_block_matrix(coarse.back()));
+    interpolation.push_back(create_interpolation(levels[k]));
+  }
+  if (!levels.empty() && !row_weights.empty()) weighted_restriction = create_interpolation(levels[0], row_weights);
+  HYMESH_PETSC(PCSetType(pc, PCMG));
+  HYMESH_PETSC(PCMGSetLevels(pc, L, nullptr));
+  HYMESH_PETSC(PCMGSetType(pc, PC_MG_MULTIPLICATIVE));
+  HYMESH_PETSC(PCMGSetCycleType(pc, PC_MG_CYCLE_V));
+  // PETSc numbers the levels from the coarsest (0); ours from the finest.
+  for (PetscInt l = 0; l < L; ++l) {
+    const std::size_t k = static_cast<std::size_t>(L - 1 - l);
+    if (l > 0) HYMESH_PETSC(PCMGSetInterpolation(pc, l, interpolation[k]));
+    if (l > 0 && k == 0 && weighted_restriction) HYMESH_PETSC(PCMGSetRestriction(pc, l, weighted_restriction));
+    KSP smoother;
+    HYMESH_PETSC(PCMGGetSmoother(pc, l, &smoother));
+    Mat A = k == 0 ? P : coarse_mats[k - 1];
+    HYMESH_PETSC(KSPSetOperators(smoother, A, A));
+    PC spc;
+    HYMESH_PETSC(KSPGetPC(smoother, &spc));
+    if (l == 0) {
+      HYMESH_PETSC(KSPSetType(smoother, KSPPREONLY));
+      HYMESH_PETSC(PCSetType(spc, PCLU));
+      HYMESH_PETSC(PCFactorSetMatOrderingType(spc, MATORDERINGND));
+    } else {
+      // A few GMRES iterations on ILU: at large CFL numbers ILU alone is not a convergent
+      // stationary iteration on these matrices (Richardson smoothing made the V-cycle worse than
+      // no coarse levels at all), while a short Krylov smoothing stays robust at any CFL number.
+      HYMESH_PETSC(KSPSetType(smoother, KSPGMRES));
+      HYMESH_PETSC(KSPGMRESSetRestart(smoother, options.mg_smoothing));
+      HYMESH_PETSC(KSPSetTolerances(smoother, 1e-300, 1e-300, 1e30, options.mg_smoothing));
+      HYMESH_PETSC(KSPSetNormType(smoother, KSP_NORM_NONE));
+      HYMESH_PETSC(KSPSetPCSide(smoother, PC_RIGHT));
+      set_ilu(spc, options);
+    }
+  }
+}
+
+KrylovSolver::KrylovSolver(const BlockCsr& pattern, const KrylovOptions& options, MultigridLevels multigrid)
+    : impl_(std::make_unique<Impl>()) {
   ensure_petsc();
   Impl& m = *impl_;
   m.options = options;
   m.rows = pattern.rows();
   if (options.restart < 1 || options.max_iterations < 1 || !(options.relative_tolerance > 0.0) ||
-      options.ilu_levels < 0)
-    throw InputError("krylov options", "restart, max_iterations and relative_tolerance must be positive, "
-                                       "ilu_levels not negative");
+      options.ilu_levels < 0 || options.mg_smoothing < 1)
+    throw InputError("krylov options", "restart, max_iterations, relative_tolerance and mg_smoothing must be "
+                                       "positive, ilu_levels not negative");
   if (pattern.diag.size() != static_cast<std::size_t>(m.rows))
     throw InputError("krylov options", "the matrix pattern has no diagonal positions");
-  std::vector<PetscInt> ia(pattern.row_offsets.begin(), pattern.row_offsets.end());
-  std::vector<PetscInt> ja(pattern.cols.begin(), pattern.cols.end());
-  HYMESH_PETSC(MatCreate(PETSC_COMM_SELF, &m.P));
-  HYMESH_PETSC(MatSetSizes(m.P, 4 * m.rows, 4 * m.rows, 4 * m.rows, 4 * m.rows));
-  HYMESH_PETSC(MatSetType(m.P, MATSEQBAIJ));
-  HYMESH_PETSC(MatSeqBAIJSetPreallocationCSR(m.P, 4, ia.data(), ja.data(), nullptr));
-  HYMESH_PETSC(MatSetOption(m.P, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE));
-
+  m.P = create_block_matrix(pattern);
   HYMESH_PETSC(MatCreateShell(PETSC_COMM_SELF, 4 * m.rows, 4 * m.rows, 4 * m.rows, 4 * m.rows, &m.op, &m.shell));
   HYMESH_PETSC(MatShellSetOperation(m.shell, MATOP_MULT, reinterpret_cast<void (*)(void)>(shell_multiply)));
   HYMESH_PETSC(MatCreateVecs(m.P, &m.x, &m.b));
@@ -181,18 +293,27 @@ KrylovSolver::KrylovSolver(const BlockCsr& pattern, const KrylovOptions& options
   HYMESH_PETSC(KSPSetPCSide(m.ksp, PC_RIGHT));
   HYMESH_PETSC(KSPSetNormType(m.ksp, KSP_NORM_UNPRECONDITIONED));
   HYMESH_PETSC(KSPSetTolerances(m.ksp, options.relative_tolerance, 1e-300, 1e30, options.max_iterations));
+  HYMESH_PETSC(KSPSetOperators(m.ksp, m.P, m.P));
   PC pc;
   HYMESH_PETSC(KSPGetPC(m.ksp, &pc));
   if (PCSetType(pc, options.preconditioner.c_str()) != 0)
     throw InputError("krylov options",
                      fmt::format("'{}' is not a PETSc preconditioner (PCType)", options.preconditioner));
-  if (options.preconditioner == "ilu") {
-    HYMESH_PETSC(PCFactorSetLevels(pc, options.ilu_levels));
-    HYMESH_PETSC(PCFactorSetMatOrderingType(pc, options.ordering.c_str()));
+  if (options.preconditioner == "ilu") set_ilu(pc, options);
+  if (options.preconditioner == PCMG) {
+    // Krylov smoothers make the V-cycle a nonlinear operator: the outer iteration must be a
+    // flexible one.
+    if (options.method != KSPFGMRES && options.method != KSPGCR)
+      throw InputError("krylov options", fmt::format("the multigrid preconditioner needs a flexible Krylov method "
+                                                     "(fgmres or gcr), not '{}'", options.method));
+    if (!multigrid.row_weights.empty() && static_cast<Index>(multigrid.row_weights.size()) != m.rows)
+      throw std::logic_error("KrylovSolver: one multigrid row weight per block row");
+    m.levels = std::move(multigrid.levels);
+    m.row_weights = std::move(multigrid.row_weights);
+    m.setup_multigrid(pc, pattern);
   }
   HYMESH_PETSC(KSPSetFromOptions(m.ksp));
   m.shell_in_use = false;
-  HYMESH_PETSC(KSPSetOperators(m.ksp, m.P, m.P));
 }
 
 KrylovSolver::~KrylovSolver() = default;
@@ -200,21 +321,14 @@ KrylovSolver::~KrylovSolver() = default;
 void KrylovSolver::set_matrix(const BlockCsr& P) {
   Impl& m = *impl_;
   if (P.rows() != m.rows) throw std::logic_error("KrylovSolver::set_matrix: another pattern");
-  PetscScalar* a = nullptr;
-  HYMESH_PETSC(MatSeqBAIJGetArray(m.P, &a));
-  // PETSc keeps BAIJ blocks column-major in CSR order; ours are row-major in the same order.
-  const Index nb = static_cast<Index>(P.blocks.size());
-#pragma omp parallel for schedule(static) if (nb > kMinParallelLoop)
-  for (Index k = 0; k < nb; ++k) {
-    const Block4& B = P.blocks[k];
-    PetscScalar* d = a + 16 * static_cast<std::size_t>(k);
-    for (int j = 0; j < 4; ++j)
-      for (int i = 0; i < 4; ++i) d[4 * j + i] = B(i, j);
+  copy_blocks(P, m.P);
+  for (std::size_t k = 0; k < m.levels.size(); ++k) {
+    if (k == 0)
+      galerkin_sum(P, m.levels[0], m.coarse[0], m.row_weights);
+    else
+      galerkin_sum(m.coarse[k - 1], m.levels[k], m.coarse[k]);
+    copy_blocks(m.coarse[k], m.coarse_mats[k]);
   }
-  HYMESH_PETSC(MatSeqBAIJRestoreArray(m.P, &a));
-  // Assembly marks the matrix changed, so that the next solve rebuilds the preconditioner.
-  HYMESH_PETSC(MatAssemblyBegin(m.P, MAT_FINAL_ASSEMBLY));
-  HYMESH_PETSC(MatAssemblyEnd(m.P, MAT_FINAL_ASSEMBLY));
 }
 
 void KrylovSolver::set_relative_tolerance(double rtol) {

@@ -2,11 +2,14 @@
 //
 //   Explicit  one SSP-RK3 iteration: three second-order residual evaluations (Venkatakrishnan
 //             limiter on) and the three stage updates, at CFL 1.
-//   LinearPetsc  one implicit step's linear algebra: the second-order residual, the first-order
+//   LinearIlu one implicit step's linear algebra: the second-order residual, the first-order
 //             Jacobian with the A/dt diagonal (CFL 100), PETSc's block ILU(0) and GMRES(40) to
 //             1e-2 (petsc_krylov.hpp); the update itself is left out (the state stays fixed, so
 //             every repetition does the same work). The Newton-Krylov solver's own steps apply
 //             the matrix-free second-order Jacobian instead of this matrix.
+//   LinearMultigrid  the same step preconditioned by the agglomeration multigrid (preconditioner
+//             "mg": agglomeration.hpp, V-cycles with ILU(0) smoothing), the hierarchy built
+//             once per mesh (outside the timed loop, as the solver builds it once per solve).
 //
 // Meshes: O-grids of about 10^4, 10^5 and 10^6 triangles (quads split in two, 100 chords) and the
 // hybrid mesh (quads in the layers, voxel polygons, stitched triangles) of cases/naca0012 built by
@@ -14,7 +17,7 @@
 // stream), so the limiter and the linear solver do realistic work. Each argument pair is
 // (cells, OpenMP threads); the thread count is set inside the benchmark, so one run covers 1 and 2.
 //
-//   build-*/tests/bench_solver [--benchmark_filter='LinearPetsc/triangles:1000000'] [--benchmark_min_time=...]
+//   build-*/tests/bench_solver [--benchmark_filter='LinearMultigrid/triangles:1000000'] [--benchmark_min_time=...]
 //
 // Counters:
 //   us_per_cell    wall-clock microseconds per cell per iteration (SU2 8.1: about 1.2 us per
@@ -149,7 +152,7 @@ void rk_stage(const std::vector<double>& dt_over_area, double a, const std::vect
 // explicit: one SSP-RK3 step; petsc: one implicit step's linear algebra at CFL 100 (first-order
 // Jacobian, ILU(0) in RCM order, GMRES(40) to 1e-2) on PETSc (petsc_krylov.hpp). Against the
 // hand-written block ILU(0) and GMRES it replaced: tests/bench/baselines/linear_handwritten_vs_petsc.json.
-enum class Kind { explicit_rk, petsc };
+enum class Kind { explicit_rk, ilu, multigrid };
 
 void run(benchmark::State& st, Kind scheme, long key) {
   const int threads = static_cast<int>(st.range(0));
@@ -173,7 +176,9 @@ void run(benchmark::State& st, Kind scheme, long key) {
     ko.max_iterations = 80;
     ko.relative_tolerance = 1e-2;
     ko.ilu_levels = 0;
-    ksp = std::make_unique<KrylovSolver>(J, ko);
+    ko.preconditioner = scheme == Kind::ilu ? "ilu" : "mg";
+    ko.method = scheme == Kind::ilu ? "gmres" : "fgmres";
+    ksp = std::make_unique<KrylovSolver>(J, ko, preconditioner_levels(s.geometry, ko.preconditioner));
     diag.resize(nc);
     rhs.resize(4 * static_cast<std::size_t>(nc));
     dU.resize(rhs.size());
@@ -260,9 +265,11 @@ int main(int argc, char** argv) {
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   // Size by size, so one mesh is alive at a time (see setup_for). Key 0: the hybrid mesh.
   const auto add = [](const std::string& mesh, long key) {
-    for (Kind scheme : {Kind::explicit_rk, Kind::petsc}) {
-      const std::string name =
-          std::string(scheme == Kind::explicit_rk ? "BM_SolverExplicit/" : "BM_LinearPetsc/") + mesh;
+    for (Kind scheme : {Kind::explicit_rk, Kind::ilu, Kind::multigrid}) {
+      const std::string prefix = scheme == Kind::explicit_rk ? "BM_SolverExplicit/"
+                                 : scheme == Kind::ilu       ? "BM_LinearIlu/"
+                                                             : "BM_LinearMultigrid/";
+      const std::string name = prefix + mesh;
       benchmark::RegisterBenchmark(name.c_str(), run, scheme, key)
           ->Arg(1)
           ->Arg(2)

@@ -35,6 +35,10 @@ TEST(FlowConfig, SolverKeysReachTheSolverOptions) {
   EXPECT_EQ(c.solver.krylov.preconditioner, "asm");
   EXPECT_EQ(c.solver.krylov.ilu_levels, 2);
   EXPECT_DOUBLE_EQ(c.disc.limiter_threshold, 0.2);
+  const FlowConfig mg = parse("preconditioner = \"mg\"\n");
+  EXPECT_EQ(mg.solver.krylov.preconditioner, "mg");
+  EXPECT_EQ(mg.solver.krylov.method, "fgmres");  // its Krylov smoothers need a flexible method
+  EXPECT_EQ(c.solver.krylov.method, "gmres");
   const FlowConfig e = parse("scheme = \"explicit\"\ncfl = 0.5\n");
   EXPECT_EQ(e.solver.scheme, TimeScheme::explicit_rk);
   EXPECT_DOUBLE_EQ(e.solver.cfl, 0.5);

@@ -1,8 +1,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <random>
 
+#include "hymesh/agglomeration.hpp"
 #include "hymesh/error.hpp"
 #include "hymesh/jacobian.hpp"
 #include "hymesh/petsc_krylov.hpp"
@@ -132,6 +134,52 @@ TEST(PetscKrylov, AnIterationLimitIsReportedNotThrown) {
   EXPECT_FALSE(r.failed);
   EXPECT_EQ(r.iterations, 2);
   EXPECT_GT(r.relative_residual, 1e-12);
+}
+
+// Iterations to 1e-8 on the ramp's matrix at M 0.5 and CFL 1e3 with the given preconditioner:
+// subsonic, so that information travels both ways and a coarse level has something to carry.
+static KrylovResult iterations_on_ramp(int nx, int ny, const std::string& preconditioner, bool transpose = false) {
+  auto rc = test::ramp_case(nx, ny, 1, 0.5);
+  const BlockCsr A = ramp_matrix(*rc, 1e3);
+  KrylovOptions o = to_tolerance(1e-8, 1000);
+  o.restart = 100;
+  o.preconditioner = preconditioner;
+  if (preconditioner == "mg") o.method = "fgmres";
+  KrylovSolver ksp(A, o, preconditioner_levels(rc->geometry, preconditioner));
+  ksp.set_matrix(A);
+  const std::vector<double> b = random_rhs(A, 5);
+  std::vector<double> x(b.size());
+  const KrylovResult r = transpose ? ksp.solve_transpose(b, x) : ksp.solve({}, b, x);
+  EXPECT_TRUE(r.converged) << preconditioner << " on " << nx << " x " << ny << ": " << r.reason;
+  EXPECT_LE(relative_error(A, x, b, transpose), 1e-7);
+  return r;
+}
+
+TEST(PetscKrylov, MultigridSolvesTheSystemAndItsTranspose) {
+  iterations_on_ramp(48, 24, "mg");
+  iterations_on_ramp(48, 24, "mg", true);
+}
+
+TEST(PetscKrylov, MultigridIterationsGrowLessWithTheMeshThanIlus) {
+  const int mg_coarse = iterations_on_ramp(32, 16, "mg").iterations;
+  const int mg_fine = iterations_on_ramp(128, 64, "mg").iterations;
+  const int ilu_coarse = iterations_on_ramp(32, 16, "ilu").iterations;
+  const int ilu_fine = iterations_on_ramp(128, 64, "ilu").iterations;
+  std::cout << "ramp 32x16 / 128x64 to 1e-8: mg " << mg_coarse << " / " << mg_fine << ", ilu " << ilu_coarse
+            << " / " << ilu_fine << " iterations\n";
+  EXPECT_LT(mg_fine, ilu_fine);
+  EXPECT_LT(static_cast<double>(mg_fine) / mg_coarse, static_cast<double>(ilu_fine) / ilu_coarse);
+}
+
+TEST(PetscKrylov, MultigridNeedsAFlexibleMethod) {
+  auto rc = test::ramp_case(8, 4, 1);
+  const BlockCsr A = ramp_matrix(*rc, 1.0);
+  KrylovOptions o;
+  o.preconditioner = "mg";
+  o.method = "gmres";
+  EXPECT_THROW(KrylovSolver(A, o, preconditioner_levels(rc->geometry, "mg")), InputError);
+  o.method = "fgmres";
+  EXPECT_NO_THROW(KrylovSolver(A, o, preconditioner_levels(rc->geometry, "mg")));
 }
 
 TEST(PetscKrylov, UnknownMethodsAreInputErrors) {

@@ -14,6 +14,7 @@
 #include <span>
 #include <string>
 
+#include "hymesh/agglomeration.hpp"
 #include "hymesh/block_sparse.hpp"
 
 namespace hymesh {
@@ -23,15 +24,22 @@ namespace hymesh {
 void ensure_petsc();
 
 struct KrylovOptions {
-  std::string method = "gmres";        // a PETSc KSPType: gmres, fgmres, bcgs, ...
+  // A PETSc KSPType: gmres, fgmres, bcgs, ... With the multigrid preconditioner a flexible
+  // method (fgmres, gcr): its smoothers are Krylov iterations, so it changes from one
+  // application to the next.
+  std::string method = "gmres";
   int restart = 30;                    // Krylov space size of (f)gmres
   int max_iterations = 100;
   double relative_tolerance = 1e-2;    // on the unpreconditioned residual (right preconditioning)
-  std::string preconditioner = "ilu";  // a PETSc PCType: ilu, asm, bjacobi, none, ...
+  // A PETSc PCType: ilu, asm, bjacobi, none, ..., or mg: agglomeration multigrid on the cell
+  // graph (agglomeration.hpp), V-cycles smoothed by mg_smoothing iterations of GMRES on
+  // ILU(ilu_levels) before and after the coarse correction, LU on the coarsest level.
+  std::string preconditioner = "ilu";
   int ilu_levels = 1;                  // fill levels of ILU(k)
   // Ordering of the ILU factorisation (a PETSc MatOrderingType): how much fill ILU(k) drops
   // depends on it, and cells arrive from a mesh file in no banded order (block_sparse.hpp).
   std::string ordering = "rcm";
+  int mg_smoothing = 2;
 };
 
 struct KrylovResult {
@@ -45,9 +53,11 @@ struct KrylovResult {
 class KrylovSolver {
  public:
   // The preconditioning matrix takes `pattern`'s sparsity (square, 4x4 blocks, sorted
-  // columns, every row holding its diagonal block). Throws InputError for unknown methods or
-  // a malformed pattern.
-  KrylovSolver(const BlockCsr& pattern, const KrylovOptions& options);
+  // columns, every row holding its diagonal block). `multigrid` holds the agglomerations of the
+  // multigrid preconditioner, from the pattern's rows down, and the rows' weights
+  // (preconditioner_levels; with no levels, "mg" is LU); other preconditioners ignore it.
+  // Throws InputError for unknown methods or a malformed pattern.
+  KrylovSolver(const BlockCsr& pattern, const KrylovOptions& options, MultigridLevels multigrid = {});
   ~KrylovSolver();
   KrylovSolver(const KrylovSolver&) = delete;
   KrylovSolver& operator=(const KrylovSolver&) = delete;
