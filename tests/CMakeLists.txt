@@ -6,12 +6,15 @@ target_include_directories(hymesh_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(hymesh_test_support PUBLIC hymesh_mesher PRIVATE PkgConfig::CAIRO)
 hymesh_warnings(hymesh_test_support)
 
-# One test driver per module source file: tests/<module>/test_<concept>.cpp.
+# One test driver per module source file: tests/<module>/test_<concept>.cpp. The drivers of a
+# module's internal concepts (viscous stages, the CDT, file-format plumbing) include its private
+# headers from <module>/src.
 function(hymesh_test_dir dir lib)
   file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/test_*.cpp)
   foreach(src ${tests})
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
+    target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/${dir}/src)
     target_link_libraries(${name} PRIVATE ${lib} hymesh_pictures hymesh_test_support GTest::gtest
       GTest::gtest_main)
     target_compile_definitions(${name} PRIVATE
@@ -24,6 +27,8 @@ function(hymesh_test_dir dir lib)
   endforeach()
 endfunction()
 hymesh_test_dir(mesher hymesh_mesher)
+# The exact predicates against CGAL's: the one test translation unit that compiles CGAL.
+target_link_libraries(test_predicates_cgal PRIVATE CGAL::CGAL)
 hymesh_test_dir(solver hymesh_solver)
 hymesh_test_dir(adapt hymesh_adapt)
 
