@@ -3,6 +3,7 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <toml++/toml.h>
 
@@ -47,22 +48,21 @@ AdaptOptions parse_adapt_config(const std::string& text, const std::string& file
                           "wall_turn_deg", "wall_turn_complexity", "split_layers", "split_layers_gradation",
                           "first_height", "first_height_gradation", "farfield_merge", "goal"},
                          "[adapt]");
+  // The schedule's checks are the loop's own (adapt_loop.hpp); a value of the wrong type is
+  // passed on as one they refuse (no array: size 0; no number: NaN; no integer: 0).
   if (const toml::node* n = t->get("complexities")) {
     const toml::array* a = n->as_array();
-    if (!a || a->empty())
-      throw InputError(at(file, *n), "'complexities' must be a non-empty array of numbers");
+    check_schedule_not_empty(a ? a->size() : 0, at(file, *n));
     o.complexities.clear();
     for (const toml::node& e : *a) {
-      const auto v = e.value<double>();
-      if (!v || !(*v > 0.0))
-        throw InputError(at(file, e), "each complexity must be a positive number");
-      o.complexities.push_back(*v);
+      const double v = e.value<double>().value_or(std::numeric_limits<double>::quiet_NaN());
+      check_complexity(v, at(file, e));
+      o.complexities.push_back(v);
     }
   }
   if (const toml::node* n = t->get("cycles")) {
     const auto v = n->value<std::int64_t>();
-    if (!n->is_integer() || !v || *v < 1 || *v > 100)
-      throw InputError(at(file, *n), "'cycles' must be an integer from 1 to 100");
+    check_cycles(n->is_integer() && v ? *v : 0, at(file, *n));
     o.max_cycles = static_cast<int>(*v);
   }
   if (const toml::node* n = t->get("goal")) {

@@ -59,19 +59,29 @@ std::vector<char> adapted_cells(const Mesh& mesh) {
   return adapted;
 }
 
+void check_schedule_not_empty(std::size_t complexities, const std::string& where) {
+  if (complexities == 0) throw InputError(where, "'complexities' must be a non-empty array of numbers");
+}
+
+void check_complexity(double complexity, const std::string& where) {
+  if (!(complexity > 0.0)) throw InputError(where, "each complexity must be a positive number");
+}
+
+void check_cycles(long long cycles, const std::string& where) {
+  if (cycles < 1 || cycles > kMaxAdaptCycles)
+    throw InputError(where, fmt::format("'cycles' must be an integer from 1 to {}", kMaxAdaptCycles));
+}
+
 double wall_turn_limit(const AdaptOptions& options, double complexity) {
-  if (!(complexity > 0.0))
-    throw InputError("adapt", fmt::format("complexity {} must be positive", complexity));
+  check_complexity(complexity, "adapt");
   if (options.wall_turn_deg <= 0.0) return 0.0;
   return options.wall_turn_deg * std::sqrt(options.wall_turn_complexity / complexity);
 }
 
 AdaptResult run_adaptation(const AdaptOptions& options, const AdaptCallbacks& cb) {
-  if (options.complexities.empty()) throw InputError("adapt", "the complexity schedule is empty");
-  for (double n : options.complexities)
-    if (!(n > 0.0)) throw InputError("adapt", fmt::format("complexity {} must be positive", n));
-  if (options.max_cycles < 1)
-    throw InputError("adapt", fmt::format("max_cycles {} must be at least 1", options.max_cycles));
+  check_schedule_not_empty(options.complexities.size(), "adapt");
+  for (double n : options.complexities) check_complexity(n, "adapt");
+  check_cycles(options.max_cycles, "adapt");
 
   AdaptResult result;
   Mesh previous_mesh;

@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
+#include "hymesh/adapt_config.hpp"
 #include "hymesh/adapt_loop.hpp"
 #include "hymesh/background_mesh.hpp"
 #include "hymesh/error.hpp"
@@ -147,14 +149,37 @@ TEST(AdaptLoop, DragGoalWithoutAnAdjointIsALogicError) {
   EXPECT_THROW(run_adaptation(o, h.callbacks), std::logic_error);
 }
 
-TEST(AdaptLoop, RejectsBadSchedules) {
+// Options built by hand meet the [adapt] reader's own checks (adapt_config.cpp): the same
+// bounds and messages, at "adapt" instead of file:line.
+TEST(AdaptLoop, RejectsBadSchedulesWithTheReadersChecks) {
   Harness h;
+  const auto loop_message = [&](const AdaptOptions& o) {
+    try {
+      run_adaptation(o, h.callbacks);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const auto reader_message = [](const std::string& adapt_table) {
+    try {
+      parse_adapt_config("[adapt]\n" + adapt_table + "\n", "c.toml");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
   AdaptOptions o;
   o.complexities = {};
-  EXPECT_THROW(run_adaptation(o, h.callbacks), InputError);
+  EXPECT_EQ(loop_message(o), "adapt: 'complexities' must be a non-empty array of numbers");
+  EXPECT_EQ(reader_message("complexities = []"), "c.toml:2: 'complexities' must be a non-empty array of numbers");
   o.complexities = {100.0, -1.0};
-  EXPECT_THROW(run_adaptation(o, h.callbacks), InputError);
+  EXPECT_EQ(loop_message(o), "adapt: each complexity must be a positive number");
+  EXPECT_EQ(reader_message("complexities = [100, -1]"), "c.toml:2: each complexity must be a positive number");
   o.complexities = {100.0};
-  o.max_cycles = 0;
-  EXPECT_THROW(run_adaptation(o, h.callbacks), InputError);
+  for (int cycles : {0, 101}) {
+    o.max_cycles = cycles;
+    EXPECT_EQ(loop_message(o), "adapt: 'cycles' must be an integer from 1 to 100") << cycles;
+    EXPECT_EQ(reader_message("cycles = " + std::to_string(cycles)), "c.toml:2: 'cycles' must be an integer from 1 to 100");
+  }
 }

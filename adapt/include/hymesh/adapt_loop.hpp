@@ -6,6 +6,7 @@
 // The loop knows the stages only through callbacks, so the mesher (the full hybrid pipeline with
 // the solution's metric as extra split-tree sources), the solver and the writers plug in without
 // the loop depending on their options; tests drive it with meshes and "solvers" built in code.
+#include <cstddef>
 #include <functional>
 #include <span>
 #include <string>
@@ -134,7 +135,16 @@ std::vector<Metric> solution_metric(const Mesh& mesh, std::span<const Conserved>
                                     MetricFieldStats* stats = nullptr,
                                     std::span<const Conserved> adjoint = {});
 
-// Throws InputError for an empty schedule, a non-positive complexity or max_cycles < 1.
+// The one check of each key of the schedule: the [adapt] reader calls them with the value's
+// file:line (adapt_config.cpp), run_adaptation with "adapt" for options built by hand. Each
+// throws InputError at `where`: an empty schedule, a complexity that is not a positive number,
+// cycles outside 1 to kMaxAdaptCycles.
+inline constexpr int kMaxAdaptCycles = 100;
+void check_schedule_not_empty(std::size_t complexities, const std::string& where);
+void check_complexity(double complexity, const std::string& where);
+void check_cycles(long long cycles, const std::string& where);
+
+// Throws InputError (at "adapt") for a schedule the checks above refuse.
 AdaptResult run_adaptation(const AdaptOptions& options, const AdaptCallbacks& callbacks);
 
 }  // namespace hymesh
