@@ -115,9 +115,8 @@ std::string family_table(const std::string& name, const std::vector<MmsMeshResul
   return t + "\n";
 }
 
-void run(const MmsArgs& a) {
-  const MmsSet set = mms_set_from_name(a.solution);
-  const ManufacturedSolution mms(set);
+// The families asked for ("all": every one; none: quads).
+std::vector<MeshFamily> families_of(const MmsArgs& a) {
   std::vector<MeshFamily> families;
   for (const std::string& name :
        a.families.empty() ? std::vector<std::string>{"quads"} : a.families) {
@@ -134,6 +133,10 @@ void run(const MmsArgs& a) {
     }
     families.push_back(*f);
   }
+  return families;
+}
+
+MmsRunOptions run_options_of(const MmsArgs& a) {
   if (a.meshes < 2)
     throw InputError("--meshes", fmt::format("need at least 2 meshes, got {}", a.meshes));
   if (a.order != 1 && a.order != 2)
@@ -141,7 +144,6 @@ void run(const MmsArgs& a) {
   const auto flux = flux_scheme_from_name(a.flux);
   if (!flux)
     throw InputError("--flux", fmt::format("unknown flux '{}' (roe, hllc, rusanov)", a.flux));
-
   MmsRunOptions run;
   run.disc.flux.scheme = *flux;
   run.disc.order = a.order;
@@ -149,6 +151,95 @@ void run(const MmsArgs& a) {
   run.disc.stencil = parse_gradient_stencil(a.stencil, "--stencil");
   run.residual_drop_orders = a.drop_orders;
   run.max_iterations = a.max_iterations;
+  return run;
+}
+
+// --fields and --pictures: the level's cell errors as a .vtu and its density error as a PNG.
+void write_level_files(const MmsArgs& a, const fs::path& out, const std::string& name, int level,
+                       const Mesh& mesh, const MmsMeshResult& r) {
+  if (a.fields) {
+    MeshData data;
+    data.mesh = mesh;
+    CellField err{"error", 4, r.cell_error};
+    data.fields.push_back(std::move(err));
+    write_mesh_file(out / fmt::format("{}_{}.vtu", name, level), data);
+  }
+  if (a.pictures) {
+    PlotOptions po;
+    po.colour = PlotOptions::Colour::scalar;
+    po.scalar_name = "density error";
+    po.edges = mesh.num_cells() <= 20000;
+    po.width = 900;
+    po.title = fmt::format("{} level {}: rho - exact cell average", name, level);
+    po.scalar.resize(static_cast<std::size_t>(r.cells));
+    for (std::size_t c = 0; c < po.scalar.size(); ++c) po.scalar[c] = r.cell_error[4 * c];
+    write_mesh_png(out / fmt::format("{}_{}_error.png", name, level), mesh, po);
+  }
+}
+
+// One mesh of the report; with the mesh before it (`previous`), the observed orders.
+nlohmann::json level_json(int level, const MmsMeshResult& r, const MmsMeshResult* previous) {
+  nlohmann::json m{{"level", level},
+                   {"cells", r.cells},
+                   {"points", r.points},
+                   {"faces", r.faces},
+                   {"unknowns", 4 * static_cast<long long>(r.cells)},
+                   {"h", r.h},
+                   {"errors", norms_json(r.error)},
+                   {"iterations", r.iterations},
+                   {"converged", r.converged},
+                   {"message", r.message},
+                   {"residual_reference", r.residual_reference},
+                   {"residual_initial", r.residual_initial},
+                   {"residual_final", r.residual_final},
+                   {"cpu_seconds", r.cpu_seconds},
+                   {"wall_seconds", r.wall_seconds}};
+  if (previous) {
+    const MmsMeshResult& p = *previous;
+    nlohmann::json orders;
+    for (std::size_t k = 0; k < 4; ++k) {
+      for (int which = 0; which < 3; ++which) {
+        orders[kVariables[k]][kNorms[which]] =
+            observed_order(norm_of(p.error, which, k), norm_of(r.error, which, k), p.h, r.h);
+      }
+    }
+    m["orders"] = orders;
+    // Against the level's spacing, which halves exactly in every family: log2(e_prev / e).
+    // Equal to "orders" where h halves too; above it in the hybrid family, whose cell count
+    // grows by less than 4 on coarse levels (mesh_families.hpp).
+    nlohmann::json per_level;
+    for (std::size_t k = 0; k < 4; ++k) {
+      for (int which = 0; which < 3; ++which) {
+        per_level[kVariables[k]][kNorms[which]] =
+            std::log2(norm_of(p.error, which, k) / norm_of(r.error, which, k));
+      }
+    }
+    m["orders_per_level"] = per_level;
+  }
+  return m;
+}
+
+// The log-log plots by scripts/plot_mms.py; false when the script is not found.
+bool plot_report(const MmsArgs& a, const fs::path& out) {
+  const fs::path script = find_plot_script(a);
+  if (!fs::exists(script)) {
+    fmt::print(stderr, "mms: plot script {} not found (pass --plot-script); no PNG written\n",
+               script.string());
+    return false;
+  }
+  const std::string cmd = fmt::format("/usr/bin/python3 '{}' '{}' '{}'", script.string(),
+                                      (out / "report.json").string(), out.string());
+  if (std::system(cmd.c_str()) != 0) {
+    fmt::print(stderr, "mms: plotting failed: {}\n", cmd);
+  }
+  return true;
+}
+
+void run(const MmsArgs& a) {
+  const MmsSet set = mms_set_from_name(a.solution);
+  const ManufacturedSolution mms(set);
+  const std::vector<MeshFamily> families = families_of(a);
+  const MmsRunOptions run = run_options_of(a);
   FamilyOptions fo;
   fo.base = a.base;
   fo.perturbation = a.perturbation;
@@ -185,65 +276,10 @@ void run(const MmsArgs& a) {
         break;
       }
       runs.push_back(r);
-      if (a.fields) {
-        MeshData data;
-        data.mesh = mesh;
-        CellField err{"error", 4, r.cell_error};
-        data.fields.push_back(std::move(err));
-        write_mesh_file(out / fmt::format("{}_{}.vtu", name, level), data);
-      }
-      if (a.pictures) {
-        PlotOptions po;
-        po.colour = PlotOptions::Colour::scalar;
-        po.scalar_name = "density error";
-        po.edges = mesh.num_cells() <= 20000;
-        po.width = 900;
-        po.title = fmt::format("{} level {}: rho - exact cell average", name, level);
-        po.scalar.resize(static_cast<std::size_t>(r.cells));
-        for (std::size_t c = 0; c < po.scalar.size(); ++c) po.scalar[c] = r.cell_error[4 * c];
-        write_mesh_png(out / fmt::format("{}_{}_error.png", name, level), mesh, po);
-      }
+      write_level_files(a, out, name, level, mesh, r);
       fmt::print(stderr, "mms: {} level {}: {} cells, L2(rho) {:.3e}, {} iterations, {:.2f} s\n",
                  name, level, r.cells, r.error.l2[0], r.iterations, r.cpu_seconds);
-      nlohmann::json m{{"level", level},
-                       {"cells", r.cells},
-                       {"points", r.points},
-                       {"faces", r.faces},
-                       {"unknowns", 4 * static_cast<long long>(r.cells)},
-                       {"h", r.h},
-                       {"errors", norms_json(r.error)},
-                       {"iterations", r.iterations},
-                       {"converged", r.converged},
-                       {"message", r.message},
-                       {"residual_reference", r.residual_reference},
-                       {"residual_initial", r.residual_initial},
-                       {"residual_final", r.residual_final},
-                       {"cpu_seconds", r.cpu_seconds},
-                       {"wall_seconds", r.wall_seconds}};
-      if (runs.size() >= 2) {
-        // runs.back() is r: compare with the mesh before it.
-        const MmsMeshResult& p = runs[runs.size() - 2];
-        nlohmann::json orders;
-        for (std::size_t k = 0; k < 4; ++k) {
-          for (int which = 0; which < 3; ++which) {
-            orders[kVariables[k]][kNorms[which]] =
-                observed_order(norm_of(p.error, which, k), norm_of(r.error, which, k), p.h, r.h);
-          }
-        }
-        m["orders"] = orders;
-        // Against the level's spacing, which halves exactly in every family: log2(e_prev / e).
-        // Equal to "orders" where h halves too; above it in the hybrid family, whose cell count
-        // grows by less than 4 on coarse levels (mesh_families.hpp).
-        nlohmann::json per_level;
-        for (std::size_t k = 0; k < 4; ++k) {
-          for (int which = 0; which < 3; ++which) {
-            per_level[kVariables[k]][kNorms[which]] =
-                std::log2(norm_of(p.error, which, k) / norm_of(r.error, which, k));
-          }
-        }
-        m["orders_per_level"] = per_level;
-      }
-      fam["meshes"].push_back(m);
+      fam["meshes"].push_back(level_json(level, r, runs.size() >= 2 ? &runs[runs.size() - 2] : nullptr));
     }
     report["families"].push_back(fam);
     tables += family_table(name, runs);
@@ -259,19 +295,7 @@ void run(const MmsArgs& a) {
   fmt::print("{}", tables);
   fmt::print("wrote {} and {}\n", (out / "report.json").string(), (out / "table.md").string());
 
-  if (a.plot) {
-    const fs::path script = find_plot_script(a);
-    if (!fs::exists(script)) {
-      fmt::print(stderr, "mms: plot script {} not found (pass --plot-script); no PNG written\n",
-                 script.string());
-      return;
-    }
-    const std::string cmd = fmt::format("/usr/bin/python3 '{}' '{}' '{}'", script.string(),
-                                        (out / "report.json").string(), out.string());
-    if (std::system(cmd.c_str()) != 0) {
-      fmt::print(stderr, "mms: plotting failed: {}\n", cmd);
-    }
-  }
+  if (a.plot && !plot_report(a, out)) return;
   if (!failures.empty()) {
     std::string all;
     for (const auto& f : failures) all += "\n  " + f;
