@@ -311,141 +311,156 @@ void grade_layer_factors(std::vector<double>& factors, double ratio) {
   }
 }
 
+namespace {
+
+// Body b's wall split where the metric asks, with its layer and first-height factors; the
+// body's figures go into st, its normal spacings and first-height factors onto the two lists.
+void split_body_wall(CaseBody& b, const Mesh& mesh, std::span<const Metric> metric,
+                     const SurfaceSpacingOptions& options, SurfaceSpacingStats& st,
+                     std::vector<double>& normal, std::vector<double>& height_factors) {
+  if (b.first_height > 0.0) st.first_height = std::min(st.first_height, b.first_height);
+  const LoopFile f = body_loops(b);
+  if (f.loops.size() != 1)
+    throw InputError(b.file.string(),
+                     fmt::format("metric surface spacing needs one loop per body file, found {}",
+                                 f.loops.size()));
+  const std::vector<Vec2> placed = placed_points(b, f.loops.front().points);
+  SegmentMetric sm = measure_segments(mesh, metric, placed, options.curve_corner_deg);
+  std::vector<Index> first(placed.size(), 1);
+  std::vector<char> turned(placed.size(), 0);
+  for (std::size_t i = 0; i < placed.size(); ++i) {
+    const double l = sm.metric_length[i];
+    if (std::isnan(l)) {
+      ++st.unmeasured_segments;
+      continue;
+    }
+    first[i] = static_cast<Index>(std::max(1.0, std::ceil(l - kCeilSlack)));
+    normal.push_back(sm.normal_spacing[i]);
+  }
+  if (options.max_turn_deg > 0.0) {
+    if (!(options.curve_corner_deg > 0.0))
+      throw InputError("surface spacing", "a turning limit needs the wall split on its curve "
+                                          "(on the polygon, splitting keeps every corner)");
+    const std::vector<double> turn = turn_pieces(placed, options.curve_corner_deg, options.max_turn_deg);
+    for (std::size_t i = 0; i < placed.size(); ++i) {
+      double& l = sm.metric_length[i];
+      const double metric_pieces = std::isnan(l) ? 1.0 : std::max(1.0, std::ceil(l - kCeilSlack));
+      if (std::ceil(turn[i] - kCeilSlack) > metric_pieces) {
+        turned[i] = 1;
+        ++st.turn_segments;
+      }
+      l = std::isnan(l) ? turn[i] : std::max(l, turn[i]);
+    }
+  }
+  const std::vector<Index> pieces = segment_pieces(placed, sm.metric_length, options);
+  st.segments += static_cast<Index>(placed.size());
+  for (std::size_t i = 0; i < pieces.size(); ++i) {
+    st.pieces += pieces[i];
+    if (first[i] > 1) ++st.split_segments;
+    else if (pieces[i] > 1 && !turned[i]) ++st.graded_segments;
+    st.max_pieces_per_segment = std::max(st.max_pieces_per_segment, static_cast<double>(pieces[i]));
+  }
+  b.loop = split_loop(f, pieces, options.curve_corner_deg);
+  b.layer_scale.clear();
+  if (options.split_layers) {
+    const std::size_t n = pieces.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      const double at_vertex = static_cast<double>(std::max(pieces[i], pieces[(i + n - 1) % n]));
+      b.layer_scale.push_back(1.0 / at_vertex);
+      for (Index j = 1; j < pieces[i]; ++j) b.layer_scale.push_back(1.0 / static_cast<double>(pieces[i]));
+    }
+    grade_layer_factors(b.layer_scale, options.layer_factor_gradation);
+  }
+  b.first_height_scale.clear();
+  if (options.metric_first_height && b.first_height > 0.0) {
+    b.first_height_scale = metric_first_height_factors(placed, pieces, sm.normal_spacing, b.first_height,
+                                                       options.first_height_gradation);
+    height_factors.insert(height_factors.end(), b.first_height_scale.begin(), b.first_height_scale.end());
+  }
+}
+
+// The case's outer loop split (and merged) where the metric asks, into c.outer; `base` is the
+// case as given, whose geometry the loop is rebuilt from.
+void split_outer_loop(const Case& base, Case& c, const Mesh& mesh, std::span<const Metric> metric,
+                      const SurfaceSpacingOptions& options, SurfaceSpacingStats& st) {
+  // The outer loop too: where the metric reaches it (the wake at the far field, the ramp's
+  // walls) its segments were the geometry's (a 100-chord circle of 128: 4.9 chords each)
+  // against voxels a hundred times finer, and the stitch between them was slivers (0.06 deg
+  // at cycle 4 of the NACA 0012 loop). Its loop is rebuilt from the case's geometry (a
+  // generated circle or box, or the file) and written as a loop file with boundary names.
+  const Geometry g = build_geometry(base);
+  const auto it = std::find_if(g.loops.begin(), g.loops.end(), [](const Loop& l) { return l.is_outer; });
+  if (it != g.loops.end()) {
+    const Loop& outer = *it;
+    // chords: a previous cycle's merged far-field segments are measured too.
+    const SegmentMetric sm = measure_segments(mesh, metric, outer.points, 0.0, !options.merge_markers.empty());
+    const std::vector<Index> pieces = segment_pieces(outer.points, sm.metric_length, options);
+    const std::size_t n = outer.points.size();
+    st.outer_segments = static_cast<Index>(n);
+    // Segments the metric leaves whole on a merge marker may merge (merged_outer_points); the
+    // loop then starts a new segment only at the kept points.
+    std::vector<char> starts(n, 1);
+    if (!options.merge_markers.empty()) {
+      std::vector<char> mergeable(n, 0);
+      for (std::size_t i = 0; i < n; ++i) {
+        const std::string& name = g.markers[static_cast<std::size_t>(outer.segment_marker[i])];
+        mergeable[i] = pieces[i] == 1 && std::find(options.merge_markers.begin(), options.merge_markers.end(),
+                                                   name) != options.merge_markers.end();
+      }
+      std::fill(starts.begin(), starts.end(), 0);
+      for (Index k : merged_outer_points(outer.points, sm.metric_length, mergeable, kMergeCornerDeg,
+                                         options.gradation))
+        starts[static_cast<std::size_t>(k)] = 1;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      if (starts[i]) st.outer_pieces += pieces[i];
+      else ++st.outer_merged;
+    }
+    if (st.outer_pieces != st.outer_segments) {
+      const std::vector<Vec2> split = split_loop_segments(outer.points, pieces);
+      RawLoop kept;
+      std::size_t k = 0;
+      for (std::size_t i = 0; i < n; ++i)
+        for (Index j = 0; j < pieces[i]; ++j, ++k)
+          if (starts[i]) {
+            kept.points.push_back(split[k]);
+            kept.lines.push_back(0);
+            kept.segment_names.push_back(g.markers[static_cast<std::size_t>(outer.segment_marker[i])]);
+          }
+      c.outer.kind = OuterBoundary::Kind::file;
+      c.outer.file = "the case's outer boundary split by the solution's metric";
+      c.outer.loop = std::move(kept);
+      // The mesher holds the voxels beside the outer loop to a quarter of the free band between
+      // it and the root box (pipeline.cpp, outer_sources: the carving needs room there), 2.5
+      // chords for a 100-chord circle at the case's 5 % margin: merged segments longer than
+      // that would still get the case's voxels. So the root box grows (outer_margin) until the
+      // band is four of the longest merged segments wide; the shorter segments' sources keep
+      // the case's reach (pipeline.cpp).
+      if (st.outer_merged > 0) {
+        double longest = 0.0;
+        for (std::size_t i = 0, prev = 0; i <= n; ++i)
+          if (i == n || starts[i]) {
+            if (i > 0) longest = std::max(longest, norm(outer.points[i % n] - outer.points[prev]));
+            prev = i;
+          }
+        const Box b = bounding_box(g);
+        const double side = std::max(b.width(), b.height());
+        if (side > 0.0) c.mesh.outer_margin = std::max(c.mesh.root_margin, 4.0 * longest / side);
+      }
+    }
+  }
+}
+
+}  // namespace
+
 Case surface_refined_case(const Case& base, const Mesh& mesh, std::span<const Metric> metric,
                           const SurfaceSpacingOptions& options, SurfaceSpacingStats* stats) {
   Case c = base;
   SurfaceSpacingStats st;
   st.first_height = std::numeric_limits<double>::infinity();
   std::vector<double> normal, height_factors;
-  for (CaseBody& b : c.bodies) {
-    if (b.first_height > 0.0) st.first_height = std::min(st.first_height, b.first_height);
-    const LoopFile f = body_loops(b);
-    if (f.loops.size() != 1)
-      throw InputError(b.file.string(),
-                       fmt::format("metric surface spacing needs one loop per body file, found {}",
-                                   f.loops.size()));
-    const std::vector<Vec2> placed = placed_points(b, f.loops.front().points);
-    SegmentMetric sm = measure_segments(mesh, metric, placed, options.curve_corner_deg);
-    std::vector<Index> first(placed.size(), 1);
-    std::vector<char> turned(placed.size(), 0);
-    for (std::size_t i = 0; i < placed.size(); ++i) {
-      const double l = sm.metric_length[i];
-      if (std::isnan(l)) {
-        ++st.unmeasured_segments;
-        continue;
-      }
-      first[i] = static_cast<Index>(std::max(1.0, std::ceil(l - kCeilSlack)));
-      normal.push_back(sm.normal_spacing[i]);
-    }
-    if (options.max_turn_deg > 0.0) {
-      if (!(options.curve_corner_deg > 0.0))
-        throw InputError("surface spacing", "a turning limit needs the wall split on its curve "
-                                            "(on the polygon, splitting keeps every corner)");
-      const std::vector<double> turn = turn_pieces(placed, options.curve_corner_deg, options.max_turn_deg);
-      for (std::size_t i = 0; i < placed.size(); ++i) {
-        double& l = sm.metric_length[i];
-        const double metric_pieces = std::isnan(l) ? 1.0 : std::max(1.0, std::ceil(l - kCeilSlack));
-        if (std::ceil(turn[i] - kCeilSlack) > metric_pieces) {
-          turned[i] = 1;
-          ++st.turn_segments;
-        }
-        l = std::isnan(l) ? turn[i] : std::max(l, turn[i]);
-      }
-    }
-    const std::vector<Index> pieces = segment_pieces(placed, sm.metric_length, options);
-    st.segments += static_cast<Index>(placed.size());
-    for (std::size_t i = 0; i < pieces.size(); ++i) {
-      st.pieces += pieces[i];
-      if (first[i] > 1) ++st.split_segments;
-      else if (pieces[i] > 1 && !turned[i]) ++st.graded_segments;
-      st.max_pieces_per_segment = std::max(st.max_pieces_per_segment, static_cast<double>(pieces[i]));
-    }
-    b.loop = split_loop(f, pieces, options.curve_corner_deg);
-    b.layer_scale.clear();
-    if (options.split_layers) {
-      const std::size_t n = pieces.size();
-      for (std::size_t i = 0; i < n; ++i) {
-        const double at_vertex = static_cast<double>(std::max(pieces[i], pieces[(i + n - 1) % n]));
-        b.layer_scale.push_back(1.0 / at_vertex);
-        for (Index j = 1; j < pieces[i]; ++j) b.layer_scale.push_back(1.0 / static_cast<double>(pieces[i]));
-      }
-      grade_layer_factors(b.layer_scale, options.layer_factor_gradation);
-    }
-    b.first_height_scale.clear();
-    if (options.metric_first_height && b.first_height > 0.0) {
-      b.first_height_scale = metric_first_height_factors(placed, pieces, sm.normal_spacing, b.first_height,
-                                                         options.first_height_gradation);
-      height_factors.insert(height_factors.end(), b.first_height_scale.begin(), b.first_height_scale.end());
-    }
-  }
-  if (options.outer) {
-    // The outer loop too: where the metric reaches it (the wake at the far field, the ramp's
-    // walls) its segments were the geometry's (a 100-chord circle of 128: 4.9 chords each)
-    // against voxels a hundred times finer, and the stitch between them was slivers (0.06 deg
-    // at cycle 4 of the NACA 0012 loop). Its loop is rebuilt from the case's geometry (a
-    // generated circle or box, or the file) and written as a loop file with boundary names.
-    const Geometry g = build_geometry(base);
-    const auto it = std::find_if(g.loops.begin(), g.loops.end(), [](const Loop& l) { return l.is_outer; });
-    if (it != g.loops.end()) {
-      const Loop& outer = *it;
-      // chords: a previous cycle's merged far-field segments are measured too.
-      const SegmentMetric sm = measure_segments(mesh, metric, outer.points, 0.0, !options.merge_markers.empty());
-      const std::vector<Index> pieces = segment_pieces(outer.points, sm.metric_length, options);
-      const std::size_t n = outer.points.size();
-      st.outer_segments = static_cast<Index>(n);
-      // Segments the metric leaves whole on a merge marker may merge (merged_outer_points); the
-      // loop then starts a new segment only at the kept points.
-      std::vector<char> starts(n, 1);
-      if (!options.merge_markers.empty()) {
-        std::vector<char> mergeable(n, 0);
-        for (std::size_t i = 0; i < n; ++i) {
-          const std::string& name = g.markers[static_cast<std::size_t>(outer.segment_marker[i])];
-          mergeable[i] = pieces[i] == 1 && std::find(options.merge_markers.begin(), options.merge_markers.end(),
-                                                     name) != options.merge_markers.end();
-        }
-        std::fill(starts.begin(), starts.end(), 0);
-        for (Index k : merged_outer_points(outer.points, sm.metric_length, mergeable, kMergeCornerDeg,
-                                           options.gradation))
-          starts[static_cast<std::size_t>(k)] = 1;
-      }
-      for (std::size_t i = 0; i < n; ++i) {
-        if (starts[i]) st.outer_pieces += pieces[i];
-        else ++st.outer_merged;
-      }
-      if (st.outer_pieces != st.outer_segments) {
-        const std::vector<Vec2> split = split_loop_segments(outer.points, pieces);
-        RawLoop kept;
-        std::size_t k = 0;
-        for (std::size_t i = 0; i < n; ++i)
-          for (Index j = 0; j < pieces[i]; ++j, ++k)
-            if (starts[i]) {
-              kept.points.push_back(split[k]);
-              kept.lines.push_back(0);
-              kept.segment_names.push_back(g.markers[static_cast<std::size_t>(outer.segment_marker[i])]);
-            }
-        c.outer.kind = OuterBoundary::Kind::file;
-        c.outer.file = "the case's outer boundary split by the solution's metric";
-        c.outer.loop = std::move(kept);
-        // The mesher holds the voxels beside the outer loop to a quarter of the free band between
-        // it and the root box (pipeline.cpp, outer_sources: the carving needs room there), 2.5
-        // chords for a 100-chord circle at the case's 5 % margin: merged segments longer than
-        // that would still get the case's voxels. So the root box grows (outer_margin) until the
-        // band is four of the longest merged segments wide; the shorter segments' sources keep
-        // the case's reach (pipeline.cpp).
-        if (st.outer_merged > 0) {
-          double longest = 0.0;
-          for (std::size_t i = 0, prev = 0; i <= n; ++i)
-            if (i == n || starts[i]) {
-              if (i > 0) longest = std::max(longest, norm(outer.points[i % n] - outer.points[prev]));
-              prev = i;
-            }
-          const Box b = bounding_box(g);
-          const double side = std::max(b.width(), b.height());
-          if (side > 0.0) c.mesh.outer_margin = std::max(c.mesh.root_margin, 4.0 * longest / side);
-        }
-      }
-    }
-  }
+  for (CaseBody& b : c.bodies) split_body_wall(b, mesh, metric, options, st, normal, height_factors);
+  if (options.outer) split_outer_loop(base, c, mesh, metric, options, st);
   if (!normal.empty()) {
     std::sort(normal.begin(), normal.end());
     st.min_normal_spacing = normal.front();
