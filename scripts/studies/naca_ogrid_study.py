@@ -43,7 +43,7 @@ ROOT = os.path.dirname(os.path.dirname(HERE))
 PUBLISHED = {"05": {"cl": 0.1798, "cd": 0.0}, "08": {"cl": 0.348, "cd": 0.022}}
 
 
-def case_text(mach, level, radius, iterations, airfoil):
+def case_text(mach, level, radius, iterations, airfoil, preconditioner):
     path = os.path.join(ROOT, "cases", "naca0012", f"flow_m{mach}.toml")
     with open(path) as f:
         text = f.read()
@@ -54,6 +54,8 @@ def case_text(mach, level, radius, iterations, airfoil):
         (r"farfield_radius = [0-9.]+", f"farfield_radius = {radius:.1f}"),
         (r"iterations = \d+", f"iterations = {iterations}"),
     ]
+    if preconditioner:
+        subs.append((r"\ntolerance = ([0-9.]+)", f'\ntolerance = \\1\npreconditioner = "{preconditioner}"'))
     for pattern, repl in subs:
         text, n = re.subn(pattern, repl, text)
         if n != 1:
@@ -87,6 +89,8 @@ def main():
     ap.add_argument("--machs", default="05,08", help="comma list of 05 and/or 08")
     ap.add_argument("--no-run", action="store_true",
                     help="only tabulate the runs already in WORK (missing ones are listed)")
+    ap.add_argument("--preconditioner", default="",
+                    help="the flow's preconditioner (ilu, mg, ...; default: the flow file's)")
     ap.add_argument("--doc", default=os.path.join(ROOT, "docs", "verification", "ogrid_study.md"))
     args = ap.parse_args()
     levels = [int(x) for x in args.levels.split(",")]
@@ -106,7 +110,8 @@ def main():
             if not os.path.exists(report):
                 toml = os.path.join(args.work, f"{name}.toml")
                 with open(toml, "w") as f:
-                    f.write(case_text(mach, level, args.radius, args.iterations, args.airfoil))
+                    f.write(case_text(mach, level, args.radius, args.iterations, args.airfoil,
+                                      args.preconditioner))
                 env = dict(os.environ, OMP_NUM_THREADS=args.threads)
                 print(f"solving {name} ...", flush=True)
                 with open(os.path.join(args.work, f"log_{name}.txt"), "w") as log:
@@ -124,8 +129,9 @@ def main():
         f"Written by `scripts/studies/naca_ogrid_study.py` (do not edit by hand). {AIRFOILS[args.airfoil]},",
         f"far field at {args.radius:g} chords without the point-vortex correction, Roe, second "
         "order, Venkatakrishnan limiter,",
-        "Newton-Krylov from free stream with `cases/naca0012/flow_m05.toml` / `flow_m08.toml`; "
-        "N intervals per surface and N radial cells",
+        "Newton-Krylov from free stream with `cases/naca0012/flow_m05.toml` / `flow_m08.toml`"
+        + (f" and `preconditioner = \"{args.preconditioner}\"`" if args.preconditioner else "")
+        + "; N intervals per surface and N radial cells",
         "(2N x N quads sharp, (2N + 1) x N blunt: its loop's 2N + 1 wall points include the base), one thread per run.",
         "Far-field points evenly spaced in angle by wall-point index (`mesher/include/hymesh/mesh_generators.hpp`; the",
         "cells more than 2 chords from mid-chord stay within 4.1:1 at N 64-512, where spreading them by arc length made 404:1 and 858:1 at N 256 and 512).",

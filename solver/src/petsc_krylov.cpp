@@ -236,6 +236,11 @@ void KrylovSolver::Impl::setup_multigrid(PC pc, const BlockCsr& pattern) {
   }
   if (!levels.empty() && !row_weights.empty()) weighted_restriction = create_interpolation(levels[0], row_weights);
   HYMESH_PETSC(PCSetType(pc, PCMG));
+  // PCMG smooths the finest level on the outer operator by default: here the matrix-free
+  // Jacobian, a residual evaluation per smoothing step (the M 0.8 solves on the N 64 and 128
+  // O-grids took more than twice as long). The V-cycle approximates the assembled matrix's
+  // inverse.
+  HYMESH_PETSC(PCSetUseAmat(pc, PETSC_FALSE));
   HYMESH_PETSC(PCMGSetLevels(pc, L, nullptr));
   HYMESH_PETSC(PCMGSetType(pc, PC_MG_MULTIPLICATIVE));
   HYMESH_PETSC(PCMGSetCycleType(pc, PC_MG_CYCLE_V));

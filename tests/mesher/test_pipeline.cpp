@@ -57,8 +57,8 @@ TEST(Pipeline, Naca0012FullHybridMeshIsValid) {
   // The stitch reaches angles a plain triangulation of staircase fronts would not guarantee.
   EXPECT_GT(r.carved.stitch.min_angle_deg, 5.0);
   EXPECT_EQ(r.carved.stitch.unforced, 0);
-  // Pruning (PipelineOptions::carve): no kept voxel stands alone in the gap. At the blunt
-  // trailing edge's corners a few tiny voxels used to be left enclosed by stitch triangles.
+  // Pruning (PipelineOptions::carve): no kept voxel stands alone in the gap. Without it a few
+  // tiny voxels at the blunt trailing edge's corners are left enclosed by stitch triangles.
   const Mesh& kept = r.carved.carved.kept;
   std::map<std::pair<Index, Index>, std::vector<Index>> by_edge;
   for (Index k = 0; k < kept.num_cells(); ++k) {
@@ -109,8 +109,8 @@ TEST(Pipeline, FrontSourcesMatchTheVoxelsToTheLayers) {
   // With sources along the viscous front, the voxels next to the front are about the size of the
   // front's edges; without them they follow the coarser geometry spacing (both meshes stay
   // valid). Measured on the voxel fronts around the airfoil (not the far-field one). (The
-  // stitch copes with either: since carving clears half a front edge around the fronts, the
-  // Steiner counts no longer tell the two apart.)
+  // stitch copes with either: carving clears half a front edge around the fronts, so the
+  // Steiner counts do not tell the two apart.)
   const Case c = read_case(std::string(HYMESH_SOURCE_DIR) + "/cases/naca0012");
   PipelineOptions without;
   without.front_sources = false;

@@ -456,11 +456,11 @@ SplitHeights split_layer_heights(int m, double ratio) {
 // With the first height and growth divided by m against 1 / m of the spacing, the aspect-ratio
 // rule ends the split stacks at the height of their unsplit neighbours; the grading along the
 // loop must keep that height. Graded in layer counts (m times the layers reach the same height
-// there) it cut the split stacks down where the factors change fast: at m = 4 and ratio 1.1 to
-// a tenth of the unsplit stacks' height (0.004 against 0.041), the step that the stitch of the
-// session-9 shock foot filled with slivers; graded in height, to 0.4 (the strips' cells at the
-// top of the fastest change still end at their angle limit). At the loop's gradation (1.04)
-// the split stacks stand as high as the unsplit ones.
+// there) it would cut the split stacks down where the factors change fast: at m = 4 and ratio
+// 1.1 to a tenth of the unsplit stacks' height (0.004 against 0.041), a step the stitch at a
+// shock foot fills with slivers; graded in height, to 0.4 (the strips' cells at the top of the
+// fastest change still end at their angle limit). At the loop's gradation (1.04) the split
+// stacks stand as high as the unsplit ones.
 TEST(Viscous, SplitLayerFactorsKeepTheirNeighboursHeight) {
   const SplitHeights graded = split_layer_heights(2, 1.04);
   EXPECT_GT(graded.lowest_split, 0.8 * graded.lowest_unscaled);

@@ -45,7 +45,7 @@ TEST(FlowConfig, SolverKeysReachTheSolverOptions) {
 }
 
 TEST(FlowConfig, RetiredAndBadKeysAreErrorsNamingTheLine) {
-  // The keys of the frozen-limiter machinery the Newton-Krylov solver replaced.
+  // Keys of a frozen-limiter solver, which this one does not have: an old case file is told so.
   for (const char* key : {"cfl_max = 300.0", "limiter_refreshes = 8", "jacobian_reuse = 10", "venkat_k = 5.0",
                           "freeze_limiter_orders = 4.0", "cfl_max_end_game = 3000.0"}) {
     const std::string msg = error_of(std::string("mach = 0.8\n") + key + "\n");
