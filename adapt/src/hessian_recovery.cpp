@@ -46,7 +46,7 @@ CellDerivatives recover_derivatives(const Mesh& mesh, std::span<const double> ce
     if (!std::isfinite(cell_values[i]))
       throw InputError(fmt::format("cell {}", i / nf), "field value is not finite");
 
-  const NodeCells n2c = node_to_cells(mesh);
+  const NodeCells n2c = build_node_cells(mesh);
 
   std::vector<Vec2> centroid(nc);
   std::vector<Hessian> covariance(nc);

@@ -205,7 +205,7 @@ namespace {
 std::vector<double> limited_gradients(const Mesh& mesh, std::span<const double> values, int k,
                                       std::span<const Vec2> centroid) {
   const Index nc = mesh.num_cells();
-  const NodeCells n2c = node_to_cells(mesh);
+  const NodeCells n2c = build_node_cells(mesh);
   std::vector<char> seen(nc, 0);
   std::vector<Index> ring;
   std::vector<double> grad(static_cast<std::size_t>(nc) * k * 2, 0.0);

@@ -35,26 +35,11 @@ Mesh mixed_mesh() {
 
 }  // namespace
 
-// node_to_cells lists, for every node, exactly the cells that use it, in increasing order.
-TEST(CellRings, NodeToCellsIsTheInverseOfTheCells) {
-  const Mesh m = mixed_mesh();
-  const NodeCells n2c = node_to_cells(m);
-  ASSERT_EQ(n2c.offsets.size(), static_cast<std::size_t>(m.num_points()) + 1);
-  ASSERT_EQ(n2c.cells.size(), m.cell_nodes.size());
-  std::vector<std::vector<Index>> want(static_cast<std::size_t>(m.num_points()));
-  for (Index c = 0; c < m.num_cells(); ++c)
-    for (Index v : m.cell(c)) want[v].push_back(c);
-  for (Index v = 0; v < m.num_points(); ++v) {
-    const std::vector<Index> got(n2c.cells.begin() + n2c.offsets[v], n2c.cells.begin() + n2c.offsets[v + 1]);
-    EXPECT_EQ(got, want[v]) << "node " << v;
-  }
-}
-
 // The ring of c is every other cell sharing a node with c, each once; `seen` is left all zero,
 // and a ring is appended after what `ring` already holds.
 TEST(CellRings, VertexRingIsEveryOtherCellSharingANode) {
   const Mesh m = mixed_mesh();
-  const NodeCells n2c = node_to_cells(m);
+  const NodeCells n2c = build_node_cells(m);
   std::vector<char> seen(static_cast<std::size_t>(m.num_cells()), 0);
   for (Index c = 0; c < m.num_cells(); ++c) {
     std::set<Index> want;
@@ -80,7 +65,7 @@ TEST(CellRings, InteriorQuadHasEightNeighbours) {
   const Mesh m = rectangle_quads(g);
   std::vector<char> seen(9, 0);
   std::vector<Index> ring;
-  vertex_ring(m, node_to_cells(m), 4, seen, ring);
+  vertex_ring(m, build_node_cells(m), 4, seen, ring);
   std::sort(ring.begin(), ring.end());
   EXPECT_EQ(ring, (std::vector<Index>{0, 1, 2, 3, 5, 6, 7, 8}));
 }

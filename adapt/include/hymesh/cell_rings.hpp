@@ -1,17 +1,12 @@
 #pragma once
-// Neighbourhoods of cells for reconstruction stencils: the cells around each node (CSR) and the
-// vertex ring of a cell (every other cell sharing a node with it).
+// Neighbourhoods of cells for reconstruction stencils: the vertex ring of a cell (every other
+// cell sharing a node with it), from the cells around each node (adjacency.hpp).
 #include <vector>
 
+#include "hymesh/adjacency.hpp"
 #include "hymesh/mesh.hpp"
 
 namespace hymesh {
-
-struct NodeCells {
-  std::vector<Index> offsets;  // size num_points + 1
-  std::vector<Index> cells;
-};
-NodeCells node_to_cells(const Mesh& mesh);
 
 // Appends to `ring` the cells sharing a node with `c`, other than c, each once. `seen` has one
 // entry per cell, all zero on entry, and is left all zero.

@@ -9,7 +9,7 @@
 #include "hymesh/predicates.hpp"
 #include "hymesh/segment_tree.hpp"
 #include "core/point_key.hpp"
-#include "core/adjacency.hpp"
+#include "hymesh/adjacency.hpp"
 #include "core/edge_key.hpp"
 #include "core/cell_split.hpp"
 
@@ -171,7 +171,7 @@ Mesh assemble_mesh(std::span<const Mesh* const> parts, const AssembleOptions& op
   // way counts as used). Cells around each node (CSR) make this one scan of a few cells per edge
   // instead of hashing every edge; edge i of cell c is flagged at cell_offsets[c] + i.
   const Index nc = out.num_cells();
-  const detail::NodeCells around = detail::build_node_cells(out);
+  const NodeCells around = build_node_cells(out);
   std::vector<char> open(out.cell_nodes.size(), 0);
 #pragma omp parallel for schedule(static, 4096)
   for (Index c = 0; c < nc; ++c) {

@@ -12,7 +12,7 @@
 #include "hymesh/error.hpp"
 #include "hymesh/predicates.hpp"
 #include "hymesh/segment_tree.hpp"
-#include "core/adjacency.hpp"
+#include "hymesh/adjacency.hpp"
 #include "core/edge_key.hpp"
 
 namespace hymesh {

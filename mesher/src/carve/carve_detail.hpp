@@ -10,7 +10,7 @@
 
 #include "hymesh/carve.hpp"
 #include "hymesh/mesh.hpp"
-#include "core/adjacency.hpp"
+#include "hymesh/adjacency.hpp"
 
 namespace hymesh::detail {
 

@@ -1,13 +1,14 @@
 #pragma once
-// The cells around each node of a mesh (CSR), the one builder of the stages that look up a
-// node's cells (carving's edge adjacency, assembly's open edges).
+// The cells around each node of a mesh (CSR): the one builder for everything that looks up a
+// node's cells (carving's edge adjacency, assembly's open edges, the adaptation's vertex rings
+// and transfer stencils).
 #include <cstddef>
 #include <span>
 #include <vector>
 
 #include "hymesh/mesh.hpp"
 
-namespace hymesh::detail {
+namespace hymesh {
 
 struct NodeCells {
   // Per node v, entries offsets[v] .. offsets[v + 1] of `cells`: the cells having v, in cell
@@ -48,4 +49,4 @@ inline NodeCells build_node_cells(const Mesh& mesh) {
   return build_node_cells(mesh, [](Index, Index, std::span<const Index>, Index) {});
 }
 
-}  // namespace hymesh::detail
+}  // namespace hymesh
