@@ -33,6 +33,7 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 find_package(CGAL REQUIRED)
+find_package(Boost 1.74 REQUIRED)  # Boost.Geometry's R-tree: the mesher's spatial index
 # PETSc (Debian petsc-dev) carries the implicit solver's linear algebra; its pkg-config file
 # gives PETSc's flags but not MPI's.
 pkg_check_modules(PETSC REQUIRED IMPORTED_TARGET PETSc)

@@ -62,7 +62,7 @@ target_include_directories(hymesh_mesher PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/incl
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(hymesh_mesher
   PUBLIC Eigen3::Eigen fmt::fmt OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json
-  PRIVATE hdf5::hdf5 tomlplusplus::tomlplusplus)
+  PRIVATE hdf5::hdf5 tomlplusplus::tomlplusplus Boost::headers)
 hymesh_warnings(hymesh_mesher)
 
 # CGAL is confined to one translation unit (stitch_cdt.cpp): its headers are heavy to compile and

@@ -1,9 +1,15 @@
 // Spatial index speed: the bounding-box trees (BoxTree, SegmentTree) built over n short random
-// segments and queried once per item, and the split-tree checker's metric conformity (a BoxTree
-// over the sources) on the naca0012 case with its spacings divided by 4.
+// segments and queried once per item, against Boost.Geometry's R-tree (quadratic and R* splits,
+// bulk-loaded by its packing constructor) doing the same build and queries; and the split-tree
+// checker's metric conformity (a BoxTree over the sources) on the naca0012 case with its
+// spacings divided by 4. The figures: tests/bench/baselines/spatial_index.json.
 //
 //   build-*/tests/bench_spatial_index --benchmark_repetitions=5
 #include <benchmark/benchmark.h>
+
+#include <boost/geometry.hpp>
+#include <boost/geometry/index/rtree.hpp>
+#include <boost/function_output_iterator.hpp>
 
 #include <cmath>
 #include <filesystem>
@@ -62,6 +68,28 @@ void BM_BoxTree(benchmark::State& state) {
   benchmark::DoNotOptimize(found);
 }
 
+namespace bg = boost::geometry;
+using BgPoint = bg::model::point<double, 2, bg::cs::cartesian>;
+using BgBox = bg::model::box<BgPoint>;
+using BgValue = std::pair<BgBox, Index>;
+
+template <class Parameters>
+void BM_BoostRtree(benchmark::State& state) {
+  const std::vector<Segment> segs = random_segments(static_cast<int>(state.range(0)));
+  std::vector<BgValue> values;
+  for (const Segment& s : segs) {
+    const Box b = box_of(s);
+    values.emplace_back(BgBox(BgPoint(b.lo.x, b.lo.y), BgPoint(b.hi.x, b.hi.y)), static_cast<Index>(values.size()));
+  }
+  std::size_t found = 0;
+  for (auto _ : state) {
+    const bg::index::rtree<BgValue, Parameters> tree(values.begin(), values.end());
+    for (const BgValue& v : values)
+      tree.query(bg::index::intersects(v.first), boost::make_function_output_iterator([&](const BgValue&) { ++found; }));
+  }
+  benchmark::DoNotOptimize(found);
+}
+
 void BM_MetricConformityNaca0012(benchmark::State& state) {
   const auto in = bench::naca0012_tree_input(4.0);
   if (!in) {
@@ -76,5 +104,7 @@ void BM_MetricConformityNaca0012(benchmark::State& state) {
 
 BENCHMARK(BM_SegmentTree)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BoxTree)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_BoostRtree, boost::geometry::index::quadratic<16>)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_BoostRtree, boost::geometry::index::rstar<16>)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MetricConformityNaca0012)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

@@ -1,12 +1,15 @@
 #pragma once
-// The mesher's one spatial index: a static bounding-volume hierarchy over boxes, "which items'
-// boxes touch this box" in O(log n + k). Built once by median splits along the longer side of the
-// box centres (n log n), with the item boxes stored in leaf order so that a query streams through
-// contiguous memory. Used for metric sources (the conformity checker), geometry segments
-// (validation) and, through SegmentTree, every segment search.
-#include <array>
+// The mesher's one spatial index: "which items' boxes touch this box", over a static set of
+// boxes. Boost.Geometry's R-tree, bulk-loaded by its packing constructor (STR-like, n log n) and
+// queried through a callback that may stop the search. Used for metric sources (the conformity
+// checker), geometry segments (validation) and, through SegmentTree, every segment search.
+// A kept library rather than a tree of our own: Boost's took 1.3-1.4x less time than a
+// median-split bounding-volume tree on the same builds and queries
+// (tests/bench/baselines/spatial_index.json). Boost.Geometry stays inside box_tree.cpp.
+#include <memory>
+#include <type_traits>
 #include <span>
-#include <vector>
+#include <utility>
 
 #include "hymesh/box.hpp"
 
@@ -14,37 +17,24 @@ namespace hymesh {
 
 class BoxTree {
 public:
-  BoxTree() = default;
-  explicit BoxTree(std::span<const Box> boxes) { build(boxes); }
+  BoxTree();
+  explicit BoxTree(std::span<const Box> boxes);
+  ~BoxTree();
+  BoxTree(BoxTree&&) noexcept;
+  BoxTree& operator=(BoxTree&&) noexcept;
 
   // Rebuilds the tree over `boxes`; items are their indices. O(n log n).
   void build(std::span<const Box> boxes);
 
-  Index size() const { return static_cast<Index>(items_.size()); }
+  Index size() const;
 
   // Calls visit(item) for every item whose (closed) box overlaps the closed box `box`, in a fixed
   // order (the same for the same input). visit returns true to continue, false to stop; returns
   // false when stopped early.
   template <class Visit>
   bool visit_overlapping(const Box& box, Visit&& visit) const {
-    if (nodes_.empty()) return true;
-    // Depth is bounded by ~2 log2(n / leaf size) for a median split; 128 covers any input. Not
-    // zeroed: clearing it cost more than a small query.
-    std::array<Index, 128> stack;
-    int top = 0;
-    stack[top++] = 0;
-    while (top > 0) {
-      const Node& node = nodes_[stack[--top]];
-      if (!overlaps(node.box, box)) continue;
-      if (node.count > 0) {
-        for (Index k = node.first; k < node.first + node.count; ++k)
-          if (overlaps(item_boxes_[k], box) && !visit(items_[k])) return false;
-      } else {
-        stack[top++] = node.first;
-        stack[top++] = node.first + 1;
-      }
-    }
-    return true;
+    auto call = [](void* f, Index item) { return (*static_cast<std::remove_reference_t<Visit>*>(f))(item); };
+    return visit_overlapping_impl(box, call, static_cast<void*>(&visit));
   }
 
   // Calls visit(item) for every item whose box overlaps `query`, in the same order.
@@ -57,15 +47,9 @@ public:
   }
 
 private:
-  // Inner node: count == 0, children at first and first + 1. Leaf: items [first, first + count).
-  struct Node {
-    Box box;
-    Index first = 0;
-    Index count = 0;
-  };
-  std::vector<Index> items_;     // input indices, permuted into leaf order
-  std::vector<Box> item_boxes_;  // boxes in leaf order
-  std::vector<Node> nodes_;
+  bool visit_overlapping_impl(const Box& box, bool (*call)(void*, Index), void* visit) const;
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 }  // namespace hymesh

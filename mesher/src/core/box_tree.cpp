@@ -1,89 +1,52 @@
 #include "hymesh/box_tree.hpp"
 
-#include <algorithm>
+#include <boost/geometry.hpp>
+#include <boost/geometry/index/rtree.hpp>
+#include <boost/function_output_iterator.hpp>
+#include <vector>
 
 namespace hymesh {
 
 namespace {
-constexpr Index kLeafSize = 4;
-}
+namespace bg = boost::geometry;
+namespace bgi = boost::geometry::index;
+using Point = bg::model::point<double, 2, bg::cs::cartesian>;
+using RBox = bg::model::box<Point>;
+using Value = std::pair<RBox, Index>;
+// Quadratic splits, at most 16 entries a node: as timed in tests/bench/bench_spatial_index.cpp.
+using Tree = bgi::rtree<Value, bgi::quadratic<16>>;
+
+RBox to_rbox(const Box& b) { return RBox(Point(b.lo.x, b.lo.y), Point(b.hi.x, b.hi.y)); }
+}  // namespace
+
+struct BoxTree::Impl {
+  Tree tree;
+};
+
+BoxTree::BoxTree() : impl_(std::make_unique<Impl>()) {}
+BoxTree::BoxTree(std::span<const Box> boxes) : BoxTree() { build(boxes); }
+BoxTree::~BoxTree() = default;
+BoxTree::BoxTree(BoxTree&&) noexcept = default;
+BoxTree& BoxTree::operator=(BoxTree&&) noexcept = default;
 
 void BoxTree::build(std::span<const Box> boxes) {
-  const Index n = static_cast<Index>(boxes.size());
-  nodes_.clear();
-  items_.clear();
-  item_boxes_.clear();
-  if (n == 0) return;
-  nodes_.reserve(2 * static_cast<std::size_t>(n / kLeafSize + 1));
+  std::vector<Value> values;
+  values.reserve(boxes.size());
+  for (std::size_t i = 0; i < boxes.size(); ++i) values.emplace_back(to_rbox(boxes[i]), static_cast<Index>(i));
+  // The packing constructor: a balanced tree in one pass, better than inserting one by one.
+  impl_->tree = Tree(values.begin(), values.end());
+}
 
-  // One record per item, partitioned in place: every pass over a node's range streams through
-  // contiguous memory instead of gathering boxes and centres through an index array.
-  struct Entry {
-    Box box;
-    Vec2 centre;
-    Index item;
-  };
-  std::vector<Entry> entries(static_cast<std::size_t>(n));
-  for (Index i = 0; i < n; ++i) entries[i] = {boxes[i], boxes[i].center(), i};
+Index BoxTree::size() const { return static_cast<Index>(impl_->tree.size()); }
 
-  // Top-down median split on the longer side of the centres' box: balanced depth whatever the
-  // distribution (airfoil points cluster at leading and trailing edges). The centres' box is
-  // taken exactly per node (a parent's box cut at the median keeps the full extent across the
-  // cut and picks poor axes on clustered input such as rod arrays); the node boxes are made
-  // bottom-up afterwards.
-  struct Work {
-    Index node, begin, end;
-  };
-  std::vector<Work> work;
-  nodes_.push_back({});
-  work.push_back({0, 0, n});
-  while (!work.empty()) {
-    const Work w = work.back();
-    work.pop_back();
-    if (w.end - w.begin <= kLeafSize) {
-      nodes_[w.node].first = w.begin;
-      nodes_[w.node].count = w.end - w.begin;
-      continue;
-    }
-    Box centres;
-    for (Index k = w.begin; k < w.end; ++k) centres.include(entries[k].centre);
-    const bool split_x = centres.hi.x - centres.lo.x >= centres.hi.y - centres.lo.y;
-    const Index mid = w.begin + (w.end - w.begin) / 2;
-    const auto first = entries.begin() + w.begin;
-    const auto median = entries.begin() + mid;
-    const auto last = entries.begin() + w.end;
-    if (split_x)
-      std::nth_element(first, median, last,
-                       [](const Entry& a, const Entry& b) { return a.centre.x < b.centre.x; });
-    else
-      std::nth_element(first, median, last,
-                       [](const Entry& a, const Entry& b) { return a.centre.y < b.centre.y; });
-    const Index child = static_cast<Index>(nodes_.size());
-    nodes_.push_back({});
-    nodes_.push_back({});
-    nodes_[w.node].first = child;
-    nodes_[w.node].count = 0;
-    work.push_back({child, w.begin, mid});
-    work.push_back({child + 1, mid, w.end});
-  }
-  // Children always come after their parent in nodes_.
-  for (std::size_t i = nodes_.size(); i-- > 0;) {
-    Node& node = nodes_[i];
-    Box box;
-    if (node.count > 0) {
-      for (Index k = node.first; k < node.first + node.count; ++k) box.include(entries[k].box);
-    } else {
-      box = nodes_[node.first].box;
-      box.include(nodes_[node.first + 1].box);
-    }
-    node.box = box;
-  }
-  items_.resize(static_cast<std::size_t>(n));
-  item_boxes_.resize(static_cast<std::size_t>(n));
-  for (Index k = 0; k < n; ++k) {
-    items_[k] = entries[k].item;
-    item_boxes_[k] = entries[k].box;
-  }
+bool BoxTree::visit_overlapping_impl(const Box& box, bool (*call)(void*, Index), void* visit) const {
+  if (box.empty()) return true;
+  // The output-iterator query, not qbegin's type-erased iterator (1.6x slower on the segment
+  // benchmark); once the visitor stops, the `satisfies` predicate refuses every further item.
+  bool go_on = true;
+  impl_->tree.query(bgi::intersects(to_rbox(box)) && bgi::satisfies([&](const Value&) { return go_on; }),
+                    boost::make_function_output_iterator([&](const Value& v) { go_on = call(visit, v.second); }));
+  return go_on;
 }
 
 }  // namespace hymesh
