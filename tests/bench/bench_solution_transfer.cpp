@@ -1,8 +1,9 @@
 // Solution transfer between the graded hybrid meshes of the adaptation loop (run:
 // build-*/tests/bench_solution_transfer). The meshes are NACA 0012 hybrid meshes of the uniform
 // family (adapt/uniform_refinement.hpp): level 1 (~20k cells), 2 (~78k) and 4 (~300k), cells
-// from 1e-5 to 10 chords in a 200-chord domain, the grading that defeated the first locator (a
-// uniform bucket grid: 28 s for a 60k-cell transfer). Target: well under 1 s at 1e5 cells.
+// from 1e-5 to 10 chords in a 200-chord domain, the grading that defeats a uniform bucket grid
+// (28 s for a 60k-cell transfer). Target: well under 1 s at 1e5 cells. The figures:
+// tests/bench/baselines/solution_transfer.json.
 #include <benchmark/benchmark.h>
 
 #include <filesystem>

@@ -10,10 +10,12 @@
 // to the query point, and a walk across cell faces from there, each step leaving the cell
 // through an edge that has the point strictly on its outer side (orient2d, exact), ends in the
 // containing cell (exact point-in-polygon test: winding number with orient2d, a point on an
-// edge counting as inside). A uniform bucket grid was the first locator: over the graded
-// meshes of the loop (cells from 1e-4 to 10 chords in a 200-chord domain) one bucket near the
-// airfoil held thousands of cells, and a 60k-cell transfer took 28 s. The walk starts a few
-// cells from its goal whatever the grading, so a query costs O(log n).
+// edge counting as inside). Not a uniform bucket grid: over the graded meshes of the loop
+// (cells from 1e-4 to 10 chords in a 200-chord domain) one bucket near the airfoil holds
+// thousands of cells (a 60k-cell transfer took 28 s that way). The walk starts a few cells from
+// its goal whatever the grading, so a query costs O(log n). The kd-tree is our own rather than
+// a nearest query of the spatial index (Boost.Geometry's R-tree, box_tree.hpp): with that query
+// the locator took 1.4-1.6x longer (tests/bench/baselines/solution_transfer.json).
 // Target centroids outside every source cell (the new mesh resolves a curved wall more finely
 // than the old one) take the nearest source cell's value without extrapolation.
 #include <span>
