@@ -44,6 +44,7 @@ struct SolveArgs {
   int threads = 0;
   std::optional<double> mach, alpha;
   std::optional<int> iterations;
+  std::optional<std::string> preconditioner;
   bool plots = true;
 };
 
@@ -60,7 +61,10 @@ MeshData solution_data(const Mesh& mesh, const std::vector<Conserved>& U, const 
 }
 
 void run_solve(const SolveArgs& a) {
-  FlowConfig cfg = read_flow_config(a.case_path);
+  std::vector<CaseOverride> overrides;
+  if (a.preconditioner)
+    overrides.push_back(CaseOverride::string("flow", "preconditioner", *a.preconditioner, "--preconditioner"));
+  FlowConfig cfg = read_flow_config(a.case_path, overrides);
   if (a.mach) cfg.mach = *a.mach;
   if (a.alpha) cfg.alpha_deg = *a.alpha;
   if (a.mach || a.alpha)
@@ -199,6 +203,8 @@ void register_solve(CLI::App& app) {
   cmd->add_option("--mach", a->mach, "override the case's Mach number");
   cmd->add_option("--alpha", a->alpha, "override the case's angle of attack (degrees)");
   cmd->add_option("--iterations", a->iterations, "override the iteration limit");
+  cmd->add_option("--preconditioner", a->preconditioner,
+                  "override the case's preconditioner: ilu, mg (agglomeration multigrid), asm, ...");
   cmd->add_flag("!--no-plots", a->plots, "skip the PNG plots");
   cmd->callback([a] { run_solve(*a); });
 }

@@ -4,7 +4,9 @@ hybrid cases, and writes the table of iterations, residual drop, time and forces
 solver/README.md shows (between its <!-- convergence begin/end --> marks).
 
 Usage: /usr/bin/python3 scripts/studies/solver_convergence.py WORK [--hymesh BIN] [--jobs N]
-       [--only NAME ...] [--forms FORM ...] [--iterations N] [--no-readme]
+       [--only NAME ...] [--forms FORM ...] [--iterations N] [--preconditioner PC] [--no-readme]
+With --preconditioner (hymesh solve's option) the table goes between the marks
+<!-- convergence PC begin/end --> instead.
 Each run uses one thread; --jobs runs that many at a time (times are then per run, on a shared
 machine). WORK keeps every run's folder (report.json, residual.csv)."""
 import argparse
@@ -49,6 +51,8 @@ def one(args, name, case, mesh, form, work):
         cmd += ["--mesh", str(d / "mesh" / "mesh.h5")]
     if args.iterations:
         cmd += ["--iterations", str(args.iterations)]
+    if args.preconditioner:
+        cmd += ["--preconditioner", args.preconditioner]
     rc = run(cmd, d / "solve.log")
     rep = d / "solve" / "report.json"
     if not rep.exists():
@@ -80,6 +84,7 @@ def main():
     ap.add_argument("--only", nargs="*", default=None)
     ap.add_argument("--iterations", type=int, default=None)
     ap.add_argument("--forms", nargs="*", default=FORMS, help="output forms of the hybrid cases")
+    ap.add_argument("--preconditioner", default=None, help="every solve's preconditioner (default: the case's)")
     ap.add_argument("--no-readme", action="store_true")
     args = ap.parse_args()
     jobs = []
@@ -96,7 +101,8 @@ def main():
     if not args.no_readme:
         readme = ROOT / "solver/README.md"
         s = readme.read_text()
-        a, b = "<!-- convergence begin -->", "<!-- convergence end -->"
+        tag = f"convergence {args.preconditioner}" if args.preconditioner else "convergence"
+        a, b = f"<!-- {tag} begin -->", f"<!-- {tag} end -->"
         if a in s and b in s:
             s = s[: s.index(a) + len(a)] + "\n" + text + "\n" + s[s.index(b):]
             readme.write_text(s)

@@ -193,9 +193,9 @@ FlowConfig parse_flow_config(const std::string& text, const std::filesystem::pat
   return c;
 }
 
-FlowConfig read_flow_config(const std::filesystem::path& path) {
+FlowConfig read_flow_config(const std::filesystem::path& path, std::span<const CaseOverride> overrides) {
   const std::filesystem::path file = case_file_of(path);
-  return parse_flow_config(read_text_file(file, "case file"), file);
+  return parse_flow_config(read_text_file(file, "case file"), file, overrides);
 }
 
 EulerProblem make_problem(const FlowConfig& config, const FvGeometry& geometry) {

@@ -1,6 +1,7 @@
 #!/bin/bash
-# hymesh solve on a small generated ramp: outputs, restart from the written solution, and a clear
-# error (exit 1, no report) for a case whose boundary conditions miss a marker.
+# hymesh solve on a small generated ramp: outputs, restart from the written solution, the
+# preconditioner override, and clear errors (exit 1, no report) for an unknown preconditioner
+# and for a case whose boundary conditions miss a marker.
 set -euo pipefail
 HYMESH="$1"
 tmp=$(mktemp -d)
@@ -51,6 +52,24 @@ last, first = float(a[-1]["residual"]), float(b[0]["residual"])
 assert abs(first - last) <= 1e-9 * last, (first, last)
 assert abs(float(a[0]["residual"]) - first) > 1e-3 * first  # run 2 did start from run 1, not free stream
 PY
+# --preconditioner goes through the [flow] key's own check: mg solves (the same first residual
+# as run 1, the same free stream), an unknown name is an error naming the option.
+"$HYMESH" solve "$tmp" -o "$tmp/run_mg" --threads 1 --no-plots --iterations 5 --preconditioner mg || test $? -eq 3
+/usr/bin/python3 - "$tmp/run1/residual.csv" "$tmp/run_mg/residual.csv" <<'PY'
+import csv, sys
+a = list(csv.DictReader(open(sys.argv[1])))
+b = list(csv.DictReader(open(sys.argv[2])))
+assert len(b) == 6, len(b)
+assert abs(float(a[0]["residual"]) - float(b[0]["residual"])) <= 1e-12 * float(a[0]["residual"])
+assert float(b[-1]["residual"]) < float(b[0]["residual"])
+PY
+set +e
+msg=$("$HYMESH" solve "$tmp" -o "$tmp/run_bad" --no-plots --preconditioner magic 2>&1)
+rc=$?
+set -e
+test $rc -eq 1 || { echo "expected exit 1 for an unknown preconditioner, got $rc: $msg"; exit 1; }
+echo "$msg" | grep -q -- "--preconditioner" || { echo "message does not name the option: $msg"; exit 1; }
+test ! -e "$tmp/run_bad"
 # A marker without a boundary condition: exit 1, message naming it, no outputs.
 sed -i '/flow.boundary.top/,+1d' "$tmp/case.toml"
 set +e

@@ -49,8 +49,9 @@ struct FlowConfig {
 };
 
 // `path`: a case folder (its case.toml) or a .toml file. Throws InputError naming file:line for
-// a missing [flow] table, unknown keys, wrong types or values out of range.
-FlowConfig read_flow_config(const std::filesystem::path& path);
+// a missing [flow] table, unknown keys, wrong types or values out of range; `overrides` as in
+// parse_flow_config.
+FlowConfig read_flow_config(const std::filesystem::path& path, std::span<const CaseOverride> overrides = {});
 // `overrides` replace the text's values before any check (case_override.hpp).
 FlowConfig parse_flow_config(const std::string& text, const std::filesystem::path& file,
                              std::span<const CaseOverride> overrides = {});
