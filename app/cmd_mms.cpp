@@ -219,20 +219,20 @@ nlohmann::json level_json(int level, const MmsMeshResult& r, const MmsMeshResult
   return m;
 }
 
-// The log-log plots by scripts/plot_mms.py; false when the script is not found.
-bool plot_report(const MmsArgs& a, const fs::path& out) {
+// The log-log plots by scripts/plot_mms.py; a missing script or a failed plot is reported on
+// stderr.
+void plot_report(const MmsArgs& a, const fs::path& out) {
   const fs::path script = find_plot_script(a);
   if (!fs::exists(script)) {
     fmt::print(stderr, "mms: plot script {} not found (pass --plot-script); no PNG written\n",
                script.string());
-    return false;
+    return;
   }
   const std::string cmd = fmt::format("/usr/bin/python3 '{}' '{}' '{}'", script.string(),
                                       (out / "report.json").string(), out.string());
   if (std::system(cmd.c_str()) != 0) {
     fmt::print(stderr, "mms: plotting failed: {}\n", cmd);
   }
-  return true;
 }
 
 void run(const MmsArgs& a) {
@@ -295,7 +295,8 @@ void run(const MmsArgs& a) {
   fmt::print("{}", tables);
   fmt::print("wrote {} and {}\n", (out / "report.json").string(), (out / "table.md").string());
 
-  if (a.plot && !plot_report(a, out)) return;
+  // A missing plot script costs the pictures only: diverged solves are still reported below.
+  if (a.plot) plot_report(a, out);
   if (!failures.empty()) {
     std::string all;
     for (const auto& f : failures) all += "\n  " + f;
