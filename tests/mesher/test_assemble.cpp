@@ -11,6 +11,7 @@
 #include "hymesh/plot.hpp"
 #include "hymesh/stitch.hpp"
 #include "hymesh/validity.hpp"
+#include "png_image.hpp"
 #include "stitch_fixture.hpp"
 
 namespace hymesh {
@@ -188,23 +189,43 @@ TEST(Assemble, OuterLoopInsideTheBackgroundBox) {
 }
 
 TEST(Assemble, PicturesOfTheStitchedExample) {
-  // Pictures for people (region colours as in the thesis); written only when asked for.
-  const char* dir = std::getenv("HYMESH_PICTURE_DIR");
-  if (!dir) GTEST_SKIP() << "set HYMESH_PICTURE_DIR to write the pictures";
+  // Pictures for people (region colours as in the thesis), into HYMESH_PICTURE_DIR when it is
+  // set, else into a scratch folder: either way the assembled mesh is valid and every picture is
+  // a PNG of the asked size with the three regions' colours in it.
+  const char* asked = std::getenv("HYMESH_PICTURE_DIR");
+  const std::filesystem::path dir =
+      asked ? std::filesystem::path(asked) : std::filesystem::temp_directory_path() / "hymesh_assemble_pictures";
+  std::filesystem::create_directories(dir);
   for (bool steiner : {false, true}) {
     const ThreeParts p = three_parts(true, steiner);
     const Mesh* parts[] = {&p.rings.mesh, &p.carved.kept, &p.stitch.mesh};
     const Mesh m = assemble_mesh(parts);
+    EXPECT_TRUE(check_mesh(m).ok()) << (steiner ? "with" : "without") << " Steiner points";
     const std::string tag = steiner ? "steiner" : "plain";
-    std::printf("%s: stitch min angle %.2f deg, %d Steiner points, %d triangles\n", tag.c_str(),
-                p.stitch.min_angle_deg, p.stitch.num_steiner, p.stitch.mesh.num_cells());
     PlotOptions o;
     o.title = "stitched example (" + tag + "): viscous green, background red, stitch blue";
-    write_mesh_png(std::filesystem::path(dir) / ("assemble_" + tag + "_full.png"), m, o);
+    o.width = 800;
+    const auto full = dir / ("assemble_" + tag + "_full.png");
+    write_mesh_png(full, m, o);
     o.window = PlotWindow{0.2, 0.8, 0.1, 0.6};
     o.width = 1200;
-    write_mesh_png(std::filesystem::path(dir) / ("assemble_" + tag + "_zoom.png"), m, o);
+    const auto zoom = dir / ("assemble_" + tag + "_zoom.png");
+    write_mesh_png(zoom, m, o);
+    EXPECT_EQ(read_png(full).width, 800);
+    const RgbImage img = read_png(zoom);
+    EXPECT_EQ(img.width, 1200);
+    // Each region's fill is the dominant channel somewhere in the zoom.
+    bool green = false, red = false, blue = false;
+    for (int y = 0; y < img.height; y += 2)
+      for (int x = 0; x < img.width; x += 2) {
+        const auto c = img.pixel(x, y);
+        green = green || (c[1] > c[0] + 40 && c[1] > c[2] + 40);
+        red = red || (c[0] > c[1] + 40 && c[0] > c[2] + 40);
+        blue = blue || (c[2] > c[0] + 40 && c[2] > c[1] + 40);
+      }
+    EXPECT_TRUE(green && red && blue) << tag << ": green " << green << " red " << red << " blue " << blue;
   }
+  if (!asked) std::filesystem::remove_all(dir);
 }
 
 }  // namespace
