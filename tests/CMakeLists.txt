@@ -29,6 +29,9 @@ endfunction()
 hymesh_test_dir(mesher hymesh_mesher)
 # The exact predicates against CGAL's: the one test translation unit that compiles CGAL.
 target_link_libraries(test_predicates_cgal PRIVATE CGAL::CGAL)
+# GCC 12 with the sanitizers' -O2 reports CGAL's own Epic_converter (a default-constructed
+# Segment_2 returned in a pair, inlined into the exact do_intersect) as maybe uninitialized.
+target_compile_options(test_predicates_cgal PRIVATE -Wno-maybe-uninitialized)
 hymesh_test_dir(solver hymesh_solver)
 hymesh_test_dir(adapt hymesh_adapt)
 
