@@ -53,14 +53,10 @@ inline Primitive reconstruct(const Primitive& w, const PrimitiveGradient& gr, co
           w.v + phi[2] * dot(gr[2], d), w.p + std::max(phi[3] * dot(gr[3], d), floor_p)};
 }
 
-// Each variable's own free-stream size, the q_ref of the limiter's threshold (limiter.hpp). The
-// pressure scale is rho c^2 (= gamma p), not rho q^2 with the flow speed q: at M 3 that is 9
-// times larger, and a threshold on that scale exceeds the whole pressure field on coarse cells,
-// so the limiter lets the pressure undershoot ahead of a shock. Subsonic, q = c.
-std::array<double, 4> limiter_scale(const Primitive& ref) {
-  const double c = sound_speed(ref);
-  const double q = std::max(std::hypot(ref.u, ref.v), c);
-  return {ref.rho, q, q, ref.rho * c * c};
+// The velocity components' threshold scale (limiter.hpp): the free stream's max(|u|, c); c
+// alone when subsonic.
+double limiter_velocity_scale(const Primitive& ref) {
+  return std::max(std::hypot(ref.u, ref.v), sound_speed(ref));
 }
 
 }  // namespace
@@ -100,8 +96,8 @@ void compute_residual(const EulerProblem& problem, std::span<const Conserved> U,
     if (!disc.limiter) {
       std::fill(ws.phi.begin(), ws.phi.end(), LimiterValues{1.0, 1.0, 1.0, 1.0});
     } else {
-      venkatakrishnan_limiter(g, ws.W, ws.face_W, ws.grad, disc.limiter_threshold, limiter_scale(problem.reference),
-                              ws.phi);
+      venkatakrishnan_limiter(g, ws.W, ws.face_W, ws.grad, disc.limiter_threshold,
+                              limiter_velocity_scale(problem.reference), ws.phi);
     }
   }
 

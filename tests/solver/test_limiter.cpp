@@ -34,7 +34,7 @@ Limited limit(const Mesh& mesh, Primitive (*field)(Vec2), double kappa) {
   l.grad.resize(l.W.size());
   compute_gradients(build_lsq_gradient(l.g), l.W, l.face_W, l.grad);
   l.phi.resize(l.W.size());
-  venkatakrishnan_limiter(l.g, l.W, l.face_W, l.grad, kappa, {1.0, 1.0, 1.0, 1.0}, l.phi);
+  venkatakrishnan_limiter(l.g, l.W, l.face_W, l.grad, kappa, 1.0, l.phi);
   return l;
 }
 
@@ -136,18 +136,80 @@ TEST(Limiter, LargeThresholdLeavesTheReconstructionAlone) {
     for (int v = 0; v < 4; ++v) EXPECT_GT(l.phi[c][v], 1.0 - 1e-6) << c;
 }
 
-// The threshold is scaled by each variable's reference value: a variable whose reference is
-// large against its variation is not limited, the same variation with reference 1 is.
-TEST(Limiter, ThresholdScalesWithEachVariablesReference) {
+// The velocity threshold is scaled by the given velocity scale: velocity variations small
+// against it are not limited, the same variations with scale 1 are; density and pressure,
+// whose thresholds come from the cell's own values, are untouched.
+TEST(Limiter, VelocityThresholdScalesWithTheGivenScale) {
   const Limited l = limit(test::triangle_mesh(12), rough, 0.05);
   std::vector<LimiterValues> phi(l.W.size());
-  venkatakrishnan_limiter(l.g, l.W, l.face_W, l.grad, 0.05, {1e5, 1.0, 1.0, 1.0}, phi);
+  venkatakrishnan_limiter(l.g, l.W, l.face_W, l.grad, 0.05, 1e5, phi);
   double min_default = 1.0, min_scaled = 1.0;
   for (std::size_t c = 0; c < phi.size(); ++c) {
-    min_default = std::min(min_default, l.phi[c][0]);
-    min_scaled = std::min(min_scaled, phi[c][0]);
-    EXPECT_EQ(phi[c][1], l.phi[c][1]);  // other variables untouched
+    min_default = std::min(min_default, l.phi[c][1]);
+    min_scaled = std::min(min_scaled, phi[c][1]);
+    EXPECT_EQ(phi[c][0], l.phi[c][0]);
+    EXPECT_EQ(phi[c][3], l.phi[c][3]);
   }
   EXPECT_LT(min_default, 0.5);
   EXPECT_GT(min_scaled, 1.0 - 1e-6);
+}
+
+// The Euler equations are unchanged by scaling density and pressure together (velocity fixed),
+// and so is the limiter: the same rough flow at a millionth of the density and pressure (a
+// region near vacuum) is limited exactly as at unit scale. A threshold in free-stream units
+// would turn the limiter off there (phi -> 1), which this would catch.
+TEST(Limiter, DensityAndPressureScalingLeavesTheLimiterUnchanged) {
+  const Mesh mesh = test::polygon_mesh(12);
+  const Limited unit = limit(mesh, rough, 0.05);
+  const Limited thin = limit(mesh, +[](Vec2 x) {
+    Primitive w = rough(x);
+    w.rho *= 1e-6;
+    w.p *= 1e-6;
+    return w;
+  }, 0.05);
+  int limited = 0;
+  for (std::size_t c = 0; c < unit.phi.size(); ++c)
+    for (int v = 0; v < 4; ++v) {
+      EXPECT_NEAR(thin.phi[c][v], unit.phi[c][v], 1e-9) << "cell " << c << " variable " << v;
+      limited += unit.phi[c][v] < 0.9;
+    }
+  EXPECT_GT(limited, 20);
+}
+
+// Newton's method needs phi differentiable in the state. Here the gradient of one cell turns
+// through a full circle while its neighbours stay fixed, so the face that limits the cell most
+// changes several times. Where phi is smooth its second difference over a step h, divided by
+// h^2, tends to phi'' as h shrinks; at a kink (a plain minimum over faces switching face) it
+// grows like 1/h. So the largest scaled second difference must not grow when h is quartered.
+TEST(Limiter, SmoothAsTheLimitingFaceChanges) {
+  const Mesh mesh = test::quad_mesh(3);
+  const FvGeometry g = build_fv_geometry(mesh);
+  const Index c = 4;  // the centre cell: four face neighbours
+  std::vector<Primitive> W(9, Primitive{1.0, 0.0, 0.0, 1.0});
+  const double rho[9] = {1.0, 1.3, 1.0, 0.8, 1.0, 1.1, 1.0, 0.9, 1.0};
+  for (int i = 0; i < 9; ++i) W[i].rho = rho[i];
+  std::vector<Primitive> face_W(static_cast<std::size_t>(g.num_faces()), Primitive{1.0, 0.0, 0.0, 1.0});
+  std::vector<PrimitiveGradient> grad(9);
+  std::vector<LimiterValues> phi(9);
+  const double pi = std::acos(-1.0);
+  const auto phi_at = [&](double theta) {
+    grad[c][0] = Vec2{std::cos(theta), 0.6 * std::sin(theta)} * 2.5;
+    venkatakrishnan_limiter(g, W, face_W, grad, 0.05, 1.0, phi);
+    return phi[c][0];
+  };
+  const auto largest_second_difference = [&](int steps) {
+    const double h = 2.0 * pi / steps;
+    double worst = 0.0, lowest = 1.0;
+    for (int i = 0; i < steps; ++i) {
+      const double t = i * h;
+      const double p = phi_at(t);
+      lowest = std::min(lowest, p);
+      worst = std::max(worst, std::fabs(phi_at(t + h) - 2.0 * p + phi_at(t - h)) / (h * h));
+    }
+    EXPECT_LT(lowest, 0.8);  // the limiter acts along the way
+    return worst;
+  };
+  const double coarse = largest_second_difference(2000);
+  const double fine = largest_second_difference(8000);
+  EXPECT_LT(fine, 1.5 * coarse) << "coarse " << coarse << " fine " << fine;
 }

@@ -39,7 +39,7 @@ struct Discretization {
   FluxOptions flux;
   int order = 2;              // 1: piecewise constant; 2: MUSCL on primitive variables
   bool limiter = true;        // Venkatakrishnan (second order only)
-  double limiter_threshold = 0.05;  // kappa of limiter.hpp: eps = kappa q_ref
+  double limiter_threshold = 0.05;  // kappa of limiter.hpp: eps = kappa times the variable's scale
   GradientStencil stencil = GradientStencil::node;  // least-squares stencil (gradient.hpp)
   // Slip-wall faces as stencil points (their face state: the cell's pressure, normal velocity
   // removed). Off is more accurate at curved walls (see gradient.hpp) and lets NACA0012 on SU2's
