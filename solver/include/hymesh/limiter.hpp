@@ -30,16 +30,16 @@
 // within the neighbours' values as with the min, and is 7 times differentiable (r_f^8 is, at
 // r_f = 0 too). Where all n faces limit alike it multiplies r by n^(1/8), 1.19 on quads. It is
 // positive wherever every phi_f is: a soft minimum of the form 1 - (sum (1 - phi_f)^8)^(1/8)
-// reaches 0 when several faces limit strongly, and that clip at 0 was the next kink (ramp30's
-// mixed form then stalled at 4.7 orders with phi = 0 in the cell holding 86 % of the residual).
-
+// reaches 0 when several faces limit strongly, and its clip at 0 is another kink (with it
+// ramp30's mixed form stalls at 4.7 orders, phi = 0 in the cell holding 86 % of the residual).
+//
 // Why the cell's own density and pressure rather than the free stream's: the Euler equations
 // are unchanged by scaling density and pressure together, and so is this limiter, so that a
 // region far below the free-stream density (the dead water behind a step, an expansion towards
-// vacuum) is limited as the same flow would be at free-stream density. With a free-stream
-// threshold the limiter is off there: on cases/step_m2 the unlimited reconstruction drove the
-// density behind the step from 0.05 of the free stream's to 1e-7 at constant pressure, and the
-// solve stalled at 6 orders. Velocity keeps the free-stream scale: the components change sign
+// vacuum) is limited as the same flow would be at free-stream density. A free-stream threshold
+// turns the limiter off there: on cases/step_m2 the unlimited reconstruction drives the density
+// behind the step from 0.05 of the free stream's to 1e-7 at constant pressure, and the solve
+// stalls at 6 orders. Velocity keeps the free-stream scale: the components change sign
 // and have no scale of their own, and the scaling leaves velocity unchanged.
 #include <span>
 
