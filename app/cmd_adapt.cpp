@@ -48,7 +48,10 @@ void run_adapt(AdaptArgs a) {
   if (a.threads > 0) omp_set_num_threads(a.threads);
   const AdaptCaseSource source{a.case_path, a.flow, overrides(a), !a.run.plan.uniform_levels.empty()};
   a.run.out = a.out;
-  run_adapt_case(read_adapt_case(source), a.run);
+  AdaptCase c = read_adapt_case(source);
+  // Each loop of a several-loop body file is refined as a body of its own.
+  c.geometry = one_loop_per_body(std::move(c.geometry));
+  run_adapt_case(std::move(c), a.run);
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -140,4 +142,63 @@ TEST(CaseGeometry, LayerFactorsOfTheWrongLengthAreRefused) {
   }
   c.bodies[0].layer_scale = {1.0, 0.5, 0.25, 0.125};
   EXPECT_EQ(build_geometry(c).loops[1].layer_scale, c.bodies[0].layer_scale);
+}
+
+// A body file holding several loops gives several bodies, named after the body with -1, -2, ...
+// in file order, each placed as the body says and marked with its boundary.
+TEST(CaseGeometry, BodyFileOfSeveralLoopsGivesSeveralBodies) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "hymesh_test_two_loops";
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream os(dir / "pair.dat");
+    os << "0 0\n1 0\n1 1\n0 1\n\n3 0\n4 0\n4 1\n3 1\n";
+  }
+  const Case c = parse_case("[[body]]\nfile = \"pair.dat\"\nname = \"pair\"\ntranslation = [0, 10]\n"
+                            "boundary = \"hull\"\n",
+                            dir / "case.toml");
+  const Geometry g = build_geometry(c);
+  std::vector<const Loop*> bodies;
+  for (const Loop& l : g.loops)
+    if (!l.is_outer) bodies.push_back(&l);
+  ASSERT_EQ(bodies.size(), 2u);
+  EXPECT_EQ(bodies[0]->name, "body 'pair-1'");
+  EXPECT_EQ(bodies[1]->name, "body 'pair-2'");
+  EXPECT_EQ(bodies[1]->points.front(), (Vec2{3, 10}));
+  EXPECT_EQ(g.markers[bodies[1]->segment_marker.front()], "hull");
+  EXPECT_EQ(bodies[1]->source_line.front(), 6);
+  std::filesystem::remove_all(dir);
+}
+
+// one_loop_per_body splits a several-loop body file into bodies holding one loop each, named
+// as build_geometry names the loops, so that the geometry is the same either way.
+TEST(CaseGeometry, OneLoopPerBodySplitsSeveralLoopFiles) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "hymesh_test_one_loop_per_body";
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream os(dir / "pair.dat");
+    os << "0 0\n1 0\n1 1\n0 1\nsecond\n3 0\n4 0\n4 1\n3 1\n";
+  }
+  const Case c = parse_case("[[body]]\nfile = \"pair.dat\"\nfirst_height = 0.01\n", dir / "case.toml");
+  const Case split = one_loop_per_body(c);
+  ASSERT_EQ(split.bodies.size(), 2u);
+  EXPECT_EQ(split.bodies[0].name, "pair-1");
+  EXPECT_EQ(split.bodies[1].name, "pair-2");
+  ASSERT_TRUE(split.bodies[1].loop.has_value());
+  EXPECT_EQ(split.bodies[1].loop->points.front(), (Vec2{3, 0}));
+  EXPECT_EQ(split.bodies[1].first_height, 0.01);
+  const Geometry a = build_geometry(c), b = build_geometry(split);
+  ASSERT_EQ(a.loops.size(), b.loops.size());
+  for (std::size_t k = 0; k < a.loops.size(); ++k) {
+    EXPECT_EQ(a.loops[k].name, b.loops[k].name);
+    EXPECT_EQ(a.loops[k].points, b.loops[k].points);
+  }
+  Case factors = c;
+  factors.bodies[0].layer_scale.assign(4, 1.0);
+  try {
+    (void)one_loop_per_body(factors);
+    ADD_FAILURE() << "factors for a several-loop file were accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("pair.dat"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove_all(dir);
 }

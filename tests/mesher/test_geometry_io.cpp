@@ -114,3 +114,57 @@ TEST(GeometryIo, BadFilesNameFileAndLine) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/airfoil.dat"), std::string::npos);
   }
 }
+
+// Two squares separated by a blank line are two loops, each with its own closure marker and the
+// file lines of its points; a comment-only line and blank lines before the first point or
+// after the last separate nothing.
+TEST(GeometryIo, BlankLineSeparatesLoops) {
+  const std::string text =
+      "\n# two squares\n0 0\n1 0\n# still the first\n1 1\n0 1\n0 0\n\n\n3 0\n4 0 lid\n4 1\n3 1\n\n";
+  const LoopFile f = parse_loop_file(text, "two.dat");
+  EXPECT_EQ(f.format, LoopFileFormat::plain);
+  ASSERT_EQ(f.loops.size(), 2u);
+  EXPECT_EQ(f.loops[0].points.size(), 4u);
+  EXPECT_TRUE(f.loops[0].closure_marker);
+  EXPECT_EQ(f.loops[0].lines, (std::vector<long>{3, 4, 6, 7}));
+  ASSERT_EQ(f.loops[1].points.size(), 4u);
+  EXPECT_FALSE(f.loops[1].closure_marker);
+  EXPECT_EQ(f.loops[1].points[0], (Vec2{3, 0}));
+  EXPECT_EQ(f.loops[1].lines.front(), 11);
+  // A boundary name holds within its loop only.
+  EXPECT_EQ(f.loops[1].segment_names, (std::vector<std::string>{"", "lid", "lid", "lid"}));
+  EXPECT_EQ(f.loops[0].segment_names, (std::vector<std::string>(4, "")));
+}
+
+// A name line between point lines starts the next loop; the first line is still the file's
+// title, and a blank line right after a name separates nothing.
+TEST(GeometryIo, NameLinesSeparateLoops) {
+  const std::string text = "main element\n0 0\n1 0\n1 1\nflap\n\n2 0\n3 0\n3 1\nslat 2\n-1 0\n-0.5 0\n-0.5 1\n";
+  const LoopFile f = parse_loop_file(text, "three.dat");
+  EXPECT_EQ(f.format, LoopFileFormat::selig);
+  EXPECT_EQ(f.title, "main element");
+  ASSERT_EQ(f.loops.size(), 3u);
+  for (const RawLoop& l : f.loops) EXPECT_EQ(l.points.size(), 3u);
+  EXPECT_EQ(f.loops[1].lines.front(), 7);
+  EXPECT_EQ(f.loops[2].points.front(), (Vec2{-1, 0}));
+}
+
+// One loop stays one loop: the shipped single-loop files and a Lednicer file, whose blank lines
+// separate its surfaces, not loops.
+TEST(GeometryIo, SingleLoopFilesStayOneLoop) {
+  for (const char* name : {"naca0012/naca0012_blunt.dat", "rae2822/rae2822.dat", "ramp30/channel.dat",
+                           "30p30n/30p30n_main.dat"})
+    EXPECT_EQ(read_loop_file(kCases + name).loops.size(), 1u) << name;
+  EXPECT_EQ(parse_loop_file("TEST\n3. 3.\n\n0 0\n0.5 0.1\n1 0\n\n0 0\n0.5 -0.08\n1 0\n", "l.dat").loops.size(), 1u);
+}
+
+// The errors of a several-loop file name the file and the line: a bad point in the second loop,
+// a name line with no points after it (followed by another name, or at the end of the file).
+TEST(GeometryIo, SeveralLoopErrorsNameFileAndLine) {
+  std::string e = error_of("0 0\n1 0\n0 1\n\n5 5\n6 x\n5 6\n");
+  EXPECT_NE(e.find("bad.dat:6: 'x' is not a number"), std::string::npos) << e;
+  e = error_of("0 0\n1 0\n0 1\nflap\nslat\n5 5\n6 5\n5 6\n");
+  EXPECT_NE(e.find("bad.dat:5: expected 'x y' after the loop name 'flap' of line 4"), std::string::npos) << e;
+  e = error_of("0 0\n1 0\n0 1\nflap\n");
+  EXPECT_NE(e.find("bad.dat:4: the loop named 'flap' has no points"), std::string::npos) << e;
+}

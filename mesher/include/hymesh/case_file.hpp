@@ -111,6 +111,12 @@ Geometry build_geometry(const Case& c);
 // else those of its file.
 LoopFile body_loops(const CaseBody& b);
 LoopFile outer_loops(const OuterBoundary& o);
+// The case with each [[body]] whose file holds several loops replaced by one body per loop,
+// named NAME-1, NAME-2, ... in file order, each holding its loop (CaseBody::loop) with the
+// [[body]]'s placement, boundary and layers; other bodies as they are. For the adaptation loop,
+// which refines each body's single loop. Reads the files (InputError naming file:line); a body
+// with per-point factors and several loops is an InputError naming its file.
+Case one_loop_per_body(Case c);
 // The reference length: c.chord, else the x-extent of the bodies of `g`.
 double case_chord(const Case& c, const Geometry& g);
 

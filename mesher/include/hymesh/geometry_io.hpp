@@ -1,7 +1,7 @@
 #pragma once
 // Readers for geometry loop files, as people have them.
 //
-// One point per line, `#` starts a comment, blank lines are ignored, commas count as spaces:
+// One point per line, `#` starts a comment, commas count as spaces:
 //  - plain:    `x y` lines. A last point equal to the first is a closure marker, not a segment.
 //  - selig:    a name line, then `x y` lines (trailing edge -> upper -> leading edge -> lower ->
 //              trailing edge), closure marker as for plain.
@@ -15,6 +15,10 @@
 //  - segments: `x0 y0 x1 y1 [name]` lines, each one directed segment, in any order; they are
 //              chained into closed loops (chain_segments), which reports gaps and segments whose
 //              direction disagrees with their neighbours'.
+// Several loops in one point file (plain, selig, boundary names): a blank line, or a name line
+// (one that does not start with a number), between two point lines ends one loop and starts the
+// next; blank lines before the first point or right after a name line separate nothing, and
+// comment-only lines are not blank. A name line with no points after it is an error.
 // The format is detected from the content. Errors are InputError naming file:line.
 #include <filesystem>
 #include <string>
@@ -41,7 +45,7 @@ struct LoopFile {
   std::string path;   // as given, for messages
   std::string title;  // the name line, when there is one
   LoopFileFormat format = LoopFileFormat::plain;
-  std::vector<RawLoop> loops;  // one, except for segment files holding several loops
+  std::vector<RawLoop> loops;  // in file order (segment files: in the order chained)
 };
 
 LoopFile read_loop_file(const std::filesystem::path& path);

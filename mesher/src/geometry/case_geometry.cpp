@@ -37,6 +37,31 @@ LoopFile held_or_read(const std::optional<RawLoop>& loop, const std::filesystem:
 LoopFile body_loops(const CaseBody& b) { return held_or_read(b.loop, b.file); }
 LoopFile outer_loops(const OuterBoundary& o) { return held_or_read(o.loop, o.file); }
 
+Case one_loop_per_body(Case c) {
+  std::vector<CaseBody> bodies;
+  for (CaseBody& b : c.bodies) {
+    if (b.loop) {
+      bodies.push_back(std::move(b));
+      continue;
+    }
+    LoopFile f = read_loop_file(b.file);
+    if (f.loops.size() == 1) {
+      bodies.push_back(std::move(b));
+      continue;
+    }
+    if (!b.layer_scale.empty() || !b.first_height_scale.empty())
+      throw InputError(b.file.string(), fmt::format("per-point layer factors for a file of {} loops", f.loops.size()));
+    for (std::size_t k = 0; k < f.loops.size(); ++k) {
+      CaseBody one = b;
+      one.name = fmt::format("{}-{}", b.name, k + 1);
+      one.loop = std::move(f.loops[k]);
+      bodies.push_back(std::move(one));
+    }
+  }
+  c.bodies = std::move(bodies);
+  return c;
+}
+
 double case_chord(const Case& c, const Geometry& g) {
   if (c.chord) return *c.chord;
   Box b;
@@ -51,8 +76,9 @@ Geometry build_geometry(const Case& c) {
   for (const CaseBody& b : c.bodies) {
     const LoopFile f = body_loops(b);
     for (std::size_t k = 0; k < f.loops.size(); ++k) {
+      // A file of several loops holds several bodies: name-1, name-2, ... in file order.
       const std::string name = f.loops.size() == 1 ? fmt::format("body '{}'", b.name)
-                                                   : fmt::format("body '{}' loop {}", b.name, k);
+                                                   : fmt::format("body '{}-{}'", b.name, k + 1);
       Loop l = loop_from_raw(f.loops[k], b.file.string(), name, b.boundary, g);
       const double t = b.rotation_deg * (M_PI / 180.0), ct = std::cos(t), st = std::sin(t);
       for (Vec2& p : l.points) {

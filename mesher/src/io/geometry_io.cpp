@@ -27,6 +27,7 @@ struct Line {
   long number = 0;
   std::vector<std::string_view> tokens;
   std::string_view text;
+  bool after_blank = false;  // a blank line (not a comment) comes between it and the previous one
 };
 
 bool parse_number(std::string_view s, double& v) {
@@ -41,12 +42,14 @@ std::vector<Line> split_lines(std::string_view text) {
   std::vector<Line> out;
   long number = 0;
   std::size_t pos = 0;
+  bool blank = false;
   while (pos <= text.size()) {
     std::size_t eol = text.find('\n', pos);
     if (eol == std::string_view::npos) eol = text.size();
     std::string_view line = text.substr(pos, eol - pos);
     ++number;
     pos = eol + 1;
+    if (line.find_first_not_of(" \t\r") == std::string_view::npos) blank = true;
     if (const std::size_t hash = line.find('#'); hash != std::string_view::npos)
       line = line.substr(0, hash);
     Line l;
@@ -65,6 +68,8 @@ std::vector<Line> split_lines(std::string_view text) {
     }
     if (!l.tokens.empty()) {
       l.text = line;
+      l.after_blank = blank;
+      blank = false;
       out.push_back(std::move(l));
     }
     if (eol == text.size()) break;
@@ -123,6 +128,50 @@ RawLoop read_points(const std::vector<Line>& lines, std::size_t first, std::size
     loop.segment_names.push_back(current);
   }
   return loop;
+}
+
+bool is_name_line(const Line& l) {
+  double v;
+  return !parse_number(l.tokens[0], v);
+}
+
+// The point lines from `first` on as loops: a blank line, or a name line (one not starting with
+// a number), ends one loop and starts the next. A name line with no point line after it is an
+// error naming it; `title_line` is the file's first line when it names the first loop.
+std::vector<RawLoop> read_point_loops(const std::vector<Line>& lines, std::size_t first, const Line* title_line,
+                                      const std::string& path) {
+  std::vector<RawLoop> loops;
+  const Line* name = title_line;  // the name line of the loop being read, if any
+  std::size_t start = first;
+  auto close = [&](std::size_t end) {
+    if (start == end) {
+      if (name && end < lines.size())
+        throw InputError(file_line(path, lines[end].number),
+                         fmt::format("expected 'x y' after the loop name '{}' of line {}, got '{}'", name->text,
+                                     name->number, lines[end].text));
+      if (name)
+        throw InputError(file_line(path, name->number),
+                         fmt::format("the loop named '{}' has no points after it", name->text));
+      return;
+    }
+    RawLoop loop = read_points(lines, start, end, path);
+    drop_closure_marker(loop);
+    loops.push_back(std::move(loop));
+  };
+  for (std::size_t k = first; k < lines.size(); ++k) {
+    const Line& l = lines[k];
+    if (is_name_line(l)) {
+      close(k);
+      name = &l;
+      start = k + 1;
+    } else if (l.after_blank && k > start) {
+      close(k);
+      name = nullptr;
+      start = k;
+    }
+  }
+  close(lines.size());
+  return loops;
 }
 
 }  // namespace
@@ -227,9 +276,7 @@ LoopFile parse_loop_file(std::string_view text, const std::string& path) {
   }
   file.format = first == 1 ? LoopFileFormat::selig : LoopFileFormat::plain;
   if (first == lines.size()) throw InputError(file_line(path, 0), "no points in the file");
-  RawLoop loop = read_points(lines, first, lines.size(), path);
-  drop_closure_marker(loop);
-  file.loops.push_back(std::move(loop));
+  file.loops = read_point_loops(lines, first, first == 1 ? &lines[0] : nullptr, path);
   return file;
 }
 
