@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "commands.hpp"
+#include "output_folder.hpp"
 #include "hymesh/adapt_case.hpp"
 #include "hymesh/adapt_run.hpp"
 
@@ -45,6 +46,7 @@ std::vector<CaseOverride> overrides(const AdaptArgs& a) {
 }
 
 void run_adapt(AdaptArgs a) {
+  check_output_folder(a.out);
   if (a.threads > 0) omp_set_num_threads(a.threads);
   const AdaptCaseSource source{a.case_path, a.flow, overrides(a), !a.run.plan.uniform_levels.empty()};
   a.run.out = a.out;

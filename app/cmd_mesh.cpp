@@ -12,6 +12,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "output_folder.hpp"
 #include "hymesh/atomic_file.hpp"
 #include "hymesh/case_file.hpp"
 #include "hymesh/error.hpp"
@@ -109,6 +110,7 @@ nlohmann::json stitch_json(const CarvedStitch& cs) {
 }
 
 void run_mesh(const MeshCommandOptions& opt) {
+  check_output_folder(opt.out_dir);
   keep_freed_memory_for_reuse();
   Case c = read_case(opt.case_path);
   if (!opt.form.empty()) c.mesh.output = output_form_from_name(opt.form).value();

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "output_folder.hpp"
 #include "hymesh/atomic_file.hpp"
 #include "hymesh/error.hpp"
 #include "hymesh/io.hpp"
@@ -236,6 +237,7 @@ void plot_report(const MmsArgs& a, const fs::path& out) {
 }
 
 void run(const MmsArgs& a) {
+  check_output_folder(a.out);
   const MmsSet set = mms_set_from_name(a.solution);
   const ManufacturedSolution mms(set);
   const std::vector<MeshFamily> families = families_of(a);

@@ -22,6 +22,7 @@
 #include <unistd.h>
 
 #include "commands.hpp"
+#include "output_folder.hpp"
 #include "hymesh/atomic_file.hpp"
 #include "hymesh/error.hpp"
 #include "hymesh/flow_config.hpp"
@@ -61,6 +62,7 @@ MeshData solution_data(const Mesh& mesh, const std::vector<Conserved>& U, const 
 }
 
 void run_solve(const SolveArgs& a) {
+  check_output_folder(a.out);
   std::vector<CaseOverride> overrides;
   if (a.preconditioner)
     overrides.push_back(CaseOverride::string("flow", "preconditioner", *a.preconditioner, "--preconditioner"));
