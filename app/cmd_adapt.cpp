@@ -6,11 +6,13 @@
 // (or --flow FILE), its [adapt] table the schedule. An option that sets a table's key is read as
 // that key, with its check (adapt_case.hpp). adapt_run.hpp and cycle_output.hpp say what the
 // output folder holds.
+#include <fmt/format.h>
 #include <omp.h>
 #include <optional>
 
 #include "commands.hpp"
 #include "output_folder.hpp"
+#include "progress.hpp"
 #include "hymesh/adapt_case.hpp"
 #include "hymesh/adapt_run.hpp"
 
@@ -26,6 +28,7 @@ struct AdaptArgs {
   std::optional<double> aspect_ratio_limit, wall_turn_deg;
   std::optional<std::string> output_form, surface_spacing, first_height, goal;
   bool farfield_merge = false;
+  bool quiet = false;
 };
 
 std::vector<CaseOverride> overrides(const AdaptArgs& a) {
@@ -48,6 +51,11 @@ std::vector<CaseOverride> overrides(const AdaptArgs& a) {
 void run_adapt(AdaptArgs a) {
   check_output_folder(a.out);
   if (a.threads > 0) omp_set_num_threads(a.threads);
+  Progress progress(progress_mode(a.quiet));
+  a.run.on_line = [&progress](const std::string& line) { progress.line(line); };
+  a.run.on_stage = [&progress](int cycle, std::string_view stage) {
+    progress.update(fmt::format("cycle {}: {}", cycle, stage), true);
+  };
   const AdaptCaseSource source{a.case_path, a.flow, overrides(a), !a.run.plan.uniform_levels.empty()};
   a.run.out = a.out;
   AdaptCase c = read_adapt_case(source);
@@ -100,6 +108,8 @@ void register_adapt(CLI::App& app) {
                   "adapted cycles: the metric from the density Hessian ('density') or from the "
                   "flux Hessians weighted by the drag adjoint ('drag'; [adapt] goal)");
   cmd->add_flag("!--no-pictures", a->run.pictures, "skip the PNG pictures");
+  cmd->add_flag("-q,--quiet", a->quiet,
+                "print nothing on stdout (no stage or cycle lines, no closing line); errors still go to stderr");
   cmd->callback([a] { run_adapt(*a); });
 }
 

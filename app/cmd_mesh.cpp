@@ -3,23 +3,14 @@
 // DIR/<base>.png with one picture per zoom window of the case, and DIR/report.json (geometry
 // notes, stage timings, split-tree statistics and constraint checks, viscous and stitching
 // figures, mesh quality and validity). <base> is "mesh" for the full pipeline, else the stage.
-#include <filesystem>
-#include <fmt/format.h>
-#include <map>
+// The work is in mesh_case.cpp, which `hymesh solve` shares.
 #include <memory>
-#include <nlohmann/json.hpp>
-#include <ostream>
 #include <string>
 
 #include "commands.hpp"
+#include "mesh_case.hpp"
 #include "output_folder.hpp"
-#include "hymesh/atomic_file.hpp"
-#include "hymesh/case_file.hpp"
-#include "hymesh/error.hpp"
-#include "hymesh/io.hpp"
-#include "hymesh/pipeline.hpp"
-#include "hymesh/plot.hpp"
-#include "hymesh/quality_report.hpp"
+#include "progress.hpp"
 
 namespace hymesh::app {
 
@@ -27,187 +18,15 @@ namespace {
 
 struct MeshCommandOptions {
   std::string case_path;
-  std::string stage = "full";
-  bool no_steiner = false;
-  bool no_front_sources = false;
   std::string out_dir;
-  std::string form;  // overrides the case's [mesh] output
+  MeshCaseOptions mesh;
+  bool quiet = false;
 };
-
-nlohmann::json tree_json(const PipelineResult& r) {
-  const SplitTreeStats& s = r.tree_stats;
-  nlohmann::json by_aspect = nlohmann::json::object();
-  for (std::size_t k = 0; k < s.leaves_by_aspect.size(); ++k)
-    if (s.leaves_by_aspect[k] > 0) by_aspect[fmt::format("{}", 1 << k)] = s.leaves_by_aspect[k];
-  std::map<std::string, Index> kinds;
-  for (const TreeViolation& v : r.tree_violations) ++kinds[std::string(violation_name(v.kind))];
-  nlohmann::json checks = nlohmann::json::object();
-  for (const auto& [k, n] : kinds) checks[k] = n;
-  return {{"leaves", s.leaves},
-          {"nodes", s.nodes},
-          {"max_depth", s.max_depth},
-          {"max_level_x", s.max_level_x},
-          {"max_level_y", s.max_level_y},
-          {"min_leaf_size", s.min_leaf_size},
-          {"leaves_by_aspect_ratio", by_aspect},
-          {"metric_splits", s.metric_splits},
-          {"constraint_splits", s.constraint_splits},
-          {"constraint_rounds", s.constraint_rounds},
-          {"metric_seconds", s.metric_seconds},
-          {"constraint_seconds", s.constraint_seconds},
-          {"node_pool_bytes", s.memory_bytes},
-          {"sources", r.sources.size()},
-          {"constraint_violations", r.tree_violations.size()},
-          {"constraint_violations_by_kind", checks},
-          {"metric_violations", r.metric_violations.size()},
-          {"constraints_ok", r.tree_violations.empty()},
-          {"metric_conforming", r.metric_violations.empty()}};
-}
-
-Index count_region(const Mesh& m, Region g) {
-  Index n = 0;
-  for (Region x : m.cell_region) n += x == g ? 1 : 0;
-  return n;
-}
-
-nlohmann::json cells_by_region(const Mesh& m) {
-  nlohmann::json j = nlohmann::json::object();
-  for (Region g : {Region::viscous, Region::background, Region::stitch})
-    j[std::string(region_name(g))] = count_region(m, g);
-  return j;
-}
-
-nlohmann::json viscous_json(const ViscousResult& v) {
-  const ViscousStats& s = v.stats;
-  return {{"bodies", s.bodies},
-          {"stacks", s.stacks},
-          {"fan_corners", s.fan_corners},
-          {"blended_nodes", s.blended_nodes},
-          {"reduced_by_geometry", s.reduced_by_geometry},
-          {"reduced_by_fronts", s.reduced_by_fronts},
-          {"strips_truncated", s.strips_truncated},
-          {"skew_splits", s.skew_splits},
-          {"exposed_segments", s.exposed_segments},
-          {"front_iterations", s.front_iterations},
-          {"quads", s.quads},
-          {"triangles", s.triangles},
-          {"max_layers", s.max_layers}};
-}
-
-nlohmann::json stitch_json(const CarvedStitch& cs) {
-  const StitchResult& s = cs.stitch;
-  return {{"triangles", s.mesh.num_cells()},
-          {"steiner_points", s.num_steiner},
-          {"min_angle_deg", s.min_angle_deg},
-          {"below_20_deg", s.below_target},
-          {"front_angle_limited", s.front_angle_limited},
-          {"encroach_limited", s.encroach_limited},
-          {"hit_cap", s.hit_cap},
-          {"widening_rounds", cs.rounds},
-          {"released_voxels", cs.released},
-          {"carve_blocks", cs.carved.num_blocks},
-          {"voxel_fronts", cs.carved.fronts.size()}};
-}
 
 void run_mesh(const MeshCommandOptions& opt) {
   check_output_folder(opt.out_dir);
-  keep_freed_memory_for_reuse();
-  Case c = read_case(opt.case_path);
-  if (!opt.form.empty()) c.mesh.output = output_form_from_name(opt.form).value();
-  const auto stage = stage_from_name(opt.stage);
-  if (!stage) throw InputError("--stage", fmt::format("unknown stage '{}'", opt.stage));
-  PipelineOptions po;
-  po.stitch.steiner = !opt.no_steiner;
-  po.front_sources = !opt.no_front_sources;
-  PipelineResult r = run_pipeline(c, *stage, po);
-
-  const std::filesystem::path dir = opt.out_dir;
-  std::filesystem::create_directories(dir);
-  const std::string base = *stage == Stage::full ? "mesh" : std::string(stage_name(*stage));
-  MeshData data;
-  data.mesh = r.mesh;
-  data.metadata = {{"case", c.name}, {"stage", base},
-                   {"output_form", std::string(output_form_name(c.mesh.output))}};
-  std::vector<std::string> written;
-  for (const std::string& ext : c.mesh.formats) {
-    const std::filesystem::path p = dir / (base + "." + ext);
-    write_mesh_file(p, data);
-    written.push_back(p.string());
-  }
-  PlotOptions plot;
-  // The geometry drawn over the mesh, so the pictures show how the voxels follow it.
-  for (const Loop& l : r.geometry.loops) {
-    std::vector<Vec2> line = l.points;
-    if (!line.empty()) line.push_back(line.front());
-    plot.overlay_polylines.push_back(std::move(line));
-  }
-  const std::string what = *stage == Stage::full ? "hybrid" : base;
-  plot.title = fmt::format("{}: {} mesh, {} cells (viscous green, background red, stitch blue)",
-                           c.name, what, r.mesh.num_cells());
-  const std::filesystem::path png = dir / (base + ".png");
-  write_mesh_png(png, r.mesh, plot);
-  written.push_back(png.string());
-  for (const ZoomWindow& z : c.zoom) {
-    PlotOptions zp = plot;
-    zp.title = fmt::format("{}: {} mesh, {}", c.name, what, z.name);
-    zp.window = PlotWindow{z.box.lo.x, z.box.hi.x, z.box.lo.y, z.box.hi.y};
-    const std::filesystem::path p = dir / fmt::format("{}_{}.png", base, z.name);
-    write_mesh_png(p, r.mesh, zp);
-    written.push_back(p.string());
-  }
-
-  nlohmann::json timings = nlohmann::json::array();
-  double total = 0.0;
-  for (const StageTiming& t : r.timings) {
-    timings.push_back({{"stage", t.stage}, {"seconds", t.seconds}, {"cpu_seconds", t.cpu_seconds}});
-    total += t.seconds;
-  }
-  nlohmann::json report = {
-      {"case", c.name},
-      {"case_file", c.file.string()},
-      {"stage", base},
-      {"output_form", output_form_name(c.mesh.output)},
-      {"geometry",
-       {{"loops", r.geometry_report.loops},
-        {"segments", r.geometry_report.segments},
-        {"notes", r.geometry_report.notes}}},
-      {"timings", timings},
-      {"total_seconds", total},
-      {"tree", tree_json(r)},
-      {"quality", quality_json(r.mesh)},
-      {"cells_by_region", cells_by_region(r.mesh)},
-      {"files", written}};
-  if (*stage != Stage::background) report["viscous"] = viscous_json(r.viscous);
-  if (*stage == Stage::full) {
-    report["stitch"] = stitch_json(r.carved);
-    report["stitch"]["clearance_retries"] = r.clearance_retries;
-    report["crossing_edges"] = r.crossing_edges;
-    report["valid"] = r.validity->ok() && r.crossing_edges == 0;
-  }
-  const std::filesystem::path rp = dir / "report.json";
-  write_file_atomically(rp, [&](std::ostream& os) { os << report.dump(2) << "\n"; });
-
-  for (const std::string& n : r.geometry_report.notes) fmt::print("note: {}\n", n);
-  fmt::print("{}: {} leaves (depth {}, {} sources), {} cells, {} points; constraints {}, metric "
-             "{}; {:.3f} s\n",
-             c.name, r.tree_stats.leaves, r.tree_stats.max_depth, r.sources.size(),
-             r.mesh.num_cells(), r.mesh.num_points(),
-             r.tree_violations.empty() ? "ok" : fmt::format("{} violations", r.tree_violations.size()),
-             r.metric_violations.empty() ? "conforming"
-                                         : fmt::format("{} violations", r.metric_violations.size()),
-             total);
-  if (r.validity) {
-    const ValidityReport& v = *r.validity;
-    fmt::print("full mesh: {} cells ({} viscous, {} background, {} stitch), {} points; {} negative, "
-               "{} crossing edges, watertight {}, area error {:.2e}; stitch min angle {:.2f} deg "
-               "({} Steiner points)\n",
-               r.mesh.num_cells(), count_region(r.mesh, Region::viscous),
-               count_region(r.mesh, Region::background), count_region(r.mesh, Region::stitch),
-               r.mesh.num_points(), v.negative_cells, r.crossing_edges, v.watertight,
-               v.area_relative_error, r.carved.stitch.min_angle_deg, r.carved.stitch.num_steiner);
-    if (!v.ok() || r.crossing_edges != 0) fmt::print("INVALID: {}\n", v.summary());
-  }
-  fmt::print("wrote {} and {}\n", fmt::join(written, ", "), rp.string());
+  Progress progress(progress_mode(opt.quiet));
+  mesh_case(opt.case_path, opt.out_dir, opt.mesh, progress);
 }
 
 }  // namespace
@@ -219,15 +38,16 @@ void register_mesh(CLI::App& app) {
       "stitching and assembly, with report and pictures");
   cmd->add_option("case", opt->case_path, "case folder holding case.toml, or a .toml file")
       ->required();
-  cmd->add_option("--stage", opt->stage, "last stage to run: background, viscous, full (default)")
+  cmd->add_option("--stage", opt->mesh.stage, "last stage to run: background, viscous, full (default)")
       ->check(CLI::IsMember({"background", "viscous", "full"}));
-  cmd->add_flag("--no-steiner", opt->no_steiner,
+  cmd->add_flag("!--no-steiner", opt->mesh.steiner,
                 "stitch without Steiner points (the thesis's plain constrained Delaunay)");
-  cmd->add_flag("--no-front-sources", opt->no_front_sources,
+  cmd->add_flag("!--no-front-sources", opt->mesh.front_sources,
                 "do not add metric sources along the viscous fronts to the split-tree");
   cmd->add_option("-o,--output", opt->out_dir, "output folder")->required();
-  cmd->add_option("--form", opt->form, "cell form, overriding the case: polygon, mixed, triangles")
+  cmd->add_option("--form", opt->mesh.form, "cell form, overriding the case: polygon, mixed, triangles")
       ->check(CLI::IsMember({"polygon", "mixed", "triangles"}));
+  cmd->add_flag("-q,--quiet", opt->quiet, "print nothing on stdout (no stage lines, no summary); errors still go to stderr");
   cmd->callback([opt] { run_mesh(*opt); });
 }
 

@@ -19,10 +19,10 @@
 #include <nlohmann/json.hpp>
 #include <omp.h>
 #include <stdexcept>
-#include <unistd.h>
 
 #include "commands.hpp"
 #include "output_folder.hpp"
+#include "progress.hpp"
 #include "hymesh/atomic_file.hpp"
 #include "hymesh/error.hpp"
 #include "hymesh/flow_config.hpp"
@@ -47,6 +47,7 @@ struct SolveArgs {
   std::optional<int> iterations;
   std::optional<std::string> preconditioner;
   bool plots = true;
+  bool quiet = false;
 };
 
 MeshData solution_data(const Mesh& mesh, const std::vector<Conserved>& U, const FlowConfig& cfg,
@@ -61,8 +62,7 @@ MeshData solution_data(const Mesh& mesh, const std::vector<Conserved>& U, const 
   return d;
 }
 
-void run_solve(const SolveArgs& a) {
-  check_output_folder(a.out);
+FlowConfig flow_config(const SolveArgs& a) {
   std::vector<CaseOverride> overrides;
   if (a.preconditioner)
     overrides.push_back(CaseOverride::string("flow", "preconditioner", *a.preconditioner, "--preconditioner"));
@@ -72,57 +72,27 @@ void run_solve(const SolveArgs& a) {
   if (a.mach || a.alpha)
     for (auto& b : cfg.boundaries) b.bc.state = freestream_state(cfg.mach, cfg.alpha_deg);
   if (a.iterations) cfg.solver.max_iterations = *a.iterations;
-  if (a.threads > 0) omp_set_num_threads(a.threads);
+  return cfg;
+}
 
-  Mesh mesh;
+// The mesh to solve on: --mesh, else the case's [flow.mesh]. `source` names it for report.json.
+Mesh solve_mesh(const SolveArgs& a, const FlowConfig& cfg, std::string& source) {
   if (!a.mesh.empty()) {
-    mesh = read_mesh_file(a.mesh).mesh;
-  } else if (cfg.mesh) {
-    mesh = generate_flow_mesh(*cfg.mesh);
-  } else {
-    throw InputError(cfg.file.string(), "no mesh: give --mesh FILE or a [flow.mesh] table");
+    source = a.mesh;
+    return read_mesh_file(a.mesh).mesh;
   }
-  const FvGeometry g = build_fv_geometry(mesh);
-  const EulerProblem problem = make_problem(cfg, g);
-
-  std::vector<Conserved> U(g.num_cells(), to_conserved(problem.reference));
-  if (!a.restart.empty()) {
-    const MeshData rd = read_mesh_file(a.restart);
-    if (rd.mesh.num_cells() != g.num_cells())
-      throw InputError(a.restart, fmt::format("the solution has {} cells, the mesh {}", rd.mesh.num_cells(),
-                                              g.num_cells()));
-    U = state_from_mesh_data(rd, a.restart);
+  if (cfg.mesh) {
+    source = "[flow.mesh] " + cfg.mesh->generator;
+    return generate_flow_mesh(*cfg.mesh);
   }
+  throw InputError(cfg.file.string(), "no mesh: give --mesh FILE or a [flow.mesh] table");
+}
 
-  fs::create_directories(a.out);
-  const fs::path out(a.out);
-  const bool tty = isatty(fileno(stdout)) != 0;
-  SolverOptions so = cfg.solver;
-  so.first_order_start = a.restart.empty();
-  if (tty)
-    so.on_iteration = [](int it, double res, double drop, double cfl, const Forces& f) {
-      if (it % 10 == 0)
-        fmt::print("iter {:6d}  residual {:.3e}  drop {:5.2f}  CFL {:9.3g}  CL {:.6f}  CD {:.6f}\n", it, res, drop,
-                   cfl, f.cl, f.cd);
-      std::fflush(stdout);
-    };
-  if (tty)
-    fmt::print("hymesh solve: {} cells, {} faces, M {} alpha {} deg, {} threads\n", g.num_cells(), g.num_faces(),
-               cfg.mach, cfg.alpha_deg, omp_get_max_threads());
-  const SolveResult r = solve_steady(problem, so, U);
-
-  const MeshData solution = solution_data(mesh, U, cfg, r);
-  write_mesh_file(out / "solution.h5", solution);
-  write_mesh_file(out / "solution.vtu", solution);
-  write_file_atomically(out / "wall_cp.csv", [&](std::ostream& os) {
-    os << "marker,face,x,y,cp\n";
-    for (const WallPoint& w : r.wall_cp)
-      os << fmt::format("{},{},{:.10g},{:.10g},{:.10g}\n", g.markers[w.marker], w.face, w.x.x, w.x.y, w.cp);
-  });
-  write_file_atomically(out / "residual.csv", [&](std::ostream& os) { write_iteration_history(os, r.history); });
+nlohmann::json solve_report(const SolveArgs& a, const FlowConfig& cfg, const FvGeometry& g, const SolveResult& r,
+                            const std::string& mesh_source) {
   nlohmann::json j;
   j["case"] = cfg.file.string();
-  j["mesh"] = a.mesh.empty() ? std::string("[flow.mesh] ") + cfg.mesh->generator : a.mesh;
+  j["mesh"] = mesh_source;
   j["mach"] = cfg.mach;
   j["alpha_deg"] = cfg.alpha_deg;
   j["flux"] = std::string(flux_scheme_name(cfg.disc.flux.scheme));
@@ -146,44 +116,92 @@ void run_solve(const SolveArgs& a) {
   j["threads"] = omp_get_max_threads();
   j["time_s"] = r.time_s;
   j["restart"] = a.restart;
-  write_file_atomically(out / "report.json", [&](std::ostream& os) { os << j.dump(2) << "\n"; });
+  return j;
+}
 
-  if (a.plots) {
-    // In-process charts (xy_plot.hpp): a Python start-up per picture cost more than a whole
-    // solve's output on SU2's mesh.
-    XyPanel cp{"wall pressure coefficient", "x", "Cp (negative up)", false, true, {}};
-    for (std::size_t m = 0; m < g.markers.size(); ++m) {
-      XySeries s{g.markers[m], {}, {}, true};
-      for (const WallPoint& w : r.wall_cp)
-        if (w.marker == static_cast<int>(m)) {
-          s.x.push_back(w.x.x);
-          s.y.push_back(w.cp);
-        }
-      if (!s.x.empty()) cp.series.push_back(std::move(s));
-    }
-    write_xy_png(out / "wall_cp.png", {cp}, 840, 540);
-    XyPanel res{"convergence", "iteration", "RMS density residual", true, false, {}};
-    XyPanel forces{"forces", "iteration", "", false, false, {}};
-    XySeries rs{"", {}, {}, false}, cl{"CL", {}, {}, false}, cd{"CD", {}, {}, false};
-    for (const IterationRecord& h : r.history) {
-      rs.x.push_back(h.iteration);
-      rs.y.push_back(h.residual);
-      cl.x.push_back(h.iteration);
-      cl.y.push_back(h.cl);
-      cd.x.push_back(h.iteration);
-      cd.y.push_back(h.cd);
-    }
-    res.series.push_back(std::move(rs));
-    forces.series.push_back(std::move(cl));
-    forces.series.push_back(std::move(cd));
-    write_xy_png(out / "residual.png", {res, forces}, 600, 480);
+// In-process charts (xy_plot.hpp): a Python start-up per picture cost more than a whole solve's
+// output on SU2's mesh.
+void write_plots(const fs::path& out, const FvGeometry& g, const SolveResult& r) {
+  XyPanel cp{"wall pressure coefficient", "x", "Cp (negative up)", false, true, {}};
+  for (std::size_t m = 0; m < g.markers.size(); ++m) {
+    XySeries s{g.markers[m], {}, {}, true};
+    for (const WallPoint& w : r.wall_cp)
+      if (w.marker == static_cast<int>(m)) {
+        s.x.push_back(w.x.x);
+        s.y.push_back(w.cp);
+      }
+    if (!s.x.empty()) cp.series.push_back(std::move(s));
   }
-  // The closing line goes to stdout whether or not it is a terminal: a redirected run's log
-  // ends with its outcome.
-  fmt::print("{}: {}; CL {:.8f} CD {:.8f} CM {:.8f}; {} linear iterations; {:.2f} s\n",
-             r.diverged ? "diverged" : (r.converged ? "converged" : "not converged"), r.message, r.forces.cl,
-             r.forces.cd, r.forces.cm, r.linear_iterations(), r.time_s);
-  std::fflush(stdout);
+  write_xy_png(out / "wall_cp.png", {cp}, 840, 540);
+  XyPanel res{"convergence", "iteration", "RMS density residual", true, false, {}};
+  XyPanel forces{"forces", "iteration", "", false, false, {}};
+  XySeries rs{"", {}, {}, false}, cl{"CL", {}, {}, false}, cd{"CD", {}, {}, false};
+  for (const IterationRecord& h : r.history) {
+    rs.x.push_back(h.iteration);
+    rs.y.push_back(h.residual);
+    cl.x.push_back(h.iteration);
+    cl.y.push_back(h.cl);
+    cd.x.push_back(h.iteration);
+    cd.y.push_back(h.cd);
+  }
+  res.series.push_back(std::move(rs));
+  forces.series.push_back(std::move(cl));
+  forces.series.push_back(std::move(cd));
+  write_xy_png(out / "residual.png", {res, forces}, 600, 480);
+}
+
+void run_solve(const SolveArgs& a) {
+  check_output_folder(a.out);
+  Progress progress(progress_mode(a.quiet));
+  const FlowConfig cfg = flow_config(a);
+  if (a.threads > 0) omp_set_num_threads(a.threads);
+
+  std::string mesh_source;
+  const Mesh mesh = solve_mesh(a, cfg, mesh_source);
+  const FvGeometry g = build_fv_geometry(mesh);
+  const EulerProblem problem = make_problem(cfg, g);
+
+  std::vector<Conserved> U(g.num_cells(), to_conserved(problem.reference));
+  if (!a.restart.empty()) {
+    const MeshData rd = read_mesh_file(a.restart);
+    if (rd.mesh.num_cells() != g.num_cells())
+      throw InputError(a.restart, fmt::format("the solution has {} cells, the mesh {}", rd.mesh.num_cells(),
+                                              g.num_cells()));
+    U = state_from_mesh_data(rd, a.restart);
+  }
+
+  fs::create_directories(a.out);
+  const fs::path out(a.out);
+  SolverOptions so = cfg.solver;
+  so.first_order_start = a.restart.empty();
+  bool first = true;
+  so.on_iteration = [&](int it, double res, double drop, double cfl, const Forces& f) {
+    progress.update(fmt::format("iter {:6d}  residual {:.3e}  drop {:5.2f}  CFL {:9.3g}  CL {:.6f}  CD {:.6f}", it,
+                                res, drop, cfl, f.cl, f.cd),
+                    first);
+    first = false;
+  };
+  progress.line(fmt::format("hymesh solve: {} cells, {} faces, M {} alpha {} deg, {} threads", g.num_cells(),
+                            g.num_faces(), cfg.mach, cfg.alpha_deg, omp_get_max_threads()));
+  const SolveResult r = solve_steady(problem, so, U);
+
+  const MeshData solution = solution_data(mesh, U, cfg, r);
+  write_mesh_file(out / "solution.h5", solution);
+  write_mesh_file(out / "solution.vtu", solution);
+  write_file_atomically(out / "wall_cp.csv", [&](std::ostream& os) {
+    os << "marker,face,x,y,cp\n";
+    for (const WallPoint& w : r.wall_cp)
+      os << fmt::format("{},{},{:.10g},{:.10g},{:.10g}\n", g.markers[w.marker], w.face, w.x.x, w.x.y, w.cp);
+  });
+  write_file_atomically(out / "residual.csv", [&](std::ostream& os) { write_iteration_history(os, r.history); });
+  const nlohmann::json j = solve_report(a, cfg, g, r, mesh_source);
+  write_file_atomically(out / "report.json", [&](std::ostream& os) { os << j.dump(2) << "\n"; });
+  if (a.plots) write_plots(out, g, r);
+  // The closing line whether or not stdout is a terminal: a redirected run's log ends with its
+  // outcome.
+  progress.line(fmt::format("{}: {}; CL {:.8f} CD {:.8f} CM {:.8f}; {} linear iterations; {:.2f} s",
+                            r.diverged ? "diverged" : (r.converged ? "converged" : "not converged"), r.message,
+                            r.forces.cl, r.forces.cd, r.forces.cm, r.linear_iterations(), r.time_s));
   if (r.diverged)
     throw std::runtime_error(fmt::format("the solution diverged ({}); the last good state is in {}", r.message,
                                          (out / "solution.h5").string()));
@@ -208,6 +226,8 @@ void register_solve(CLI::App& app) {
   cmd->add_option("--preconditioner", a->preconditioner,
                   "override the case's preconditioner: ilu, mg (agglomeration multigrid), asm, ...");
   cmd->add_flag("!--no-plots", a->plots, "skip the PNG plots");
+  cmd->add_flag("-q,--quiet", a->quiet,
+                "print nothing on stdout (no progress, no closing line); errors still go to stderr");
   cmd->callback([a] { run_solve(*a); });
 }
 

@@ -38,26 +38,42 @@ struct RunState {
   std::map<int, nlohmann::json> surface;  // the metric surface spacing of each cycle
 };
 
+void emit(const AdaptRunOptions& run, const std::string& line) {
+  if (run.on_line) {
+    run.on_line(line);
+    return;
+  }
+  fmt::print("{}\n", line);
+  std::fflush(stdout);
+}
+
+void stage(const AdaptRunOptions& run, int cycle, std::string_view name) {
+  if (run.on_stage) run.on_stage(cycle, name);
+}
+
 AdaptCallbacks callbacks(RunState& s) {
   AdaptCallbacks cb;
   cb.make_mesh = [&s](int cycle, const MeshRequest& request) {
+    stage(s.run, cycle, "meshing");
     s.made = s.mesher.make(cycle, request);
     if (s.made.surface)
       s.surface[cycle] = surface_json(*s.made.surface, s.made.max_turn_deg, s.c.options.surface.gradation);
     return std::move(s.made.mesh);  // the geometry stays for the cycle's files
   };
   cb.solve = [&s](int cycle, const Mesh& mesh, std::vector<Conserved>& state) {
+    stage(s.run, cycle, "solving");
     s.solution = solve_cycle(s.c.flow, mesh, state, s.c.options.goal, cycle);
     if (s.solution.solve.diverged) {
       const fs::path dir = write_failed_cycle(s.run.out, cycle, mesh, s.solution.solve);
       throw std::runtime_error(fmt::format("cycle {}: the solution diverged: {} (its mesh and "
                                            "iterations: {})", cycle, s.solution.solve.message, dir.string()));
     }
-    if (!s.solution.note.empty()) fmt::print("{}\n", s.solution.note);
+    if (!s.solution.note.empty()) emit(s.run, s.solution.note);
     return s.solution.outcome;
   };
   cb.write_cycle = [&s](const CycleRecord& r, const Mesh& mesh, std::span<const Conserved> state,
                         std::span<const Metric> metric) {
+    stage(s.run, r.cycle, "writing");
     nlohmann::json extra = nlohmann::json::object();
     if (auto it = s.surface.find(r.cycle); it != s.surface.end()) extra["surface_spacing"] = it->second;
     const CycleData d{r, mesh, state, metric, s.solution, s.made.geometry, s.c.flow};
@@ -68,9 +84,8 @@ AdaptCallbacks callbacks(RunState& s) {
   };
   cb.progress = [&s](const CycleRecord& r) {
     const auto it = s.surface.find(r.cycle);
-    fmt::print("{}\n", progress_line(r, it == s.surface.end() ? nullptr : &it->second,
-                                     s.solution.transfer_orders, s.c.options.goal));
-    std::fflush(stdout);
+    emit(s.run, progress_line(r, it == s.surface.end() ? nullptr : &it->second, s.solution.transfer_orders,
+                              s.c.options.goal));
   };
   return cb;
 }
@@ -96,8 +111,8 @@ AdaptResult run_adapt_case(AdaptCase c, const AdaptRunOptions& run) {
   report["time_s"] = total;
   const fs::path file = run.out / "report.json";
   write_file_atomically(file, [&](std::ostream& os) { os << report.dump(2) << "\n"; });
-  fmt::print("hymesh adapt: {} cycles ({}), {:.1f} s; report in {}\n", result.cycles.size(),
-             result.stop_reason, total, file.string());
+  emit(run, fmt::format("hymesh adapt: {} cycles ({}), {:.1f} s; report in {}", result.cycles.size(),
+                        result.stop_reason, total, file.string()));
   std::string unconverged;
   for (const CycleRecord& r : result.cycles)
     if (!r.converged) unconverged += fmt::format("{}{}", unconverged.empty() ? "" : ", ", r.cycle);

@@ -1,7 +1,7 @@
 #pragma once
 // An adaptation run of a case, as `hymesh adapt` makes it: the loop (adapt_loop.hpp) with the
 // cycle's mesh (cycle_mesh.hpp), solve and adjoint (cycle_solve.hpp), files (cycle_output.hpp)
-// and pictures (cycle_pictures.hpp), a progress line per cycle on stdout, and DIR/report.json
+// and pictures (cycle_pictures.hpp), a progress line per cycle (AdaptRunOptions::on_line), and DIR/report.json
 // listing every cycle (cells, cl, cd, cm, time_s and each stage's time) after the run's settings.
 //
 // The uniform sequence (CyclePlan::uniform_levels) replaces the adaptation by uniformly refined
@@ -9,6 +9,9 @@
 // solution, no early stop and no adjoint; everything else (solves, outputs, report) is the same,
 // so both sequences compare one to one.
 #include <filesystem>
+#include <functional>
+#include <string>
+#include <string_view>
 
 #include "hymesh/adapt_case.hpp"
 #include "hymesh/adapt_loop.hpp"
@@ -20,6 +23,11 @@ struct AdaptRunOptions {
   std::filesystem::path out;  // DIR: cycle-K/ folders and report.json
   CyclePlan plan;
   bool pictures = true;
+  // Where the run's lines go (each cycle's progress line, solver notes, the closing line); empty:
+  // stdout.
+  std::function<void(const std::string& line)> on_line;
+  // Called as a cycle's stage starts ("meshing", "solving", "writing"), for progress; may be empty.
+  std::function<void(int cycle, std::string_view stage)> on_stage;
 };
 
 // The schedule of the uniform sequence: one cycle per level, no early stop, the complexities

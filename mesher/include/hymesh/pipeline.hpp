@@ -19,6 +19,7 @@
 // voxels next to the front are then as large as the stack's outermost cells, so the gap between
 // them is stitched with near-equilateral triangles instead of slivers between a fine front and
 // coarse voxels (or the reverse).
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -86,6 +87,8 @@ struct PipelineOptions {
   // clearance, up to clearance_retries times; the better stitch is kept.
   double retry_below_deg = 1.0;
   int clearance_retries = 2;
+  // Called as each stage starts, with its name (progress lines); may be empty.
+  std::function<void(std::string_view stage)> on_stage;
 };
 
 // The root voxel for a geometry: its bounding box grown by `margin` times its larger side.

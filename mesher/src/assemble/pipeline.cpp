@@ -145,6 +145,7 @@ PipelineResult run_pipeline(const Case& c, Stage last, const PipelineOptions& op
   using Clock = std::chrono::steady_clock;
   PipelineResult r;
   auto timed = [&](const char* name, auto&& f) {
+    if (options.on_stage) options.on_stage(name);
     const auto t0 = Clock::now();
     const double c0 = process_cpu_seconds();
     f();

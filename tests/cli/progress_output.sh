@@ -1,0 +1,78 @@
+#!/bin/bash
+# Progress when stdout is a file: hymesh solve prints its header, plain iteration lines (no
+# carriage returns) and always the closing line; hymesh mesh one line per stage; hymesh adapt a
+# line per cycle stage, the cycle's line and the closing line. --quiet leaves stdout empty while
+# errors and the not-converged message still reach stderr.
+set -euo pipefail
+HYMESH="$1"
+SRC="$2"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+cat > "$tmp/case.toml" <<'TOML'
+[flow]
+mach = 3.0
+iterations = 20
+tolerance = 8.0
+[flow.boundary.inflow]
+type = "supersonic_inflow"
+[flow.boundary.outflow]
+type = "supersonic_outflow"
+[flow.boundary.wall]
+type = "slip_wall"
+[flow.boundary.top]
+type = "farfield"
+[flow.mesh]
+generator = "ramp"
+nx = 24
+ny = 16
+TOML
+# 20 iterations do not converge it (exit 3): the closing line says so all the same.
+rc=0
+"$HYMESH" solve "$tmp" -o "$tmp/run" --threads 1 --no-plots > "$tmp/solve.out" 2> "$tmp/solve.err" || rc=$?
+test $rc -eq 3 || fail "solve: expected exit 3, got $rc: $(cat "$tmp/solve.err")"
+head -n 1 "$tmp/solve.out" | grep -q "^hymesh solve: 384 cells" || fail "no header line: $(cat "$tmp/solve.out")"
+grep -q "^iter      0  residual" "$tmp/solve.out" || fail "no first iteration line: $(cat "$tmp/solve.out")"
+tail -n 1 "$tmp/solve.out" | grep -q "^not converged: " || fail "the last line is not the outcome: $(cat "$tmp/solve.out")"
+if grep -q $'\r' "$tmp/solve.out"; then fail "carriage returns in piped output"; fi
+# Piped through a pipe too, not only into a file.
+"$HYMESH" solve "$tmp" -o "$tmp/run_pipe" --threads 1 --no-plots 2> /dev/null | tail -n 1 > "$tmp/pipe.out" || true
+grep -q "^not converged: " "$tmp/pipe.out" || fail "through a pipe, no closing line: $(cat "$tmp/pipe.out")"
+
+rc=0
+"$HYMESH" solve "$tmp" -o "$tmp/run_quiet" --threads 1 --no-plots --quiet > "$tmp/quiet.out" 2> "$tmp/quiet.err" || rc=$?
+test $rc -eq 3 || fail "solve --quiet: expected exit 3, got $rc"
+test ! -s "$tmp/quiet.out" || fail "solve --quiet printed: $(cat "$tmp/quiet.out")"
+grep -q "not converged" "$tmp/quiet.err" || fail "solve --quiet: no message on stderr: $(cat "$tmp/quiet.err")"
+test -s "$tmp/run_quiet/report.json" || fail "solve --quiet wrote no report"
+
+# hymesh mesh: each stage named as it starts, in order, then the summary.
+"$HYMESH" mesh "$SRC/cases/ramp30" -o "$tmp/mesh" > "$tmp/mesh.out"
+/usr/bin/python3 - "$tmp/mesh.out" <<'PY'
+import sys
+lines = open(sys.argv[1]).read().splitlines()
+stages = [l.split(": ", 1)[1] for l in lines if l.startswith("meshing ramp30: ")]
+assert stages == ["geometry", "viscous", "sources", "tree", "tree_check", "background", "carve_stitch",
+                  "assemble", "check"], lines
+assert lines[-1].startswith("wrote "), lines
+PY
+"$HYMESH" mesh "$SRC/cases/ramp30" -o "$tmp/mesh_quiet" --quiet > "$tmp/mesh_quiet.out"
+test ! -s "$tmp/mesh_quiet.out" || fail "mesh --quiet printed: $(cat "$tmp/mesh_quiet.out")"
+test -s "$tmp/mesh_quiet/mesh.h5" || fail "mesh --quiet wrote no mesh"
+
+# hymesh adapt, one cycle: its stages, its line, the closing line.
+rc=0
+"$HYMESH" adapt "$SRC/cases/ramp30" -o "$tmp/adapt" --cycles 1 --iterations 20 --threads 1 --no-pictures \
+  > "$tmp/adapt.out" 2> "$tmp/adapt.err" || rc=$?
+test $rc -eq 0 -o $rc -eq 3 || fail "adapt: exit $rc: $(cat "$tmp/adapt.err")"
+for l in "cycle 0: meshing" "cycle 0: solving" "cycle 0: writing"; do
+  grep -qx "$l" "$tmp/adapt.out" || fail "adapt: no line '$l': $(cat "$tmp/adapt.out")"
+done
+tail -n 1 "$tmp/adapt.out" | grep -q "^hymesh adapt: 1 cycles" || fail "adapt: no closing line: $(cat "$tmp/adapt.out")"
+rc=0
+"$HYMESH" adapt "$SRC/cases/ramp30" -o "$tmp/adapt_quiet" --cycles 1 --iterations 20 --threads 1 --no-pictures \
+  --quiet > "$tmp/adapt_quiet.out" 2> /dev/null || rc=$?
+test $rc -eq 0 -o $rc -eq 3 || fail "adapt --quiet: exit $rc"
+test ! -s "$tmp/adapt_quiet.out" || fail "adapt --quiet printed: $(cat "$tmp/adapt_quiet.out")"
+test -s "$tmp/adapt_quiet/report.json" || fail "adapt --quiet wrote no report"
+echo ok
