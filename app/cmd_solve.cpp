@@ -3,6 +3,11 @@
 //   hymesh solve cases/ramp30 -o out/ramp                 mesh from the case's [flow.mesh]
 //   hymesh solve cases/naca0012/flow_m08.toml --mesh tests/data/mesh_NACA0012_inv.su2 -o out/su2
 //   hymesh solve CASE -o out2 --restart out/solution.h5    continue from a solution
+//   hymesh solve cases/step_m2 -o out/step                no [flow.mesh]: meshed first
+//
+// With neither --mesh nor a [flow.mesh] table the case is meshed first as `hymesh mesh` meshes it
+// (mesh_case.hpp): its mesh files and pictures go into the output folder too, its meshing report
+// as mesh_report.json.
 //
 // Writes into the output folder:
 //   solution.h5 + solution.xdmf, solution.vtu   fields rho, u, v, p, mach, conserved (4 comps)
@@ -21,6 +26,7 @@
 #include <stdexcept>
 
 #include "commands.hpp"
+#include "mesh_case.hpp"
 #include "output_folder.hpp"
 #include "progress.hpp"
 #include "hymesh/atomic_file.hpp"
@@ -75,8 +81,9 @@ FlowConfig flow_config(const SolveArgs& a) {
   return cfg;
 }
 
-// The mesh to solve on: --mesh, else the case's [flow.mesh]. `source` names it for report.json.
-Mesh solve_mesh(const SolveArgs& a, const FlowConfig& cfg, std::string& source) {
+// The mesh to solve on: --mesh, else the case's [flow.mesh], else the case meshed as `hymesh
+// mesh` meshes it, its files written into the output folder. `source` names it for report.json.
+Mesh solve_mesh(const SolveArgs& a, const FlowConfig& cfg, Progress& progress, std::string& source) {
   if (!a.mesh.empty()) {
     source = a.mesh;
     return read_mesh_file(a.mesh).mesh;
@@ -85,7 +92,20 @@ Mesh solve_mesh(const SolveArgs& a, const FlowConfig& cfg, std::string& source) 
     source = "[flow.mesh] " + cfg.mesh->generator;
     return generate_flow_mesh(*cfg.mesh);
   }
-  throw InputError(cfg.file.string(), "no mesh: give --mesh FILE or a [flow.mesh] table");
+  progress.line(fmt::format("hymesh solve: no --mesh and no [flow.mesh]: meshing the case first, as `hymesh mesh` "
+                            "does, into {}",
+                            a.out));
+  MeshCaseOptions mo;
+  mo.pictures = a.plots;
+  mo.report_name = "mesh_report.json";  // report.json is the solve's
+  try {
+    MeshedCase m = mesh_case(a.case_path, a.out, mo, progress);
+    source = m.meshes.empty() ? m.report.string() : m.meshes.front().string();
+    return std::move(m.result.mesh);
+  } catch (const InputError& e) {
+    throw InputError(cfg.file.string(), fmt::format("no --mesh and no [flow.mesh], and the case does not mesh: {}",
+                                                    e.what()));
+  }
 }
 
 nlohmann::json solve_report(const SolveArgs& a, const FlowConfig& cfg, const FvGeometry& g, const SolveResult& r,
@@ -157,7 +177,7 @@ void run_solve(const SolveArgs& a) {
   if (a.threads > 0) omp_set_num_threads(a.threads);
 
   std::string mesh_source;
-  const Mesh mesh = solve_mesh(a, cfg, mesh_source);
+  const Mesh mesh = solve_mesh(a, cfg, progress, mesh_source);
   const FvGeometry g = build_fv_geometry(mesh);
   const EulerProblem problem = make_problem(cfg, g);
 
@@ -216,7 +236,9 @@ void register_solve(CLI::App& app) {
   auto a = std::make_shared<SolveArgs>();
   CLI::App* cmd = app.add_subcommand("solve", "steady Euler solution of a case ([flow] table of its case.toml)");
   cmd->add_option("case", a->case_path, "case folder (its case.toml) or a .toml file with a [flow] table")->required();
-  cmd->add_option("--mesh", a->mesh, "mesh file (.h5, .su2, .msh); default: the case's [flow.mesh]");
+  cmd->add_option("--mesh", a->mesh,
+                  "mesh file (.h5, .su2, .msh); default: the case's [flow.mesh], else the case meshed as by "
+                  "`hymesh mesh`");
   cmd->add_option("-o,--output", a->out, "output folder")->required();
   cmd->add_option("--restart", a->restart, "start from this solution (.h5 with a 'conserved' field)");
   cmd->add_option("--threads", a->threads, "OpenMP threads (default: OMP_NUM_THREADS)");
@@ -225,7 +247,7 @@ void register_solve(CLI::App& app) {
   cmd->add_option("--iterations", a->iterations, "override the iteration limit");
   cmd->add_option("--preconditioner", a->preconditioner,
                   "override the case's preconditioner: ilu, mg (agglomeration multigrid), asm, ...");
-  cmd->add_flag("!--no-plots", a->plots, "skip the PNG plots");
+  cmd->add_flag("!--no-plots", a->plots, "skip the PNG plots (and, when the case is meshed first, its pictures)");
   cmd->add_flag("-q,--quiet", a->quiet,
                 "print nothing on stdout (no progress, no closing line); errors still go to stderr");
   cmd->callback([a] { run_solve(*a); });
