@@ -16,6 +16,7 @@
 //   report.json                                 cl, cd, cm, iterations, residual_drop_orders,
 //                                               converged, cells, time_s, ...
 // A divergence writes the last good state and report.json, then exits non-zero.
+#include <cctype>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -40,6 +41,16 @@
 namespace hymesh::app {
 
 namespace {
+
+// The solver's message without its own statement of the outcome ("NOT converged: ...",
+// "converged: ..."), which the closing line gives in front of it.
+std::string without_prefix(const std::string& message, const std::string& outcome) {
+  const std::string head = outcome + ": ";
+  if (message.size() < head.size()) return message;
+  for (std::size_t i = 0; i < head.size(); ++i)
+    if (std::tolower(static_cast<unsigned char>(message[i])) != head[i]) return message;
+  return message.substr(head.size());
+}
 
 namespace fs = std::filesystem;
 
@@ -219,9 +230,10 @@ void run_solve(const SolveArgs& a) {
   if (a.plots) write_plots(out, g, r);
   // The closing line whether or not stdout is a terminal: a redirected run's log ends with its
   // outcome.
-  progress.line(fmt::format("{}: {}; CL {:.8f} CD {:.8f} CM {:.8f}; {} linear iterations; {:.2f} s",
-                            r.diverged ? "diverged" : (r.converged ? "converged" : "not converged"), r.message,
-                            r.forces.cl, r.forces.cd, r.forces.cm, r.linear_iterations(), r.time_s));
+  const std::string outcome = r.diverged ? "diverged" : (r.converged ? "converged" : "not converged");
+  progress.line(fmt::format("{}: {}; CL {:.8f} CD {:.8f} CM {:.8f}; {} linear iterations; {:.2f} s", outcome,
+                            without_prefix(r.message, outcome), r.forces.cl, r.forces.cd, r.forces.cm,
+                            r.linear_iterations(), r.time_s));
   if (r.diverged)
     throw std::runtime_error(fmt::format("the solution diverged ({}); the last good state is in {}", r.message,
                                          (out / "solution.h5").string()));

@@ -377,7 +377,10 @@ SolveResult solve_from_first_order(const EulerProblem& problem, const SolverOpti
     first = nk.run(U, 0, 0.0);
   }
   if (!first.converged && !first.diverged) {
-    first.message = "first-order start: " + first.message;
+    const std::string outcome = "NOT converged: ";
+    first.message = first.message.starts_with(outcome)
+                        ? outcome + "first-order start: " + first.message.substr(outcome.size())
+                        : "first-order start: " + first.message;
     return first;
   }
   // A first-order solve that cannot be kept physical leaves no start worth having: the second

@@ -33,7 +33,8 @@ rc=0
 test $rc -eq 3 || fail "solve: expected exit 3, got $rc: $(cat "$tmp/solve.err")"
 head -n 1 "$tmp/solve.out" | grep -q "^hymesh solve: 384 cells" || fail "no header line: $(cat "$tmp/solve.out")"
 grep -q "^iter      0  residual" "$tmp/solve.out" || fail "no first iteration line: $(cat "$tmp/solve.out")"
-tail -n 1 "$tmp/solve.out" | grep -q "^not converged: " || fail "the last line is not the outcome: $(cat "$tmp/solve.out")"
+tail -n 1 "$tmp/solve.out" | grep -q "^not converged: stopped at the iteration limit" ||
+  fail "the last line is not the outcome, said once: $(cat "$tmp/solve.out")"
 if grep -q $'\r' "$tmp/solve.out"; then fail "carriage returns in piped output"; fi
 # Piped through a pipe too, not only into a file.
 "$HYMESH" solve "$tmp" -o "$tmp/run_pipe" --threads 1 --no-plots 2> /dev/null | tail -n 1 > "$tmp/pipe.out" || true
