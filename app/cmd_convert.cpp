@@ -1,6 +1,10 @@
 // hymesh convert IN OUT: reads a mesh in any readable format and writes it in the format of OUT's
 // extension (io.hpp). A .vtu output also gets the per-cell quality fields, so ParaView can colour
-// the mesh by them.
+// the mesh by them. The mesh passes the validity check (validity.hpp) before anything is written:
+// an invalid one is refused with its problems listed and exit status 3, as `hymesh quality` gives
+// it, unless --allow-invalid asks for it to be written all the same (with the problems on stderr).
+// A mesh without any marked boundary edges has its cells checked, not its boundary.
+#include <cstdio>
 #include <fmt/format.h>
 #include <memory>
 #include <string>
@@ -8,6 +12,7 @@
 #include "commands.hpp"
 #include "hymesh/io.hpp"
 #include "hymesh/quality.hpp"
+#include "hymesh/validity.hpp"
 
 namespace hymesh::app {
 
@@ -17,13 +22,41 @@ struct ConvertOptions {
   std::string input;
   std::string output;
   bool triangulate = false;
+  bool allow_invalid = false;
 };
+
+// The exit status of a mesh that was read but is invalid, as hymesh quality's.
+constexpr int kExitInvalid = 3;
+
+// Whether the mesh may be written: valid, or, when it carries no boundary edges at all (a Gmsh
+// file without physical lines, say), valid but for the boundary checks, which need marked edges:
+// every cell simple and counter-clockwise, no duplicate points, no edge used more than twice.
+bool convertible(const Mesh& mesh, const ValidityReport& v) {
+  if (v.ok()) return true;
+  if (!mesh.boundary.empty()) return false;
+  return v.negative_cells == 0 && v.clockwise_cells == 0 && v.degenerate_cells == 0 && v.duplicate_points == 0 &&
+         v.nonmanifold_edges == 0 && v.structure_errors == 0;
+}
 
 void run_convert(const ConvertOptions& opt) {
   // Unknown output extensions are refused before the input is read.
   const MeshFormat out_format = format_from_path(opt.output);
   MeshData data = read_mesh_file(opt.input);
   if (opt.triangulate) data = triangulate_cells(data);
+  const ValidityReport validity = check_mesh(data.mesh);
+  if (!convertible(data.mesh, validity)) {
+    if (!opt.allow_invalid) {
+      fmt::print(stderr, "hymesh: error: {}: the mesh is invalid, {} not written (--allow-invalid writes it):\n{}\n",
+                 opt.input, opt.output, validity.summary());
+      // CLI11 passes a RuntimeError's exit code through main without printing anything.
+      throw CLI::RuntimeError(kExitInvalid);
+    }
+    fmt::print(stderr, "hymesh: warning: {}: the mesh is invalid, written as asked:\n{}\n", opt.input,
+               validity.summary());
+  } else if (!validity.ok()) {
+    fmt::print(stderr, "hymesh: note: {}: no marked boundary edges; the cells are valid, the boundary is not "
+                       "checked\n", opt.input);
+  }
   if (out_format == MeshFormat::vtu) add_quality_fields(data);
 
   const Mesh& m = data.mesh;
@@ -61,6 +94,8 @@ void register_convert(CLI::App& app) {
   cmd->add_option("input", opt->input, "mesh to read (.su2, .msh, .h5, .hdf5, .xdmf)")->required();
   cmd->add_option("output", opt->output, "mesh to write (.su2, .msh, .h5, .hdf5, .xdmf, .vtu)")->required();
   cmd->add_flag("--triangulate", opt->triangulate, "split every quad and polygon into triangles");
+  cmd->add_flag("--allow-invalid", opt->allow_invalid,
+                "write a mesh that fails the validity check (hymesh quality) instead of refusing it (exit 3)");
   cmd->callback([opt] { run_convert(*opt); });
 }
 

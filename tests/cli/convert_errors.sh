@@ -55,6 +55,35 @@ check_bad count.su2 "$(printf '%s' "$good_su2" | sed '2s/2/3/')" 5 "announced 3"
 check_bad marker.su2 "$(printf '%s' "$good_su2" | sed '16s/.*/3 3 9/')" 16 "beyond NPOIN"
 check_bad old.msh "$(printf '$MeshFormat\n2.2 0 8\n$EndMeshFormat\n')" 2 "only ASCII MSH 4.1 is supported"
 
+# A mesh that reads but is invalid (its second triangle a copy of the first): refused with exit 3
+# and the problems listed, nothing written; written with --allow-invalid, the problems on stderr.
+dup_su2='NDIME= 2
+NELEM= 2
+5 0 1 2
+5 0 1 2
+NPOIN= 3
+0 0
+1 0
+1 1
+NMARK= 1
+MARKER_TAG= wall
+MARKER_ELEMS= 3
+3 0 1
+3 1 2
+3 2 0'
+printf '%s\n' "$dup_su2" > "$tmp/dup.su2"
+rm -rf "$tmp/outdir" && mkdir "$tmp/outdir"
+"$hymesh" convert "$tmp/dup.su2" "$tmp/outdir/dup.su2" > "$tmp/stdout" 2> "$tmp/stderr"
+rc=$?
+[ "$rc" -eq 3 ] || fail "invalid mesh: exit code $rc, expected 3"
+grep -qF "dup.su2: the mesh is invalid" "$tmp/stderr" || fail "invalid mesh: no message naming the file: $(cat "$tmp/stderr")"
+grep -qF "runs the same direction in cells 0 and 1" "$tmp/stderr" || fail "invalid mesh: problems not listed: $(cat "$tmp/stderr")"
+[ -z "$(ls -A "$tmp/outdir")" ] || fail "invalid mesh: left $(ls -A "$tmp/outdir")"
+"$hymesh" convert "$tmp/dup.su2" "$tmp/outdir/dup.vtu" --allow-invalid > "$tmp/stdout" 2> "$tmp/stderr" ||
+  fail "invalid mesh with --allow-invalid: exit $?: $(cat "$tmp/stderr")"
+[ -s "$tmp/outdir/dup.vtu" ] || fail "invalid mesh with --allow-invalid: nothing written"
+grep -qF "written as asked" "$tmp/stderr" || fail "invalid mesh with --allow-invalid: no warning: $(cat "$tmp/stderr")"
+
 # The good square converts to every format and back.
 printf '%s\n' "$good_su2" > "$tmp/good.su2"
 for out in good.msh good.vtu good.h5 again.su2; do
