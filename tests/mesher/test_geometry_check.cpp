@@ -89,6 +89,22 @@ TEST(GeometryCheck, NanAndInf) {
             std::string::npos);
 }
 
+// The message names the coordinate that is not finite, with its value, not the whole point.
+TEST(GeometryCheck, NanNamesTheCoordinate) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::string e = error_of(with({make_loop("b", {{0, 0}, {1, 0}, {nan, 1}})}));
+  EXPECT_NE(e.find("x = nan is not a finite number (the point is (nan, 1))"), std::string::npos) << e;
+}
+
+// Coordinates too large for the exact predicates are refused with that reason and the value;
+// the largest allowed magnitude still passes.
+TEST(GeometryCheck, HugeCoordinatesAreRefusedWithTheirValue) {
+  const std::string e = error_of(with({square("b", 0.0, 0.0, 1e300, true)}));
+  EXPECT_NE(e.find("shape.dat:11: b point 1: x = 1e+300 lies beyond +-1e+100"), std::string::npos) << e;
+  EXPECT_NE(e.find("exact orientation tests"), std::string::npos) << e;
+  EXPECT_EQ(error_of(with({square("b", -1e100, -1e100, 1e100, true)})), "");
+}
+
 TEST(GeometryCheck, ZeroLengthSegment) {
   const std::string e = error_of(with({make_loop("body 'b'", {{0, 0}, {1, 0}, {1, 0}, {0, 1}})}));
   EXPECT_NE(e.find("shape.dat:11: body 'b' point 1"), std::string::npos) << e;

@@ -168,3 +168,12 @@ TEST(GeometryIo, SeveralLoopErrorsNameFileAndLine) {
   e = error_of("0 0\n1 0\n0 1\nflap\n");
   EXPECT_NE(e.find("bad.dat:4: the loop named 'flap' has no points"), std::string::npos) << e;
 }
+
+// A coordinate that is not finite is refused where it is written, naming the token as written
+// (NaN, inf and numbers beyond double's range all parse, as from_chars reads them).
+TEST(GeometryIo, NonFiniteCoordinateNamesLineAndToken) {
+  const std::string e = error_of("0 0\n1 0\nnan 1\n0 1\n");
+  EXPECT_NE(e.find("bad.dat:3: coordinate 1 of the line, 'nan', is not a finite number"), std::string::npos) << e;
+  const std::string f = error_of("0 0\n1 0\n1 -inf\n0 1\n");
+  EXPECT_NE(f.find("bad.dat:3: coordinate 2 of the line, '-inf'"), std::string::npos) << f;
+}

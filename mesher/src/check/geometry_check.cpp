@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fmt/format.h>
+#include <utility>
 
 #include "hymesh/box_tree.hpp"
 #include "hymesh/error.hpp"
@@ -11,6 +12,11 @@
 namespace hymesh {
 
 namespace {
+
+// Coordinates beyond this are refused: orient2d's products of coordinate differences overflow
+// past about 1e154 (test_predicates_cgal.cpp), and a metric tensor 1/h^2 of a spacing near the
+// geometry's size reaches the denormals there; 1e100 keeps both far inside double's range.
+constexpr double kMaxCoordinate = 1e100;
 
 int sign_of_difference(double a, double b) { return (a > b) - (a < b); }
 
@@ -27,9 +33,17 @@ void check_points(const Loop& loop) {
                      fmt::format("a loop needs at least three points, this one has {}", n));
   for (Index i = 0; i < n; ++i) {
     const Vec2 p = loop.points[i];
-    if (!std::isfinite(p.x) || !std::isfinite(p.y))
-      throw InputError(point_location(loop, i),
-                       fmt::format("coordinate ({}, {}) is not a finite number", p.x, p.y));
+    for (const auto& [name, v] : {std::pair{"x", p.x}, std::pair{"y", p.y}}) {
+      if (!std::isfinite(v))
+        throw InputError(point_location(loop, i),
+                         fmt::format("{} = {} is not a finite number (the point is ({}, {}))", name, v, p.x, p.y));
+      if (std::abs(v) > kMaxCoordinate)
+        throw InputError(point_location(loop, i),
+                         fmt::format("{} = {:g} lies beyond +-{:g}: the mesher's exact orientation tests and its "
+                                     "metric tensors (1/h^2) lose their exactness and range in double precision "
+                                     "out there; scale the geometry down (a [[body]]'s scale key)",
+                                     name, v, kMaxCoordinate));
+    }
   }
   for (Index i = 0; i < n; ++i)
     if (loop.points[i] == loop.points[(i + 1) % n])
@@ -68,9 +82,13 @@ bool point_in_loop(const Loop& loop, Vec2 p) {
 GeometryReport validate_geometry(Geometry& geometry) {
   GeometryReport report;
   Index outer = -1;
+  // The bodies' points first: an outer boundary placed around the bodies (a circle so many
+  // chords out) inherits their coordinates' trouble, and the message should name its cause.
+  for (const Loop& loop : geometry.loops)
+    if (!loop.is_outer) check_points(loop);
   for (std::size_t l = 0; l < geometry.loops.size(); ++l) {
     Loop& loop = geometry.loops[l];
-    check_points(loop);
+    if (loop.is_outer) check_points(loop);
     if (loop.segment_marker.size() != loop.points.size())
       loop.segment_marker.resize(loop.points.size(), kNoMarker);
     if (loop.is_outer) {

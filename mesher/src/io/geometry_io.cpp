@@ -90,6 +90,10 @@ double number_at(const Line& l, std::size_t k, const std::string& path) {
   if (!parse_number(l.tokens[k], v))
     throw InputError(file_line(path, l.number),
                      fmt::format("'{}' is not a number (expected 'x y [boundary]')", l.tokens[k]));
+  // Here, as written: placed (scaled, rotated), a NaN x would make y NaN too.
+  if (!std::isfinite(v))
+    throw InputError(file_line(path, l.number),
+                     fmt::format("coordinate {} of the line, '{}', is not a finite number", k + 1, l.tokens[k]));
   return v;
 }
 
