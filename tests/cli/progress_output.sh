@@ -9,24 +9,7 @@ SRC="$2"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
-cat > "$tmp/case.toml" <<'TOML'
-[flow]
-mach = 3.0
-iterations = 20
-tolerance = 8.0
-[flow.boundary.inflow]
-type = "supersonic_inflow"
-[flow.boundary.outflow]
-type = "supersonic_outflow"
-[flow.boundary.wall]
-type = "slip_wall"
-[flow.boundary.top]
-type = "farfield"
-[flow.mesh]
-generator = "ramp"
-nx = 24
-ny = 16
-TOML
+cp "$SRC/tests/data/ramp_m3_unconverged.toml" "$tmp/case.toml"
 # 20 iterations do not converge it (exit 3): the closing line says so all the same.
 rc=0
 "$HYMESH" solve "$tmp" -o "$tmp/run" --threads 1 --no-plots > "$tmp/solve.out" 2> "$tmp/solve.err" || rc=$?

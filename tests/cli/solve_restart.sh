@@ -6,24 +6,7 @@ set -euo pipefail
 HYMESH="$1"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-cat > "$tmp/case.toml" <<'TOML'
-[flow]
-mach = 3.0
-iterations = 20
-tolerance = 8.0
-[flow.boundary.inflow]
-type = "supersonic_inflow"
-[flow.boundary.outflow]
-type = "supersonic_outflow"
-[flow.boundary.wall]
-type = "slip_wall"
-[flow.boundary.top]
-type = "farfield"
-[flow.mesh]
-generator = "ramp"
-nx = 24
-ny = 16
-TOML
+cp "$2/tests/data/ramp_m3_unconverged.toml" "$tmp/case.toml"
 # 20 iterations do not converge it: the files are written all the same, and the exit status (3)
 # says the run did not reach its goal.
 set +e
