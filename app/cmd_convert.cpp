@@ -5,13 +5,18 @@
 // it, unless --allow-invalid asks for it to be written all the same (with the problems on stderr).
 // A mesh without any marked boundary edges has its cells checked, not its boundary.
 #include <cstdio>
+#include <filesystem>
 #include <fmt/format.h>
 #include <memory>
 #include <string>
 
 #include "commands.hpp"
 #include "hymesh/io.hpp"
+#include "hymesh/atomic_file.hpp"
+#include "hymesh/error.hpp"
+#include "hymesh/flow_config.hpp"
 #include "hymesh/quality.hpp"
+#include "hymesh/su2_config.hpp"
 #include "hymesh/validity.hpp"
 
 namespace hymesh::app {
@@ -23,6 +28,7 @@ struct ConvertOptions {
   std::string output;
   bool triangulate = false;
   bool allow_invalid = false;
+  std::string su2_config_case;  // a case whose [flow] the SU2 configuration comes from
 };
 
 // The exit status of a mesh that was read but is invalid, as hymesh quality's.
@@ -57,6 +63,15 @@ void run_convert(const ConvertOptions& opt) {
     fmt::print(stderr, "hymesh: note: {}: no marked boundary edges; the cells are valid, the boundary is not "
                        "checked\n", opt.input);
   }
+  // The configuration is made before anything is written: a case it cannot express leaves no mesh.
+  std::string su2_config;
+  const std::filesystem::path config_path = std::filesystem::path(opt.output).replace_extension(".cfg");
+  if (!opt.su2_config_case.empty()) {
+    if (out_format != MeshFormat::su2)
+      throw InputError(opt.output, "--su2-config writes SU2's configuration beside an .su2 mesh; give an .su2 output");
+    su2_config = su2_configuration(read_flow_config(opt.su2_config_case), data.mesh.markers,
+                                   std::filesystem::path(opt.output).filename().string());
+  }
   if (out_format == MeshFormat::vtu) add_quality_fields(data);
 
   const Mesh& m = data.mesh;
@@ -70,6 +85,10 @@ void run_convert(const ConvertOptions& opt) {
     if (e.marker >= 0) ++edges[static_cast<std::size_t>(e.marker)];
 
   write_mesh_file(opt.output, data);
+  if (!su2_config.empty()) {
+    write_file_atomically(config_path, [&](std::ostream& os) { os << su2_config; });
+    fmt::print("wrote {} (run it with SU2_CFD in its folder)\n", config_path.string());
+  }
 
   std::string markers;
   for (std::size_t k = 0; k < m.markers.size(); ++k)
@@ -96,6 +115,9 @@ void register_convert(CLI::App& app) {
   cmd->add_flag("--triangulate", opt->triangulate, "split every quad and polygon into triangles");
   cmd->add_flag("--allow-invalid", opt->allow_invalid,
                 "write a mesh that fails the validity check (hymesh quality) instead of refusing it (exit 3)");
+  cmd->add_option("--su2-config", opt->su2_config_case,
+                  "with an .su2 output: also write OUT.cfg, an SU2 configuration from this case's [flow] (a case "
+                  "folder or .toml) whose markers are the mesh's");
   cmd->callback([opt] { run_convert(*opt); });
 }
 
