@@ -40,11 +40,7 @@ LoopFile outer_loops(const OuterBoundary& o) { return held_or_read(o.loop, o.fil
 Case one_loop_per_body(Case c) {
   std::vector<CaseBody> bodies;
   for (CaseBody& b : c.bodies) {
-    if (b.loop) {
-      bodies.push_back(std::move(b));
-      continue;
-    }
-    LoopFile f = read_loop_file(b.file);
+    LoopFile f = body_loops(b);
     if (f.loops.size() == 1) {
       bodies.push_back(std::move(b));
       continue;
