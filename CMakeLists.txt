@@ -38,6 +38,12 @@ find_package(Boost 1.74 REQUIRED)  # Boost.Geometry's R-tree: the mesher's spati
 # gives PETSc's flags but not MPI's.
 pkg_check_modules(PETSC REQUIRED IMPORTED_TARGET PETSc)
 find_package(MPI REQUIRED COMPONENTS C)
+# METIS (Debian libmetis-dev) partitions the cell graph among the solver's MPI ranks.
+find_path(METIS_INCLUDE_DIR metis.h REQUIRED)
+find_library(METIS_LIBRARY metis REQUIRED)
+add_library(hymesh_metis INTERFACE)
+target_include_directories(hymesh_metis INTERFACE ${METIS_INCLUDE_DIR})
+target_link_libraries(hymesh_metis INTERFACE ${METIS_LIBRARY})
 
 if(HYMESH_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

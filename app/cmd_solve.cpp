@@ -31,6 +31,7 @@
 #include "output_folder.hpp"
 #include "progress.hpp"
 #include "hymesh/atomic_file.hpp"
+#include "hymesh/distributed.hpp"
 #include "hymesh/error.hpp"
 #include "hymesh/flow_config.hpp"
 #include "hymesh/io.hpp"
@@ -94,7 +95,7 @@ FlowConfig flow_config(const SolveArgs& a) {
 
 // The mesh to solve on: --mesh, else the case's [flow.mesh], else the case meshed as `hymesh
 // mesh` meshes it, its files written into the output folder. `source` names it for report.json.
-Mesh solve_mesh(const SolveArgs& a, const FlowConfig& cfg, Progress& progress, std::string& source) {
+Mesh read_or_make_mesh(const SolveArgs& a, const FlowConfig& cfg, Progress& progress, std::string& source) {
   if (!a.mesh.empty()) {
     source = a.mesh;
     return read_mesh_file(a.mesh).mesh;
@@ -117,6 +118,14 @@ Mesh solve_mesh(const SolveArgs& a, const FlowConfig& cfg, Progress& progress, s
     throw InputError(cfg.file.string(), fmt::format("no --mesh and no [flow.mesh], and the case does not mesh: {}",
                                                     e.what()));
   }
+}
+
+// Under mpirun, rank 0 reads or makes the mesh and sends it to the others.
+Mesh solve_mesh(const SolveArgs& a, const FlowConfig& cfg, Progress& progress, std::string& source) {
+  Mesh mesh;
+  if (world_rank() == 0) mesh = read_or_make_mesh(a, cfg, progress, source);
+  broadcast_mesh(mesh);
+  return mesh;
 }
 
 nlohmann::json solve_report(const SolveArgs& a, const FlowConfig& cfg, const FvGeometry& g, const SolveResult& r,
@@ -147,6 +156,11 @@ nlohmann::json solve_report(const SolveArgs& a, const FlowConfig& cfg, const FvG
   j["threads"] = omp_get_max_threads();
   j["time_s"] = r.time_s;
   j["restart"] = a.restart;
+  j["ranks"] = {{"ranks", r.ranks.ranks},
+                {"edge_cut", r.ranks.edge_cut},
+                {"imbalance", r.ranks.imbalance},
+                {"halo_cells_max", r.ranks.halo_cells_max},
+                {"communication_s", r.ranks.communication_s}};
   return j;
 }
 
@@ -181,9 +195,14 @@ void write_plots(const fs::path& out, const FvGeometry& g, const SolveResult& r)
   write_xy_png(out / "residual.png", {res, forces}, 600, 480);
 }
 
+void write_solve_outputs(const SolveArgs& a, const FlowConfig& cfg, const Mesh& mesh, const FvGeometry& g,
+                         const std::vector<Conserved>& U, const SolveResult& r, const std::string& mesh_source);
+
 void run_solve(const SolveArgs& a) {
-  check_output_folder(a.out);
-  Progress progress(progress_mode(a.quiet));
+  // Under mpirun, rank 0 alone prints and writes; every rank solves its part.
+  const bool root = world_rank() == 0;
+  if (root) check_output_folder(a.out);
+  Progress progress(root ? progress_mode(a.quiet) : ProgressMode::quiet);
   const FlowConfig cfg = flow_config(a);
   if (a.threads > 0) omp_set_num_threads(a.threads);
 
@@ -201,7 +220,7 @@ void run_solve(const SolveArgs& a) {
     U = state_from_mesh_data(rd, a.restart);
   }
 
-  fs::create_directories(a.out);
+  if (root) fs::create_directories(a.out);
   const fs::path out(a.out);
   SolverOptions so = cfg.solver;
   so.first_order_start = a.restart.empty();
@@ -212,22 +231,11 @@ void run_solve(const SolveArgs& a) {
                     first);
     first = false;
   };
-  progress.line(fmt::format("hymesh solve: {} cells, {} faces, M {} alpha {} deg, {} threads", g.num_cells(),
-                            g.num_faces(), cfg.mach, cfg.alpha_deg, omp_get_max_threads()));
+  progress.line(fmt::format("hymesh solve: {} cells, {} faces, M {} alpha {} deg, {} {}, {} threads{}", g.num_cells(),
+                            g.num_faces(), cfg.mach, cfg.alpha_deg, world_size(), world_size() == 1 ? "rank" : "ranks",
+                            omp_get_max_threads(), world_size() == 1 ? "" : " each"));
   const SolveResult r = solve_steady(problem, so, U);
-
-  const MeshData solution = solution_data(mesh, U, cfg, r);
-  write_mesh_file(out / "solution.h5", solution);
-  write_mesh_file(out / "solution.vtu", solution);
-  write_file_atomically(out / "wall_cp.csv", [&](std::ostream& os) {
-    os << "marker,face,x,y,cp\n";
-    for (const WallPoint& w : r.wall_cp)
-      os << fmt::format("{},{},{:.10g},{:.10g},{:.10g}\n", g.markers[w.marker], w.face, w.x.x, w.x.y, w.cp);
-  });
-  write_file_atomically(out / "residual.csv", [&](std::ostream& os) { write_iteration_history(os, r.history); });
-  const nlohmann::json j = solve_report(a, cfg, g, r, mesh_source);
-  write_file_atomically(out / "report.json", [&](std::ostream& os) { os << j.dump(2) << "\n"; });
-  if (a.plots) write_plots(out, g, r);
+  if (root) write_solve_outputs(a, cfg, mesh, g, U, r, mesh_source);
   // The closing line whether or not stdout is a terminal: a redirected run's log ends with its
   // outcome.
   const std::string outcome = r.diverged ? "diverged" : (r.converged ? "converged" : "not converged");
@@ -240,6 +248,23 @@ void run_solve(const SolveArgs& a) {
   if (!r.converged)
     throw NotConvergedError(fmt::format("the solve did not converge ({}); its last state is in {}", r.message,
                                         (out / "solution.h5").string()));
+}
+
+void write_solve_outputs(const SolveArgs& a, const FlowConfig& cfg, const Mesh& mesh, const FvGeometry& g,
+                         const std::vector<Conserved>& U, const SolveResult& r, const std::string& mesh_source) {
+  const fs::path out(a.out);
+  const MeshData solution = solution_data(mesh, U, cfg, r);
+  write_mesh_file(out / "solution.h5", solution);
+  write_mesh_file(out / "solution.vtu", solution);
+  write_file_atomically(out / "wall_cp.csv", [&](std::ostream& os) {
+    os << "marker,face,x,y,cp\n";
+    for (const WallPoint& w : r.wall_cp)
+      os << fmt::format("{},{},{:.10g},{:.10g},{:.10g}\n", g.markers[w.marker], w.face, w.x.x, w.x.y, w.cp);
+  });
+  write_file_atomically(out / "residual.csv", [&](std::ostream& os) { write_iteration_history(os, r.history); });
+  const nlohmann::json j = solve_report(a, cfg, g, r, mesh_source);
+  write_file_atomically(out / "report.json", [&](std::ostream& os) { os << j.dump(2) << "\n"; });
+  if (a.plots) write_plots(out, g, r);
 }
 
 }  // namespace

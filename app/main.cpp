@@ -3,6 +3,7 @@
 #include <fmt/core.h>
 
 #include "commands.hpp"
+#include "hymesh/distributed.hpp"
 #include "hymesh/error.hpp"
 #include "hymesh/steady_solver.hpp"
 
@@ -18,20 +19,30 @@ int main(int argc, char** argv) {
   hymesh::app::register_solve(app);
   hymesh::app::register_adapt(app);
   hymesh::app::register_random_geometry(app);
+  // Under mpirun an error may strike one rank alone while the others wait for it in a collective
+  // call: it ends every rank (abort_world). Not converging is decided by all ranks together, so
+  // they all return 3 in the ordinary way; rank 0 alone says it.
+  const auto fail = [](const char* what, const std::exception& e, int code) {
+    const int rank = hymesh::world_rank();
+    if (rank == 0)
+      fmt::print(stderr, "hymesh: {}: {}\n", what, e.what());
+    else
+      fmt::print(stderr, "hymesh (rank {}): {}: {}\n", rank, what, e.what());
+    hymesh::abort_world(code);
+    return code;
+  };
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   } catch (const hymesh::InputError& e) {
-    fmt::print(stderr, "hymesh: error: {}\n", e.what());
-    return 1;
+    return fail("error", e, 1);
   } catch (const hymesh::NotConvergedError& e) {
     // Its own status: the run finished and wrote its files, but did not reach its goal.
-    fmt::print(stderr, "hymesh: not converged: {}\n", e.what());
+    if (hymesh::world_rank() == 0) fmt::print(stderr, "hymesh: not converged: {}\n", e.what());
     return 3;
   } catch (const std::exception& e) {
-    fmt::print(stderr, "hymesh: error: {}\n", e.what());
-    return 2;
+    return fail("error", e, 2);
   }
   return 0;
 }

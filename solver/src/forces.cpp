@@ -18,8 +18,9 @@ Forces compute_forces(const EulerProblem& problem, const ResidualWorkspace& ws, 
   const Primitive& s = problem.reference;
   Vec2 force{};
   double moment = 0.0;  // counter-clockwise positive
+  const Index owned = g.num_owned();
   for (Index f = g.faces.num_interior; f < g.num_faces(); ++f) {
-    if (problem.boundary[g.faces.marker[f]].kind != BcKind::slip_wall) continue;
+    if (problem.boundary[g.faces.marker[f]].kind != BcKind::slip_wall || g.faces.left[f] >= owned) continue;
     const Vec2 df = (ws.wall_pressure[f] - s.p) * g.length[f] * g.normal[f];
     force += df;
     moment += cross(g.face_center[f] - ref.moment_center, df);
@@ -45,7 +46,7 @@ std::vector<WallPoint> wall_pressure_coefficients(const EulerProblem& problem, c
   std::vector<WallPoint> out;
   for (Index f = g.faces.num_interior; f < g.num_faces(); ++f) {
     const int m = g.faces.marker[f];
-    if (problem.boundary[m].kind != BcKind::slip_wall) continue;
+    if (problem.boundary[m].kind != BcKind::slip_wall || g.faces.left[f] >= g.num_owned()) continue;
     out.push_back({m, f, g.face_center[f], (ws.wall_pressure[f] - problem.reference.p) / q});
   }
   return out;

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include "hymesh/error.hpp"
 
 namespace hymesh {
@@ -32,9 +34,15 @@ FvGeometry build_fv_geometry(const Mesh& mesh) {
     g.normal[f] = Vec2{d.y, -d.x} / g.length[f];
     g.face_center[f] = 0.5 * (a + b);
   }
+  build_cell_faces(g);
+  return g;
+}
+
+void build_cell_faces(FvGeometry& g) {
+  const Index nc = g.num_cells(), nf = g.num_faces();
   // Two-pass CSR build: count, then fill, keeping each cell's faces in increasing face order so
   // the gather order (and so the round-off) is independent of threading.
-  g.cell_face_offsets.assign(nc + 1, 0);
+  g.cell_face_offsets.assign(static_cast<std::size_t>(nc) + 1, 0);
   for (Index f = 0; f < nf; ++f) {
     ++g.cell_face_offsets[g.faces.left[f] + 1];
     if (g.faces.right[f] != kNoCell) ++g.cell_face_offsets[g.faces.right[f] + 1];
@@ -52,7 +60,25 @@ FvGeometry build_fv_geometry(const Mesh& mesh) {
       g.cell_face_sign[fill[r]++] = -1;
     }
   }
-  return g;
+}
+
+NodeCells build_node_cells(const FvGeometry& g) {
+  Index nn = 0;
+  for (const auto& e : g.faces.nodes) nn = std::max({nn, e[0] + 1, e[1] + 1});
+  const Index nf = g.num_faces(), ni = g.faces.num_interior;
+  NodeCells out;
+  out.offsets.assign(static_cast<std::size_t>(nn) + 1, 0);
+  for (Index f = 0; f < nf; ++f)
+    for (Index a : g.faces.nodes[f]) out.offsets[a + 1] += f < ni ? 2 : 1;
+  for (Index a = 0; a < nn; ++a) out.offsets[a + 1] += out.offsets[a];
+  out.cells.resize(out.offsets[nn]);
+  std::vector<Index> fill(out.offsets.begin(), out.offsets.end() - 1);
+  for (Index f = 0; f < nf; ++f)
+    for (Index a : g.faces.nodes[f]) {
+      out.cells[fill[a]++] = g.faces.left[f];
+      if (f < ni) out.cells[fill[a]++] = g.faces.right[f];
+    }
+  return out;
 }
 
 }  // namespace hymesh

@@ -29,7 +29,7 @@ void build_stencils(const FvGeometry& g, GradientStencil stencil, const std::vec
     const int m = g.faces.marker[f];
     return skip_marker.empty() || m < 0 || m >= static_cast<int>(skip_marker.size()) || !skip_marker[m];
   };
-  const Index nc = g.num_cells(), nf = g.num_faces(), ni = g.faces.num_interior;
+  const Index nc = g.num_cells();
   lsq.offsets.assign(static_cast<std::size_t>(nc) + 1, 0);
   lsq.neighbour.clear();
   if (stencil == GradientStencil::face) {
@@ -46,20 +46,7 @@ void build_stencils(const FvGeometry& g, GradientStencil stencil, const std::vec
     }
     return;
   }
-  // Node -> cells from the faces (every cell corner lies on two of its faces).
-  Index nn = 0;
-  for (const auto& e : g.faces.nodes) nn = std::max({nn, e[0] + 1, e[1] + 1});
-  std::vector<Index> node_offsets(static_cast<std::size_t>(nn) + 1, 0);
-  for (Index f = 0; f < nf; ++f)
-    for (Index a : g.faces.nodes[f]) node_offsets[a + 1] += f < ni ? 2 : 1;
-  for (Index a = 0; a < nn; ++a) node_offsets[a + 1] += node_offsets[a];
-  std::vector<Index> node_cells(node_offsets[nn]);
-  std::vector<Index> fill(node_offsets.begin(), node_offsets.end() - 1);
-  for (Index f = 0; f < nf; ++f)
-    for (Index a : g.faces.nodes[f]) {
-      node_cells[fill[a]++] = g.faces.left[f];
-      if (f < ni) node_cells[fill[a]++] = g.faces.right[f];
-    }
+  const NodeCells node = build_node_cells(g);
   std::vector<Index> cells;
   for (Index c = 0; c < nc; ++c) {
     cells.clear();
@@ -67,8 +54,8 @@ void build_stencils(const FvGeometry& g, GradientStencil stencil, const std::vec
       const Index f = g.cell_faces[k];
       if (g.faces.right[f] == kNoCell && keep(f)) lsq.neighbour.push_back(-(f + 1));
       for (Index a : g.faces.nodes[f])
-        for (Index j = node_offsets[a]; j < node_offsets[a + 1]; ++j)
-          if (node_cells[j] != c) cells.push_back(node_cells[j]);
+        for (Index d : node.at(a))
+          if (d != c) cells.push_back(d);
     }
     std::sort(cells.begin(), cells.end());
     cells.erase(std::unique(cells.begin(), cells.end()), cells.end());

@@ -125,6 +125,72 @@ void copy_blocks(const BlockCsr& B, Mat A) {
   HYMESH_PETSC(MatAssemblyEnd(A, MAT_FINAL_ASSEMBLY));
 }
 
+// This rank's rows of a matrix distributed over the world (petsc_krylov.hpp: DistributedRows):
+// the owned rows' columns in global numbering, sorted within each row as the CSR preallocation
+// wants, and where each sorted entry sits in the pattern.
+struct DistributedLayout {
+  std::vector<PetscInt> ia{0}, ja;
+  std::vector<Index> source;  // ja[k] is the block pattern.blocks[source[k]]
+  PetscInt first_row = 0;
+};
+
+DistributedLayout distributed_layout(const BlockCsr& pattern, const DistributedRows& rows) {
+  DistributedLayout L;
+  std::vector<std::pair<PetscInt, Index>> row;
+  for (Index i = 0; i < rows.owned_rows; ++i) {
+    row.clear();
+    for (Index k = pattern.row_offsets[i]; k < pattern.row_offsets[i + 1]; ++k)
+      row.emplace_back(static_cast<PetscInt>(rows.global_row[pattern.cols[k]]), k);
+    std::sort(row.begin(), row.end());
+    for (const auto& [col, k] : row) {
+      L.ja.push_back(col);
+      L.source.push_back(k);
+    }
+    L.ia.push_back(static_cast<PetscInt>(L.ja.size()));
+  }
+  L.first_row = rows.owned_rows > 0 ? static_cast<PetscInt>(rows.global_row[0]) : 0;
+  return L;
+}
+
+Mat create_distributed_matrix(const DistributedLayout& L, Index owned_rows) {
+  const PetscInt n = 4 * static_cast<PetscInt>(owned_rows);
+  Mat A = nullptr;
+  HYMESH_PETSC(MatCreate(PETSC_COMM_WORLD, &A));
+  HYMESH_PETSC(MatSetSizes(A, n, n, PETSC_DETERMINE, PETSC_DETERMINE));
+  HYMESH_PETSC(MatSetType(A, MATMPIBAIJ));
+  HYMESH_PETSC(MatMPIBAIJSetPreallocationCSR(A, 4, L.ia.data(), L.ja.data(), nullptr));
+  HYMESH_PETSC(MatSetOption(A, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE));
+  return A;
+}
+
+// A's owned rows from B's first rows (the pattern's), a block row at a time.
+void copy_distributed_blocks(const BlockCsr& B, const DistributedLayout& L, Mat A) {
+  std::vector<PetscScalar> v;
+  const PetscInt rows = static_cast<PetscInt>(L.ia.size()) - 1;
+  for (PetscInt i = 0; i < rows; ++i) {
+    const PetscInt n = L.ia[i + 1] - L.ia[i];
+    // Row-oriented values of one block row: 4 rows of 4 n entries.
+    v.assign(16 * static_cast<std::size_t>(n), 0.0);
+    for (PetscInt j = 0; j < n; ++j) {
+      const Block4& M = B.blocks[L.source[L.ia[i] + j]];
+      for (int a = 0; a < 4; ++a)
+        for (int b = 0; b < 4; ++b) v[static_cast<std::size_t>(a * 4 * n + 4 * j + b)] = M(a, b);
+    }
+    const PetscInt row = L.first_row + i;
+    HYMESH_PETSC(MatSetValuesBlocked(A, 1, &row, n, L.ja.data() + L.ia[i], v.data(), INSERT_VALUES));
+  }
+  HYMESH_PETSC(MatAssemblyBegin(A, MAT_FINAL_ASSEMBLY));
+  HYMESH_PETSC(MatAssemblyEnd(A, MAT_FINAL_ASSEMBLY));
+}
+
+// Sets a PETSc option unless PETSC_OPTIONS (or an earlier call) already did: the user's
+// settings win over these defaults.
+void default_option(const char* name, const std::string& value) {
+  PetscBool set = PETSC_FALSE;
+  HYMESH_PETSC(PetscOptionsHasName(nullptr, nullptr, name, &set));
+  if (!set) HYMESH_PETSC(PetscOptionsSetValue(nullptr, name, value.c_str()));
+}
+
 // The piecewise constant interpolation from a level's agglomerates to its nodes: one block per
 // row, in the agglomerate's column, the identity times the row's weight (empty: 1). Given as
 // the restriction, PETSc applies its transpose.
@@ -153,7 +219,11 @@ void set_ilu(PC pc, const KrylovOptions& o) {
 }  // namespace
 
 struct KrylovSolver::Impl {
-  PetscInt rows = 0;  // block rows
+  PetscInt rows = 0;  // block rows of this rank's part (all of them on one process)
+  PetscInt pattern_rows = 0;
+  MPI_Comm comm = PETSC_COMM_SELF;
+  bool distributed = false;
+  DistributedLayout layout;
   Mat P = nullptr;
   Mat shell = nullptr;
   KSP ksp = nullptr;
@@ -209,10 +279,15 @@ struct KrylovSolver::Impl {
     KSPGetResidualNorm(ksp, &rn);
     double bn = 0.0;
     for (double v : bv) bn += v * v;
+    int finite = std::all_of(xv.begin(), xv.end(), [](double v) { return std::isfinite(v); }) ? 1 : 0;
+    if (distributed) {
+      MPI_Allreduce(MPI_IN_PLACE, &bn, 1, MPI_DOUBLE, MPI_SUM, comm);
+      MPI_Allreduce(MPI_IN_PLACE, &finite, 1, MPI_INT, MPI_MIN, comm);
+    }
     bn = std::sqrt(bn);
     r.relative_residual = bn > 0.0 ? rn / bn : 0.0;
     // A failed preconditioner (a zero pivot) or a breakdown can leave x unusable.
-    if (!std::all_of(xv.begin(), xv.end(), [](double v) { return std::isfinite(v); }) || !std::isfinite(rn)) {
+    if (!finite || !std::isfinite(rn)) {
       std::fill(xv.begin(), xv.end(), 0.0);
       r.converged = false;
       r.failed = true;
@@ -273,24 +348,41 @@ void KrylovSolver::Impl::setup_multigrid(PC pc, const BlockCsr& pattern) {
   }
 }
 
-KrylovSolver::KrylovSolver(const BlockCsr& pattern, const KrylovOptions& options, MultigridLevels multigrid)
+KrylovSolver::KrylovSolver(const BlockCsr& pattern, const KrylovOptions& options, MultigridLevels multigrid,
+                           const DistributedRows* rows)
     : impl_(std::make_unique<Impl>()) {
   ensure_petsc();
   Impl& m = *impl_;
   m.options = options;
-  m.rows = pattern.rows();
+  m.pattern_rows = pattern.rows();
+  m.distributed = rows != nullptr;
+  m.rows = m.distributed ? rows->owned_rows : pattern.rows();
+  if (m.distributed) {
+    m.comm = PETSC_COMM_WORLD;
+    if (rows->global_row.size() != static_cast<std::size_t>(pattern.rows()) || rows->owned_rows > pattern.rows())
+      throw std::logic_error("KrylovSolver: one global row per pattern row, owned rows first");
+    if (options.preconditioner == PCMG)
+      throw InputError("krylov options", "the multigrid preconditioner (mg) runs on one rank; on several, use ilu "
+                                         "(block Jacobi with ILU per rank) or asm");
+  }
   if (options.restart < 1 || options.max_iterations < 1 || !(options.relative_tolerance > 0.0) ||
       options.ilu_levels < 0 || options.mg_smoothing < 1)
     throw InputError("krylov options", "restart, max_iterations, relative_tolerance and mg_smoothing must be "
                                        "positive, ilu_levels not negative");
-  if (pattern.diag.size() != static_cast<std::size_t>(m.rows))
+  if (pattern.diag.size() != static_cast<std::size_t>(m.pattern_rows))
     throw InputError("krylov options", "the matrix pattern has no diagonal positions");
-  m.P = create_block_matrix(pattern);
-  HYMESH_PETSC(MatCreateShell(PETSC_COMM_SELF, 4 * m.rows, 4 * m.rows, 4 * m.rows, 4 * m.rows, &m.op, &m.shell));
+  if (m.distributed) {
+    m.layout = distributed_layout(pattern, *rows);
+    m.P = create_distributed_matrix(m.layout, m.rows);
+    HYMESH_PETSC(MatCreateShell(m.comm, 4 * m.rows, 4 * m.rows, PETSC_DETERMINE, PETSC_DETERMINE, &m.op, &m.shell));
+  } else {
+    m.P = create_block_matrix(pattern);
+    HYMESH_PETSC(MatCreateShell(m.comm, 4 * m.rows, 4 * m.rows, 4 * m.rows, 4 * m.rows, &m.op, &m.shell));
+  }
   HYMESH_PETSC(MatShellSetOperation(m.shell, MATOP_MULT, reinterpret_cast<void (*)(void)>(shell_multiply)));
   HYMESH_PETSC(MatCreateVecs(m.P, &m.x, &m.b));
 
-  HYMESH_PETSC(KSPCreate(PETSC_COMM_SELF, &m.ksp));
+  HYMESH_PETSC(KSPCreate(m.comm, &m.ksp));
   HYMESH_PETSC(KSPSetOptionsPrefix(m.ksp, "hymesh_"));
   if (KSPSetType(m.ksp, options.method.c_str()) != 0)
     throw InputError("krylov options", fmt::format("'{}' is not a PETSc Krylov method (KSPType)", options.method));
@@ -304,7 +396,16 @@ KrylovSolver::KrylovSolver(const BlockCsr& pattern, const KrylovOptions& options
   if (PCSetType(pc, options.preconditioner.c_str()) != 0)
     throw InputError("krylov options",
                      fmt::format("'{}' is not a PETSc preconditioner (PCType)", options.preconditioner));
-  if (options.preconditioner == "ilu") set_ilu(pc, options);
+  if (m.distributed && (options.preconditioner == "ilu" || options.preconditioner == PCASM)) {
+    // PETSc's ILU is sequential: on several ranks it is the factorisation of each rank's block
+    // (block Jacobi) or of each overlapping subdomain (ASM).
+    if (options.preconditioner == "ilu") HYMESH_PETSC(PCSetType(pc, PCBJACOBI));
+    default_option("-hymesh_sub_pc_type", "ilu");
+    default_option("-hymesh_sub_pc_factor_levels", std::to_string(options.ilu_levels));
+    default_option("-hymesh_sub_pc_factor_mat_ordering_type", options.ordering);
+  } else if (options.preconditioner == "ilu") {
+    set_ilu(pc, options);
+  }
   if (options.preconditioner == PCMG) {
     // Krylov smoothers make the V-cycle a nonlinear operator: the outer iteration must be a
     // flexible one.
@@ -325,7 +426,11 @@ KrylovSolver::~KrylovSolver() = default;
 
 void KrylovSolver::set_matrix(const BlockCsr& P) {
   Impl& m = *impl_;
-  if (P.rows() != m.rows) throw std::logic_error("KrylovSolver::set_matrix: another pattern");
+  if (P.rows() != m.pattern_rows) throw std::logic_error("KrylovSolver::set_matrix: another pattern");
+  if (m.distributed) {
+    copy_distributed_blocks(P, m.layout, m.P);
+    return;
+  }
   copy_blocks(P, m.P);
   for (std::size_t k = 0; k < m.levels.size(); ++k) {
     if (k == 0)

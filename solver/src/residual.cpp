@@ -157,16 +157,20 @@ std::vector<Conserved> compute_residual(const EulerProblem& problem, std::span<c
   return R;
 }
 
-double residual_norm(const FvGeometry& g, std::span<const Conserved> R) {
+double residual_sum_squares(const FvGeometry& g, std::span<const Conserved> R) {
   // Serial on purpose: a fixed summation order keeps the norm (and the CFL decisions taken from
   // it) independent of the thread count.
   double s = 0.0;
-  const Index nc = g.num_cells();
+  const Index nc = g.num_owned();
   for (Index c = 0; c < nc; ++c) {
     const double r = R[c][0] / g.area[c];
     s += r * r;
   }
-  return std::sqrt(s / static_cast<double>(nc));
+  return s;
+}
+
+double residual_norm(const FvGeometry& g, std::span<const Conserved> R) {
+  return std::sqrt(residual_sum_squares(g, R) / static_cast<double>(g.num_owned()));
 }
 
 }  // namespace hymesh

@@ -20,7 +20,7 @@ Index first_unphysical_cell(std::span<const Conserved> U) {
   return bad == n ? kNoCell : bad;
 }
 
-std::string describe_bad_cell(const FvGeometry& g, std::span<const Conserved> U, Index c) {
+std::string describe_bad_cell(const FvGeometry& g, std::span<const Conserved> U, Index c, Index shown_as) {
   const Conserved& u = U[c];
   std::string what;
   if (!std::isfinite(u[0]) || !std::isfinite(u[1]) || !std::isfinite(u[2]) || !std::isfinite(u[3]))
@@ -29,7 +29,7 @@ std::string describe_bad_cell(const FvGeometry& g, std::span<const Conserved> U,
     what = fmt::format("negative density {:.4g}", u[0]);
   else
     what = fmt::format("negative pressure {:.4g}", pressure(u));
-  return fmt::format("cell {} at ({:.6g}, {:.6g}): {}", c, g.centroid[c].x, g.centroid[c].y, what);
+  return fmt::format("cell {} at ({:.6g}, {:.6g}): {}", shown_as == kNoCell ? c : shown_as, g.centroid[c].x, g.centroid[c].y, what);
 }
 
 void write_iteration_history(std::ostream& os, std::span<const IterationRecord> history) {

@@ -30,6 +30,8 @@ double dynamic_pressure(const Primitive& freestream);
 // The free stream's direction (drag acts along it, lift along its left normal); +x at rest.
 Vec2 drag_direction(const Primitive& freestream);
 
+// From the wall faces of the owned cells (all, on a whole mesh): on one rank's part, its share,
+// which the ranks add up (the coefficients are linear in the wall forces).
 Forces compute_forces(const EulerProblem& problem, const ResidualWorkspace& ws, const ForceReference& ref);
 
 struct WallPoint {

@@ -7,6 +7,7 @@
 // it is its right cell, so the outward flux of a cell through its k-th face is sign * flux.
 #include <vector>
 
+#include "hymesh/adjacency.hpp"
 #include "hymesh/mesh.hpp"
 
 namespace hymesh {
@@ -22,13 +23,27 @@ struct FvGeometry {
   std::vector<Index> cell_faces;
   std::vector<signed char> cell_face_sign;
   std::vector<std::string> markers;  // copied from the mesh: marker id -> name
+  // On one rank's part of a mesh (subdomain.hpp): the cells [0, owned_cells) are the rank's own,
+  // the rest its halo, whose residuals, forces and norms are another rank's. -1: all cells.
+  Index owned_cells = -1;
 
   Index num_cells() const { return static_cast<Index>(area.size()); }
+  Index num_owned() const { return owned_cells < 0 ? num_cells() : owned_cells; }
   Index num_faces() const { return faces.num_faces(); }
 };
 
 // Throws InputError naming the cell for a cell of zero or negative area and, through
 // build_faces, for broken connectivity or unmarked boundary edges.
 FvGeometry build_fv_geometry(const Mesh& mesh);
+
+// The cell -> face lists (cell_face_offsets, cell_faces, cell_face_sign) from g.faces and the
+// cell count (g.area's size): each cell's faces in increasing face order, so the gather order
+// (and so the round-off) does not depend on threading.
+void build_cell_faces(FvGeometry& g);
+
+// The cells around every node of the faces, from the faces alone (no Mesh needed): a cell is
+// listed once for each of its faces at the node, so twice at its corners; interior faces list
+// both their cells, boundary faces their one.
+NodeCells build_node_cells(const FvGeometry& g);
 
 }  // namespace hymesh

@@ -50,6 +50,17 @@ struct KrylovResult {
   std::string reason;              // PETSc's KSPConvergedReason, spelled out
 };
 
+// The rows of a matrix distributed over MPI ranks (distributed.hpp): this rank's rows are the
+// pattern's first owned_rows rows, whose columns may also reach the halo rows after them;
+// global_row numbers every row of the pattern in PETSc's global order (each rank's own rows a
+// contiguous range). On several ranks the preconditioner "ilu" is block Jacobi with ILU(k) on
+// each rank's block and "asm" the additive Schwarz method of overlap 1 with ILU(k) on each
+// subdomain; "mg" is refused.
+struct DistributedRows {
+  Index owned_rows = 0;
+  std::vector<Index> global_row;
+};
+
 class KrylovSolver {
  public:
   // The preconditioning matrix takes `pattern`'s sparsity (square, 4x4 blocks, sorted
@@ -57,7 +68,10 @@ class KrylovSolver {
   // multigrid preconditioner, from the pattern's rows down, and the rows' weights
   // (preconditioner_levels; with no levels, "mg" is LU); other preconditioners ignore it.
   // Throws InputError for unknown methods or a malformed pattern.
-  KrylovSolver(const BlockCsr& pattern, const KrylovOptions& options, MultigridLevels multigrid = {});
+  // With `rows`, the matrix and vectors are distributed over PETSc's world communicator (a
+  // collective call), and solve's vectors are this rank's part (4 owned_rows values).
+  KrylovSolver(const BlockCsr& pattern, const KrylovOptions& options, MultigridLevels multigrid = {},
+               const DistributedRows* rows = nullptr);
   ~KrylovSolver();
   KrylovSolver(const KrylovSolver&) = delete;
   KrylovSolver& operator=(const KrylovSolver&) = delete;

@@ -83,7 +83,9 @@ void compute_residual(const EulerProblem& problem, std::span<const Conserved> U,
                       ResidualWorkspace& ws);
 std::vector<Conserved> compute_residual(const EulerProblem& problem, std::span<const Conserved> U);
 
-// RMS over cells of R_rho / A_c (the density rate of change): the convergence measure.
+// RMS over the owned cells (all, on a whole mesh) of R_rho / A_c (the density rate of change):
+// the convergence measure; and the sum of its squares, which ranks add up.
 double residual_norm(const FvGeometry& g, std::span<const Conserved> R);
+double residual_sum_squares(const FvGeometry& g, std::span<const Conserved> R);
 
 }  // namespace hymesh

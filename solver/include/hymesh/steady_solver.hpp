@@ -75,7 +75,17 @@ struct IterationRecord {
   }
 };
 
+// How a solve was spread over MPI ranks (distributed.hpp); one rank: ranks = 1, the rest 0.
+struct RankStatistics {
+  int ranks = 1;
+  Index edge_cut = 0;           // interior faces between cells of different ranks
+  double imbalance = 1.0;       // the heaviest rank's work (faces) over the mean
+  Index halo_cells_max = 0;     // the most halo cells of one rank
+  double communication_s = 0.0; // the most time one rank spent communicating
+};
+
 struct SolveResult {
+  RankStatistics ranks;
   int iterations = 0;
   bool converged = false;
   bool diverged = false;
@@ -110,7 +120,8 @@ void write_iteration_history(std::ostream& os, std::span<const IterationRecord> 
 
 // First cell (lowest index) whose state is not physical, or kNoCell.
 Index first_unphysical_cell(std::span<const Conserved> U);
-// "cell 12 at (0.51, 0.02): negative pressure -3.1e-02" style description.
-std::string describe_bad_cell(const FvGeometry& g, std::span<const Conserved> U, Index c);
+// "cell 12 at (0.51, 0.02): negative pressure -3.1e-02" style description; the cell is named
+// `shown_as` where given (its number in the whole mesh, on one rank's part).
+std::string describe_bad_cell(const FvGeometry& g, std::span<const Conserved> U, Index c, Index shown_as = kNoCell);
 
 }  // namespace hymesh
