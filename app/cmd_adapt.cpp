@@ -15,6 +15,7 @@
 #include "progress.hpp"
 #include "hymesh/adapt_case.hpp"
 #include "hymesh/adapt_run.hpp"
+#include "hymesh/distributed.hpp"
 
 namespace hymesh::app {
 namespace {
@@ -49,9 +50,12 @@ std::vector<CaseOverride> overrides(const AdaptArgs& a) {
 }
 
 void run_adapt(AdaptArgs a) {
-  check_output_folder(a.out);
+  // Under mpirun, rank 0 alone meshes, prints and writes (adapt_run.hpp); every rank solves its
+  // part of each cycle's mesh.
+  const bool root = world_rank() == 0;
+  if (root) check_output_folder(a.out);
   if (a.threads > 0) omp_set_num_threads(a.threads);
-  Progress progress(progress_mode(a.quiet));
+  Progress progress(root ? progress_mode(a.quiet) : ProgressMode::quiet);
   a.run.on_line = [&progress](const std::string& line) { progress.line(line); };
   a.run.on_stage = [&progress](int cycle, std::string_view stage) {
     progress.update(fmt::format("cycle {}: {}", cycle, stage), true);

@@ -63,6 +63,7 @@ struct SolveArgs {
   int threads = 0;
   std::optional<double> mach, alpha;
   std::optional<int> iterations;
+  std::optional<double> tolerance;
   std::optional<std::string> preconditioner;
   bool plots = true;
   bool quiet = false;
@@ -84,6 +85,7 @@ FlowConfig flow_config(const SolveArgs& a) {
   std::vector<CaseOverride> overrides;
   if (a.preconditioner)
     overrides.push_back(CaseOverride::string("flow", "preconditioner", *a.preconditioner, "--preconditioner"));
+  if (a.tolerance) overrides.push_back(CaseOverride::number("flow", "tolerance", *a.tolerance, "--tolerance"));
   FlowConfig cfg = read_flow_config(a.case_path, overrides);
   if (a.mach) cfg.mach = *a.mach;
   if (a.alpha) cfg.alpha_deg = *a.alpha;
@@ -282,6 +284,7 @@ void register_solve(CLI::App& app) {
   cmd->add_option("--mach", a->mach, "override the case's Mach number");
   cmd->add_option("--alpha", a->alpha, "override the case's angle of attack (degrees)");
   cmd->add_option("--iterations", a->iterations, "override the iteration limit");
+  cmd->add_option("--tolerance", a->tolerance, "override the residual drop asked for, in orders of magnitude");
   cmd->add_option("--preconditioner", a->preconditioner,
                   "override the case's preconditioner: ilu, mg (agglomeration multigrid), asm, ...");
   cmd->add_flag("!--no-plots", a->plots, "skip the PNG plots (and, when the case is meshed first, its pictures)");

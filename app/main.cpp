@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   hymesh::app::register_solve(app);
   hymesh::app::register_adapt(app);
   hymesh::app::register_random_geometry(app);
+  hymesh::app::register_partition(app);
   // Under mpirun an error may strike one rank alone while the others wait for it in a collective
   // call: it ends every rank (abort_world). Not converging is decided by all ranks together, so
   // they all return 3 in the ordinary way; rank 0 alone says it.

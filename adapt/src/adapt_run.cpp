@@ -11,6 +11,7 @@
 #include "hymesh/cycle_output.hpp"
 #include "hymesh/cycle_pictures.hpp"
 #include "hymesh/cycle_solve.hpp"
+#include "hymesh/distributed.hpp"
 
 namespace hymesh {
 
@@ -29,6 +30,7 @@ namespace {
 // What the loop's callbacks share over one run: the cycle's meshing and solution for its files,
 // and the per-cycle figures the run's report lists.
 struct RunState {
+  bool root;  // rank 0 (the only rank on one process): the one that meshes, prints and writes
   const AdaptCase& c;
   const AdaptRunOptions& run;
   CycleMesher mesher;
@@ -39,6 +41,7 @@ struct RunState {
 };
 
 void emit(const AdaptRunOptions& run, const std::string& line) {
+  if (world_rank() != 0) return;
   if (run.on_line) {
     run.on_line(line);
     return;
@@ -55,16 +58,21 @@ AdaptCallbacks callbacks(RunState& s) {
   AdaptCallbacks cb;
   cb.make_mesh = [&s](int cycle, const MeshRequest& request) {
     stage(s.run, cycle, "meshing");
-    s.made = s.mesher.make(cycle, request);
-    if (s.made.surface)
-      s.surface[cycle] = surface_json(*s.made.surface, s.made.max_turn_deg, s.c.options.surface.gradation);
-    return std::move(s.made.mesh);  // the geometry stays for the cycle's files
+    Mesh mesh;
+    if (s.root) {
+      s.made = s.mesher.make(cycle, request);
+      if (s.made.surface)
+        s.surface[cycle] = surface_json(*s.made.surface, s.made.max_turn_deg, s.c.options.surface.gradation);
+      mesh = std::move(s.made.mesh);  // the geometry stays for the cycle's files
+    }
+    broadcast_mesh(mesh);
+    return mesh;
   };
   cb.solve = [&s](int cycle, const Mesh& mesh, std::vector<Conserved>& state) {
     stage(s.run, cycle, "solving");
     s.solution = solve_cycle(s.c.flow, mesh, state, s.c.options.goal, cycle);
     if (s.solution.solve.diverged) {
-      const fs::path dir = write_failed_cycle(s.run.out, cycle, mesh, s.solution.solve);
+      const fs::path dir = s.root ? write_failed_cycle(s.run.out, cycle, mesh, s.solution.solve) : fs::path();
       throw std::runtime_error(fmt::format("cycle {}: the solution diverged: {} (its mesh and "
                                            "iterations: {})", cycle, s.solution.solve.message, dir.string()));
     }
@@ -73,6 +81,7 @@ AdaptCallbacks callbacks(RunState& s) {
   };
   cb.write_cycle = [&s](const CycleRecord& r, const Mesh& mesh, std::span<const Conserved> state,
                         std::span<const Metric> metric) {
+    if (!s.root) return;
     stage(s.run, r.cycle, "writing");
     nlohmann::json extra = nlohmann::json::object();
     if (auto it = s.surface.find(r.cycle); it != s.surface.end()) extra["surface_spacing"] = it->second;
@@ -95,8 +104,9 @@ AdaptCallbacks callbacks(RunState& s) {
 AdaptResult run_adapt_case(AdaptCase c, const AdaptRunOptions& run) {
   check_cycle_plan(run.plan);
   if (!run.plan.uniform_levels.empty()) c.options = uniform_schedule(c.options, run.plan.uniform_levels.size());
-  fs::create_directories(run.out);
-  RunState s{c, run, CycleMesher(c, run.plan), {}, {}, {}, {}};
+  const bool root = world_rank() == 0;
+  if (root) fs::create_directories(run.out);
+  RunState s{root, c, run, CycleMesher(c, run.plan), {}, {}, {}, {}};
   nlohmann::json report = run_settings_json(c, run.plan);
   const AdaptResult result = run_adaptation(c.options, callbacks(s));
   report["stop_reason"] = result.stop_reason;
@@ -110,7 +120,7 @@ AdaptResult run_adapt_case(AdaptCase c, const AdaptRunOptions& run) {
   }
   report["time_s"] = total;
   const fs::path file = run.out / "report.json";
-  write_file_atomically(file, [&](std::ostream& os) { os << report.dump(2) << "\n"; });
+  if (root) write_file_atomically(file, [&](std::ostream& os) { os << report.dump(2) << "\n"; });
   emit(run, fmt::format("hymesh adapt: {} cycles ({}), {:.1f} s; report in {}", result.cycles.size(),
                         result.stop_reason, total, file.string()));
   std::string unconverged;

@@ -396,10 +396,14 @@ KrylovSolver::KrylovSolver(const BlockCsr& pattern, const KrylovOptions& options
   if (PCSetType(pc, options.preconditioner.c_str()) != 0)
     throw InputError("krylov options",
                      fmt::format("'{}' is not a PETSc preconditioner (PCType)", options.preconditioner));
-  if (m.distributed && (options.preconditioner == "ilu" || options.preconditioner == PCASM)) {
-    // PETSc's ILU is sequential: on several ranks it is the factorisation of each rank's block
-    // (block Jacobi) or of each overlapping subdomain (ASM).
-    if (options.preconditioner == "ilu") HYMESH_PETSC(PCSetType(pc, PCBJACOBI));
+  if (m.distributed && (options.preconditioner == "ilu" || options.preconditioner == PCASM ||
+                        options.preconditioner == PCBJACOBI)) {
+    // PETSc's ILU is sequential: on several ranks "ilu" is the factorisation of each rank's
+    // subdomain grown by one layer of cells (ASM of overlap 1, PETSc's default overlap). Block
+    // Jacobi (each rank's block alone) drops every coupling across the cut, which makes it
+    // depend on where the cut falls: through a viscous layer it doubled the nonlinear iterations
+    // (the partition's edge weights now keep such cuts out, partition.hpp).
+    if (options.preconditioner == "ilu") HYMESH_PETSC(PCSetType(pc, PCASM));
     default_option("-hymesh_sub_pc_type", "ilu");
     default_option("-hymesh_sub_pc_factor_levels", std::to_string(options.ilu_levels));
     default_option("-hymesh_sub_pc_factor_mat_ordering_type", options.ordering);

@@ -124,5 +124,9 @@ TEST(Subdomain, NumberingOwnershipAndCutFaces) {
     EXPECT_EQ(localize_problem(rc->problem, s).boundary.size(), lg.markers.size());
   }
   EXPECT_EQ(owned_total, g.num_cells());
+  // The one-pass count of the partition's statistics agrees with the subdomains themselves.
+  const std::vector<Index> halo = halo_cells_per_part(g, part);
+  for (int rank = 0; rank < 3; ++rank) EXPECT_EQ(halo[rank], build_subdomain(g, part.part, rank).num_halo()) << rank;
+  EXPECT_EQ(halo_cells_per_part(g, part, 1)[0], build_subdomain(g, part.part, 0, 1).num_halo());
   EXPECT_THROW(build_subdomain(g, std::vector<int>(g.num_cells(), 0), 1), std::invalid_argument);
 }

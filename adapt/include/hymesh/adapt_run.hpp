@@ -8,6 +8,11 @@
 // meshes of the same kind: one cycle per level, started from the previous level's transferred
 // solution, no early stop and no adjoint; everything else (solves, outputs, report) is the same,
 // so both sequences compare one to one.
+//
+// Under mpirun (distributed.hpp) rank 0 alone meshes each cycle, prints and writes; it sends the
+// mesh to the other ranks, every rank solves its part of it and holds the gathered solution, and
+// each rank computes the metric and the solution transfer of the next cycle from that same
+// solution, so the ranks' cycles stay identical.
 #include <filesystem>
 #include <functional>
 #include <string>

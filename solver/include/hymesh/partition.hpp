@@ -28,4 +28,9 @@ CellPartition partition_cells(const FvGeometry& g, int parts);
 // reports); throws std::invalid_argument for a part number outside [0, parts).
 CellPartition describe_partition(const FvGeometry& g, std::vector<int> part, int parts);
 
+// The halo cells of every part (subdomain.hpp: the cells of other parts within `rings` node rings
+// of the part's own), counted in one pass over the cells next to a cut rather than a subdomain
+// per part, so that the partitions of a large mesh into hundreds of parts can be measured.
+std::vector<Index> halo_cells_per_part(const FvGeometry& g, const CellPartition& p, int rings = 2);
+
 }  // namespace hymesh

@@ -53,9 +53,9 @@ struct KrylovResult {
 // The rows of a matrix distributed over MPI ranks (distributed.hpp): this rank's rows are the
 // pattern's first owned_rows rows, whose columns may also reach the halo rows after them;
 // global_row numbers every row of the pattern in PETSc's global order (each rank's own rows a
-// contiguous range). On several ranks the preconditioner "ilu" is block Jacobi with ILU(k) on
-// each rank's block and "asm" the additive Schwarz method of overlap 1 with ILU(k) on each
-// subdomain; "mg" is refused.
+// contiguous range). On several ranks the preconditioners "ilu" and "asm" are the additive
+// Schwarz method of overlap 1 with ILU(k) on each rank's grown subdomain, "bjacobi" block Jacobi
+// with ILU(k) on each rank's block; "mg" is refused.
 struct DistributedRows {
   Index owned_rows = 0;
   std::vector<Index> global_row;
