@@ -26,6 +26,13 @@ endif()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
+# CGNS (Debian libcgns-dev) ships neither a CMake package nor a pkg-config file; its library is
+# built on the same serial libhdf5 as hymesh's own HDF5 files.
+find_path(CGNS_INCLUDE_DIR cgnslib.h REQUIRED)
+find_library(CGNS_LIBRARY cgns REQUIRED)
+add_library(CGNS::CGNS UNKNOWN IMPORTED)
+set_target_properties(CGNS::CGNS PROPERTIES IMPORTED_LOCATION "${CGNS_LIBRARY}"
+  INTERFACE_INCLUDE_DIRECTORIES "${CGNS_INCLUDE_DIR}")
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)

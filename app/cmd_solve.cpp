@@ -11,6 +11,7 @@
 //
 // Writes into the output folder:
 //   solution.h5 + solution.xdmf, solution.vtu   fields rho, u, v, p, mach, conserved (4 comps)
+//   solution.cgns                               the same as CGNS (SIDS names, BCs by marker kind)
 //   wall_cp.csv, wall_cp.png                    Cp at every slip-wall face midpoint, per marker
 //   residual.csv, residual.png                  residual, CL, CD, CM, CFL per iteration
 //   report.json                                 cl, cd, cm, iterations, residual_drop_orders,
@@ -76,6 +77,9 @@ MeshData solution_data(const Mesh& mesh, const std::vector<Conserved>& U, const 
                 {"iterations", fmt::format("{}", r.iterations)},
                 {"cl", fmt::format("{:.10g}", r.forces.cl)},
                 {"cd", fmt::format("{:.10g}", r.forces.cd)}};
+  // The CGNS writer names each marker's BCType from its kind; the .h5 keeps them for a later convert.
+  for (const FlowBoundary& b : cfg.boundaries)
+    d.metadata.emplace_back(std::string(kMetaBoundaryKindPrefix) + b.marker, std::string(bc_kind_name(b.bc.kind)));
   return d;
 }
 
@@ -219,6 +223,7 @@ void run_solve(const SolveArgs& a) {
   const MeshData solution = solution_data(mesh, U, cfg, r);
   write_mesh_file(out / "solution.h5", solution);
   write_mesh_file(out / "solution.vtu", solution);
+  write_mesh_file(out / "solution.cgns", solution);
   write_file_atomically(out / "wall_cp.csv", [&](std::ostream& os) {
     os << "marker,face,x,y,cp\n";
     for (const WallPoint& w : r.wall_cp)

@@ -47,6 +47,7 @@ set(mesher_sources
   src/io/text_file.cpp
   src/io/geometry_io.cpp
   src/io/io.cpp
+  src/io/io_cgns.cpp
   src/io/io_common.cpp
   src/io/io_gmsh.cpp
   src/io/io_hdf5.cpp
@@ -62,7 +63,7 @@ target_include_directories(hymesh_mesher PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/incl
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(hymesh_mesher
   PUBLIC Eigen3::Eigen fmt::fmt OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json
-  PRIVATE hdf5::hdf5 tomlplusplus::tomlplusplus Boost::headers)
+  PRIVATE hdf5::hdf5 CGNS::CGNS tomlplusplus::tomlplusplus Boost::headers)
 hymesh_warnings(hymesh_mesher)
 
 # CGAL is confined to one translation unit (stitch_cdt.cpp): its headers are heavy to compile and

@@ -32,6 +32,8 @@ target_link_libraries(test_predicates_cgal PRIVATE CGAL::CGAL)
 # GCC 12 with the sanitizers' -O2 reports CGAL's own Epic_converter (a default-constructed
 # Segment_2 returned in a pair, inlined into the exact do_intersect) as maybe uninitialized.
 target_compile_options(test_predicates_cgal PRIVATE -Wno-maybe-uninitialized)
+# The CGNS writer's files are read back with the CGNS library's own reading functions.
+target_link_libraries(test_io_cgns PRIVATE CGNS::CGNS)
 hymesh_test_dir(solver hymesh_solver)
 hymesh_test_dir(adapt hymesh_adapt)
 

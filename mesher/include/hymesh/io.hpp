@@ -11,6 +11,7 @@
 // | .su2          | SU2 native (polygons split into triangles)  | yes  | yes   |
 // | .msh          | Gmsh MSH 4.1 ASCII with physical groups     | yes  | yes   |
 // | .vtu          | VTK XML unstructured grid (VTK_POLYGON)     | no   | yes   |
+// | .cgns         | CGNS (HDF5): zone, BCs by marker, solution  | no   | yes   |
 #include <filesystem>
 #include <string_view>
 
@@ -22,7 +23,11 @@ namespace hymesh {
 // they reversed into counter-clockwise order (absent when none was).
 inline constexpr std::string_view kMetaReorientedCells = "reoriented_clockwise_cells";
 
-enum class MeshFormat { hdf5, su2, gmsh, vtu };
+// MeshData::metadata key prefix under which a marker's flow boundary kind is recorded
+// ("boundary_kind.wall" = "slip_wall"); the CGNS writer takes the markers' BCType from it.
+inline constexpr std::string_view kMetaBoundaryKindPrefix = "boundary_kind.";
+
+enum class MeshFormat { hdf5, su2, gmsh, vtu, cgns };
 // Format from the file name's extension; InputError for an unknown one.
 MeshFormat format_from_path(const std::filesystem::path& path);
 
@@ -36,6 +41,12 @@ MeshData read_gmsh(const std::filesystem::path& path);
 void write_gmsh(const std::filesystem::path& path, const MeshData& data);
 
 void write_vtu(const std::filesystem::path& path, const MeshData& data);
+
+// One unstructured zone: cells grouped by shape into sections (TRI_3 and QUAD_4 with a BAR_2
+// section per marker; every section NGON_n, the markers by node, when there is any polygon, as
+// ParaView needs), a BC per marker (BCType from the boundary kind metadata, else the marker's
+// name), the cell fields as a cell-centred FlowSolution under their SIDS names (io_cgns.cpp).
+void write_cgns(const std::filesystem::path& path, const MeshData& data);
 
 // Writes path (.h5) and, beside it, path with extension .xdmf that ParaView and VisIt open.
 MeshData read_hdf5(const std::filesystem::path& path);

@@ -23,10 +23,11 @@ MeshFormat format_from_path(const std::filesystem::path& path) {
   if (ext == ".su2") return MeshFormat::su2;
   if (ext == ".msh") return MeshFormat::gmsh;
   if (ext == ".vtu") return MeshFormat::vtu;
+  if (ext == ".cgns") return MeshFormat::cgns;
   if (ext == ".h5" || ext == ".hdf5" || ext == ".xdmf") return MeshFormat::hdf5;
   throw InputError(path.string(),
-                   fmt::format("unknown mesh file extension '{}' (expected .su2, .msh, .vtu, .h5, .hdf5 "
-                               "or .xdmf)",
+                   fmt::format("unknown mesh file extension '{}' (expected .su2, .msh, .vtu, .cgns, .h5, "
+                               ".hdf5 or .xdmf)",
                                ext.empty() ? std::string("none") : ext));
 }
 
@@ -50,6 +51,8 @@ MeshData read_mesh_file(const std::filesystem::path& path) {
     }
     case MeshFormat::vtu:
       throw InputError(path.string(), ".vtu is an output format (for ParaView); read .h5, .su2 or .msh");
+    case MeshFormat::cgns:
+      throw InputError(path.string(), ".cgns is an output format (for ParaView and CGNS tools); read .h5, .su2 or .msh");
   }
   throw InputError(path.string(), "unknown mesh format");
 }
@@ -59,6 +62,7 @@ void write_mesh_file(const std::filesystem::path& path, const MeshData& data) {
     case MeshFormat::su2: return write_su2(path, data);
     case MeshFormat::gmsh: return write_gmsh(path, data);
     case MeshFormat::vtu: return write_vtu(path, data);
+    case MeshFormat::cgns: return write_cgns(path, data);
     case MeshFormat::hdf5:
       if (lower_extension(path) == ".xdmf") {
         // The sidecar is written with its HDF5 file; asking for the .xdmf means both.
