@@ -41,7 +41,7 @@ hymesh_test_dir(adapt hymesh_adapt)
 # Those that take more than 20 s also carry the label `slow`, so that `ctest -LE slow` is the quick
 # subset; scripts/test runs every test. solve_triangles solves with two threads, which on a
 # machine whose other core is busy waits most of its 45 s (3 s with the cores free).
-set(slow_cli_tests adapt_surface_spacing solve_triangles)
+set(slow_cli_tests adapt_surface_spacing paraview_client solve_triangles)
 file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
 foreach(script ${cli_tests})
   get_filename_component(name ${script} NAME_WE)
@@ -52,6 +52,9 @@ foreach(script ${cli_tests})
   endif()
   set_tests_properties(cli_${name} PROPERTIES LABELS "${labels}")
 endforeach()
+# Exit 77: pvpython or xvfb-run missing (scripts/setup installs them). `ctest -L paraview` runs it alone.
+set_tests_properties(cli_paraview_client PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+set_property(TEST cli_paraview_client APPEND PROPERTY LABELS paraview)
 
 # Every link and repository path in the README and the documents exists: tests/docs/check_links.py.
 add_test(NAME docs_links COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_links.py
