@@ -45,6 +45,9 @@ namespace {
 
 // CGNS node names hold at most 32 characters.
 constexpr std::size_t kMaxName = 32;
+constexpr const char* kBaseName = "hymesh";
+constexpr const char* kZoneName = "mesh";
+constexpr const char* kSolutionName = "FlowSolution";
 
 // Zone children the writer names itself; a marker's section may not take one of these names.
 constexpr std::array<std::string_view, 6> kReservedNames = {"Triangles", "Quadrilaterals", "Polygons",
@@ -272,10 +275,36 @@ void write_boundaries(const CgnsFile& f, int B, int Z, const MeshData& data, boo
   }
 }
 
+// The data are normalized by an unknown reference (the base's DataClass), for which SIDS asks the
+// dimensions of each quantity: exponents of mass, length, time, temperature and angle. Mach is a
+// nondimensional parameter; other arrays (region, fields of no SIDS name) get neither.
+// `parent` is the array's node under the zone (GridCoordinates or FlowSolution).
+void write_dimensions(const CgnsFile& f, const char* parent, const std::string& array) {
+  static const std::unordered_map<std::string_view, std::array<float, 5>> exponents = {
+      {"CoordinateX", {0, 1, 0, 0, 0}},
+      {"CoordinateY", {0, 1, 0, 0, 0}},
+      {"Density", {1, -3, 0, 0, 0}},
+      {"VelocityX", {0, 1, -1, 0, 0}},
+      {"VelocityY", {0, 1, -1, 0, 0}},
+      {"Pressure", {1, -1, -2, 0, 0}},
+      {"MomentumX", {1, -2, -1, 0, 0}},
+      {"MomentumY", {1, -2, -1, 0, 0}},
+      {"EnergyStagnationDensity", {1, -1, -2, 0, 0}}};
+  const auto it = exponents.find(array);
+  if (it == exponents.end() && array != "Mach") return;
+  const std::string path = fmt::format("/{}/{}/{}/{}", kBaseName, kZoneName, parent, array);
+  f.check(cg_gopath(f.fn(), path.c_str()), fmt::format("moving to {}", path));
+  if (it == exponents.end()) {
+    f.check(cg_dataclass_write(CGNS_ENUMV(NondimensionalParameter)), fmt::format("writing the data class of {}", array));
+    return;
+  }
+  f.check(cg_exponents_write(CGNS_ENUMV(RealSingle), it->second.data()), fmt::format("writing the dimensions of {}", array));
+}
+
 void write_solution(const CgnsFile& f, int B, int Z, const MeshData& data, const CellOrder& g,
                     const std::vector<SolutionArray>& arrays) {
   int S = 0;
-  f.check(cg_sol_write(f.fn(), B, Z, "FlowSolution", CGNS_ENUMV(CellCenter), &S), "writing FlowSolution");
+  f.check(cg_sol_write(f.fn(), B, Z, kSolutionName, CGNS_ENUMV(CellCenter), &S), "writing FlowSolution");
   const std::size_t nc = g.order.size();
   int F = 0;
   {
@@ -289,6 +318,7 @@ void write_solution(const CgnsFile& f, int B, int Z, const MeshData& data, const
       values[k] = a.field->values[static_cast<std::size_t>(g.order[k] * a.field->components + a.component)];
     f.check(cg_field_write(f.fn(), B, Z, S, CGNS_ENUMV(RealDouble), a.name.c_str(), values.data(), &F),
             fmt::format("writing {}", a.name));
+    write_dimensions(f, kSolutionName, a.name);
   }
 }
 
@@ -317,15 +347,16 @@ void write_cgns(const std::filesystem::path& path, const MeshData& data) {
   {
     CgnsFile f(out.temp(), where);
     int B = 0, Z = 0, C = 0;
-    f.check(cg_base_write(f.fn(), "hymesh", 2, 2, &B), "writing the base");
+    f.check(cg_base_write(f.fn(), kBaseName, 2, 2, &B), "writing the base");
     write_base_metadata(f, B, data);
     cgsize_t size[3] = {static_cast<cgsize_t>(m.num_points()), static_cast<cgsize_t>(m.num_cells()), 0};
-    f.check(cg_zone_write(f.fn(), B, "mesh", size, CGNS_ENUMV(Unstructured), &Z), "writing the zone");
+    f.check(cg_zone_write(f.fn(), B, kZoneName, size, CGNS_ENUMV(Unstructured), &Z), "writing the zone");
     std::vector<double> coord(m.points.size());
     for (std::size_t p = 0; p < m.points.size(); ++p) coord[p] = m.points[p].x;
     f.check(cg_coord_write(f.fn(), B, Z, CGNS_ENUMV(RealDouble), "CoordinateX", coord.data(), &C), "writing CoordinateX");
     for (std::size_t p = 0; p < m.points.size(); ++p) coord[p] = m.points[p].y;
     f.check(cg_coord_write(f.fn(), B, Z, CGNS_ENUMV(RealDouble), "CoordinateY", coord.data(), &C), "writing CoordinateY");
+    for (const char* axis : {"CoordinateX", "CoordinateY"}) write_dimensions(f, "GridCoordinates", axis);
     // ParaView (5.11 and later) reads a zone either by fixed-size element sections or by NGON_n
     // sections alone, so one polygon puts every cell into NGON_n.
     const bool ngon = g.polygons > 0;
