@@ -15,7 +15,7 @@ rc=$?
 set -e
 test $rc -eq 3 || { echo "expected exit 3 (not converged), got $rc"; cat "$tmp/run1.log"; exit 1; }
 grep -q "not converged" "$tmp/run1.log" || { echo "no closing line saying so"; cat "$tmp/run1.log"; exit 1; }
-for f in solution.h5 solution.xdmf solution.vtu wall_cp.csv residual.csv report.json; do
+for f in solution.h5 solution.xdmf solution.vtu solution.cgns wall_cp.csv residual.csv report.json; do
   test -s "$tmp/run1/$f" || { echo "missing $f"; exit 1; }
 done
 /usr/bin/python3 - "$tmp/run1/report.json" <<'PY'

@@ -493,6 +493,11 @@ TEST_F(CgnsWriter, RefusesWhatItCannotWriteAndLeavesNoFile) {
 
 TEST_F(CgnsWriter, UnwritableFolderIsAnErrorNamingTheFile) {
   expect_refused(path("missing/m.cgns"), mixed_mesh_data(), "CGNS: creating the file");
+  // The final name is a non-empty folder: the file is written under its temporary name, the
+  // rename fails, and the temporary goes.
+  std::filesystem::create_directories(path("busy.cgns") / "inside");
+  expect_refused(path("busy.cgns"), mixed_mesh_data(), "cannot rename temporary file into place");
+  EXPECT_EQ(files(), std::vector<std::string>{"busy.cgns"});
   EXPECT_THROW(read_mesh_file(path("m.cgns")), InputError);  // an output format only
 }
 

@@ -166,6 +166,7 @@ TEST(IoErrors, MissingFileAndUnknownExtension) {
   EXPECT_EQ(format_from_path("a.xdmf"), MeshFormat::hdf5);
   EXPECT_EQ(format_from_path("a.hdf5"), MeshFormat::hdf5);
   EXPECT_EQ(format_from_path("a.vtu"), MeshFormat::vtu);
+  EXPECT_EQ(format_from_path("a.CGNS"), MeshFormat::cgns);
 }
 
 // A broken mesh is refused before any file exists, and an older file of the same name survives.

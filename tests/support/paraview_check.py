@@ -49,14 +49,14 @@ def check_grid(label, grid, expected, mach_name, pressure_name, all_polygons=Fal
     are all NGON_n)."""
     n = grid.GetNumberOfCells()
     if n != expected["cells"]:
-        fail(f"{label}: {n} cells, report.json says {expected['cells']}")
+        fail(f"{label}: {n} cells, expected {expected['cells']} (report.json, the .h5)")
     types = vtk_to_numpy(grid.GetCellTypesArray())
     sizes = np.array([grid.GetCellSize(c) for c in range(n)])
     counts = {"triangles": int(np.sum(sizes == 3)), "quads": int(np.sum(sizes == 4)),
               "polygons": int(np.sum(sizes > 4))}
     for kind, count in counts.items():
         if count != expected[kind]:
-            fail(f"{label}: {count} {kind}, solution.h5 has {expected[kind]}")
+            fail(f"{label}: {count} {kind}, the .h5 has {expected[kind]}")
     want = np.full(n, VTK_POLYGON) if all_polygons else np.where(sizes == 3, VTK_TRIANGLE,
                                                                   np.where(sizes == 4, VTK_QUAD, VTK_POLYGON))
     if not np.array_equal(types, want):
