@@ -109,8 +109,8 @@ void register_convert(CLI::App& app) {
   auto opt = std::make_shared<ConvertOptions>();
   CLI::App* cmd = app.add_subcommand(
       "convert", "Convert a mesh between formats, chosen by extension: .su2, .msh (Gmsh 4.1), .h5/.xdmf, "
-                 ".vtu (write only, with quality fields), .cgns (write only)");
-  cmd->add_option("input", opt->input, "mesh to read (.su2, .msh, .h5, .hdf5, .xdmf)")->required();
+                 ".vtu (write only, with quality fields), .cgns");
+  cmd->add_option("input", opt->input, "mesh to read (.su2, .msh, .h5, .hdf5, .xdmf, .cgns)")->required();
   cmd->add_option("output", opt->output, "mesh to write (.su2, .msh, .h5, .hdf5, .xdmf, .vtu, .cgns)")->required();
   cmd->add_flag("--triangulate", opt->triangulate, "split every quad and polygon into triangles");
   cmd->add_flag("--allow-invalid", opt->allow_invalid,

@@ -4,16 +4,16 @@
 // the same on what the program writes: `hymesh convert` of a meshed case and `hymesh solve`'s
 // solution.cgns against its solution.h5.
 #include <cgnslib.h>
+#include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <bit>
 #include <cstdint>
 #include <cstdlib>
-#include <fmt/format.h>
 #include <fstream>
 #include <map>
 #include <sstream>
-#include <sys/wait.h>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -64,7 +64,8 @@ struct CgnsContent {
   std::vector<std::vector<Index>> cells() const {
     std::vector<std::vector<Index>> out;
     for (const auto& s : sections)
-      if (s.type == CGNS_ENUMV(TRI_3) || s.type == CGNS_ENUMV(QUAD_4) || s.type == CGNS_ENUMV(NGON_n))
+      if (s.type == CGNS_ENUMV(TRI_3) || s.type == CGNS_ENUMV(QUAD_4) ||
+          s.type == CGNS_ENUMV(NGON_n))
         out.insert(out.end(), s.elements.begin(), s.elements.end());
     return out;
   }
@@ -105,7 +106,8 @@ void read_sections(int fn, CgnsContent& c) {
     ASSERT_EQ(static_cast<std::size_t>(offsets.back()), conn.size()) << sec.name;
     for (std::size_t k = 0; k < count; ++k) {
       std::vector<Index> nodes;
-      for (auto i = offsets[k]; i < offsets[k + 1]; ++i) nodes.push_back(static_cast<Index>(conn[static_cast<std::size_t>(i)] - 1));
+      for (auto i = offsets[k]; i < offsets[k + 1]; ++i)
+        nodes.push_back(static_cast<Index>(conn[static_cast<std::size_t>(i)] - 1));
       sec.elements.push_back(nodes);
     }
     c.sections.push_back(std::move(sec));
@@ -121,8 +123,8 @@ void read_bcs(int fn, CgnsContent& c) {
     cgsize_t npnts = 0, normal_size = 0;
     int normal_index[2] = {0, 0}, ndataset = 0;
     CGNS_ENUMT(DataType_t) normal_type;
-    CG(cg_boco_info(fn, 1, 1, b, name, &bc.type, &bc.point_set, &npnts, normal_index, &normal_size, &normal_type,
-                    &ndataset));
+    CG(cg_boco_info(fn, 1, 1, b, name, &bc.type, &bc.point_set, &npnts, normal_index, &normal_size,
+                    &normal_type, &ndataset));
     bc.name = name;
     bc.points.resize(static_cast<std::size_t>(npnts));
     CG(cg_boco_read(fn, 1, 1, b, bc.points.data(), nullptr));
@@ -211,7 +213,8 @@ std::vector<Index> match_cells(const CgnsContent& c, const Mesh& m) {
       ADD_FAILURE() << "a file cell is no mesh cell";
       return {};
     }
-    EXPECT_FALSE(seen[static_cast<std::size_t>(it->second)]) << "mesh cell " << it->second << " written twice";
+    EXPECT_FALSE(seen[static_cast<std::size_t>(it->second)])
+        << "mesh cell " << it->second << " written twice";
     seen[static_cast<std::size_t>(it->second)] = true;
     match.push_back(it->second);
   }
@@ -227,7 +230,8 @@ void expect_field(const CgnsContent& c, const std::string& name, const CellField
   ASSERT_EQ(v.size(), match.size()) << name;
   for (std::size_t k = 0; k < match.size(); ++k)
     ASSERT_EQ(std::bit_cast<std::uint64_t>(v[k]),
-              std::bit_cast<std::uint64_t>(f.values[static_cast<std::size_t>(match[k] * f.components + component)]))
+              std::bit_cast<std::uint64_t>(
+                  f.values[static_cast<std::size_t>(match[k] * f.components + component)]))
         << name << " file cell " << k;
 }
 
@@ -245,7 +249,8 @@ std::vector<Index> expect_mesh(const CgnsContent& c, const MeshData& d) {
     EXPECT_EQ(c.y[static_cast<std::size_t>(p)], m.points[static_cast<std::size_t>(p)].y);
   }
   Index tri = 0, quad = 0, poly = 0;
-  for (Index k = 0; k < m.num_cells(); ++k) (m.cell_size(k) == 3 ? tri : m.cell_size(k) == 4 ? quad : poly) += 1;
+  for (Index k = 0; k < m.num_cells(); ++k)
+    (m.cell_size(k) == 3 ? tri : m.cell_size(k) == 4 ? quad : poly) += 1;
   // One polygon makes every cell section NGON_n, boundaries then being listed by vertex.
   const bool ngon = poly > 0;
   const std::vector<std::tuple<const char*, Index, CGNS_ENUMT(ElementType_t)>> expected = {
@@ -280,7 +285,8 @@ std::vector<Index> expect_mesh(const CgnsContent& c, const MeshData& d) {
     std::vector<std::vector<Index>> edges;
     for (const BoundaryEdge& e : m.boundary)
       if (e.marker == static_cast<int>(mk)) edges.push_back({e.a, e.b});
-    const auto bc = std::find_if(c.bcs.begin(), c.bcs.end(), [&](const CgnsBc& b) { return b.name == m.markers[mk]; });
+    const auto bc = std::find_if(c.bcs.begin(), c.bcs.end(),
+                                 [&](const CgnsBc& b) { return b.name == m.markers[mk]; });
     if (edges.empty()) {
       EXPECT_EQ(bc, c.bcs.end()) << m.markers[mk] << " has no edges but a BC";
       continue;
@@ -310,7 +316,8 @@ std::vector<Index> expect_mesh(const CgnsContent& c, const MeshData& d) {
       continue;
     }
     EXPECT_EQ(s->type, CGNS_ENUMV(BAR_2));
-    for (std::size_t k = 0; k < edges.size(); ++k) EXPECT_EQ(c.element(bc->points[k]), edges[k]) << bc->name << " " << k;
+    for (std::size_t k = 0; k < edges.size(); ++k)
+      EXPECT_EQ(c.element(bc->points[k]), edges[k]) << bc->name << " " << k;
   }
   EXPECT_EQ(c.bcs.size(), used);
   return match;
@@ -373,7 +380,8 @@ TEST_F(CgnsWriter, MixedMeshReadBackByTheCgnsLibrary) {
   EXPECT_EQ(c.section("Polygons")->type, CGNS_ENUMV(NGON_n));
   EXPECT_EQ(c.section("Polygons")->elements[0], (std::vector<Index>{1, 2, 4, 8, 7}));
   // Fields without a SIDS name keep theirs, one array per component.
-  EXPECT_EQ(c.field_names, (std::vector<std::string>{"region", "pressure", "state_0", "state_1", "state_2", "state_3"}));
+  EXPECT_EQ(c.field_names, (std::vector<std::string>{"region", "pressure", "state_0", "state_1",
+                                                     "state_2", "state_3"}));
   expect_field(c, "pressure", d.fields[0], 0, match);
   for (int k = 0; k < 4; ++k) expect_field(c, fmt::format("state_{}", k), d.fields[1], k, match);
   // Without flow kinds the BCType comes from the mesher's marker names.
@@ -419,12 +427,15 @@ MeshData solution_like() {
   const std::size_t nc = 5;
   for (const char* name : {"rho", "u", "v", "p", "mach"}) {
     CellField f{name, 1, {}};
-    for (std::size_t k = 0; k < nc; ++k) f.values.push_back(static_cast<double>(d.fields.size()) + 0.125 * static_cast<double>(k) + 1.0);
+    for (std::size_t k = 0; k < nc; ++k)
+      f.values.push_back(static_cast<double>(d.fields.size()) + 0.125 * static_cast<double>(k) +
+                         1.0);
     d.fields.push_back(f);
   }
   CellField cons{"conserved", 4, {}};
   for (std::size_t k = 0; k < nc; ++k)
-    for (int j = 0; j < 4; ++j) cons.values.push_back(j == 0 ? d.fields[0].values[k] : 10.0 * j + static_cast<double>(k));
+    for (int j = 0; j < 4; ++j)
+      cons.values.push_back(j == 0 ? d.fields[0].values[k] : 10.0 * j + static_cast<double>(k));
   d.fields.push_back(cons);
   return d;
 }
@@ -435,8 +446,9 @@ TEST_F(CgnsWriter, SolutionFieldsUnderTheirSidsNames) {
   const CgnsContent c = read_cgns(path("s.cgns"));
   const std::vector<Index> match = expect_mesh(c, d);
   ASSERT_FALSE(match.empty());
-  EXPECT_EQ(c.field_names, (std::vector<std::string>{"region", "Density", "VelocityX", "VelocityY", "Pressure", "Mach",
-                                                     "MomentumX", "MomentumY", "EnergyStagnationDensity"}));
+  EXPECT_EQ(c.field_names, (std::vector<std::string>{"region", "Density", "VelocityX", "VelocityY",
+                                                     "Pressure", "Mach", "MomentumX", "MomentumY",
+                                                     "EnergyStagnationDensity"}));
   expect_field(c, "Density", d.fields[0], 0, match);
   expect_field(c, "VelocityX", d.fields[1], 0, match);
   expect_field(c, "VelocityY", d.fields[2], 0, match);
@@ -473,7 +485,11 @@ TEST_F(CgnsWriter, RefusesWhatItCannotWriteAndLeavesNoFile) {
   expect_refused(path("a.cgns"), reserved, "the name of a section the writer makes itself");
   MeshData clash = solution_like();
   clash.fields[5].values[4] += 1.0;  // conserved density no longer rho in cell 1
-  expect_refused(path("a.cgns"), clash, "fields 'rho' and 'conserved' both map to CGNS array 'Density'");
+  expect_refused(path("a.cgns"), clash,
+                 "fields 'rho' and 'conserved' both map to CGNS array 'Density'");
+  MeshData lines = mixed_mesh_data();
+  lines.metadata.emplace_back("note2", "two\nlines");
+  expect_refused(path("a.cgns"), lines, "metadata 'note2' has a line break");
   MeshData region = mixed_mesh_data();
   region.fields[0].name = "region";
   expect_refused(path("a.cgns"), region, "cannot be written as CGNS array 'region'");
@@ -491,6 +507,93 @@ TEST_F(CgnsWriter, RefusesWhatItCannotWriteAndLeavesNoFile) {
   EXPECT_EQ(files(), std::vector<std::string>{"a.cgns"});
 }
 
+// What read_cgns gives back against what was written: the same points, the same cells (in the
+// file's order), regions, fields bit for bit, markers with edges and their directed edges, and
+// the metadata with the boundary kinds that the BCTypes name.
+void expect_read_back(const MeshData& r, const MeshData& d,
+                      const std::vector<std::pair<std::string, std::string>>& kinds) {
+  const Mesh& a = r.mesh;
+  const Mesh& m = d.mesh;
+  ASSERT_EQ(a.points.size(), m.points.size());
+  for (std::size_t p = 0; p < m.points.size(); ++p) {
+    EXPECT_EQ(a.points[p].x, m.points[p].x);
+    EXPECT_EQ(a.points[p].y, m.points[p].y);
+  }
+  std::map<std::vector<Index>, Index> by_nodes;
+  for (Index k = 0; k < m.num_cells(); ++k)
+    by_nodes[std::vector<Index>(m.cell(k).begin(), m.cell(k).end())] = k;
+  ASSERT_EQ(a.num_cells(), m.num_cells());
+  std::vector<Index> match;
+  for (Index k = 0; k < a.num_cells(); ++k) {
+    const auto it = by_nodes.find(std::vector<Index>(a.cell(k).begin(), a.cell(k).end()));
+    ASSERT_NE(it, by_nodes.end()) << "read cell " << k << " is no written cell";
+    match.push_back(it->second);
+    EXPECT_EQ(a.cell_region[static_cast<std::size_t>(k)],
+              m.cell_region[static_cast<std::size_t>(it->second)]);
+  }
+  ASSERT_EQ(r.fields.size(), d.fields.size());
+  for (std::size_t f = 0; f < d.fields.size(); ++f) {
+    EXPECT_EQ(r.fields[f].name, d.fields[f].name);
+    ASSERT_EQ(r.fields[f].components, d.fields[f].components) << d.fields[f].name;
+    const int nk = d.fields[f].components;
+    for (std::size_t k = 0; k < match.size(); ++k)
+      for (int j = 0; j < nk; ++j)
+        ASSERT_EQ(std::bit_cast<std::uint64_t>(r.fields[f].values[k * nk + j]),
+                  std::bit_cast<std::uint64_t>(
+                      d.fields[f].values[static_cast<std::size_t>(match[k] * nk + j)]))
+            << d.fields[f].name << " cell " << k;
+  }
+  std::map<std::string, std::vector<std::array<Index, 2>>> written, read;
+  for (const BoundaryEdge& e : m.boundary)
+    written[m.markers[static_cast<std::size_t>(e.marker)]].push_back({e.a, e.b});
+  for (const BoundaryEdge& e : a.boundary)
+    read[a.markers[static_cast<std::size_t>(e.marker)]].push_back({e.a, e.b});
+  for (auto& [name, edges] : written) std::sort(edges.begin(), edges.end());
+  for (auto& [name, edges] : read) std::sort(edges.begin(), edges.end());
+  EXPECT_EQ(read, written);
+  auto metadata = d.metadata;
+  for (const auto& [marker, kind] : kinds)
+    if (std::find(metadata.begin(), metadata.end(),
+                  std::pair{std::string(kMetaBoundaryKindPrefix) + marker, kind}) == metadata.end())
+      metadata.emplace_back(std::string(kMetaBoundaryKindPrefix) + marker, kind);
+  auto sorted = [](auto v) {
+    std::sort(v.begin(), v.end());
+    return v;
+  };
+  EXPECT_EQ(sorted(r.metadata), sorted(metadata));
+}
+
+TEST_F(CgnsWriter, ReadBackGivesWhatWasWritten) {
+  for (const MeshData& d : {mixed_mesh_data(), tri_quad_mesh_data(), solution_like()}) {
+    write_mesh_file(path("r.cgns"), d);
+    // farfield's BCFarfield is the farfield kind; BCWall and the user-defined type name none.
+    expect_read_back(read_mesh_file(path("r.cgns")), d, {{"farfield", "farfield"}});
+  }
+}
+
+TEST_F(CgnsWriter, ReadRefusesWhatItDoesNotReadNamingTheFile) {
+  { std::ofstream(path("text.cgns")) << "not a CGNS file\n"; }
+  for (const char* name : {"text.cgns", "absent.cgns"}) {
+    try {
+      read_mesh_file(path(name));
+      ADD_FAILURE() << name;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(path(name).string()), std::string::npos) << e.what();
+    }
+  }
+  // A 3D base, written with the library itself.
+  int fn = 0, B = 0;
+  ASSERT_EQ(cg_open(path("volume.cgns").string().c_str(), CG_MODE_WRITE, &fn), CG_OK);
+  ASSERT_EQ(cg_base_write(fn, "b", 3, 3, &B), CG_OK);
+  ASSERT_EQ(cg_close(fn), CG_OK);
+  try {
+    read_mesh_file(path("volume.cgns"));
+    ADD_FAILURE() << "3D base read";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("cell dimension 3"), std::string::npos) << e.what();
+  }
+}
+
 TEST_F(CgnsWriter, UnwritableFolderIsAnErrorNamingTheFile) {
   expect_refused(path("missing/m.cgns"), mixed_mesh_data(), "CGNS: creating the file");
   // The final name is a non-empty folder: the file is written under its temporary name, the
@@ -498,7 +601,6 @@ TEST_F(CgnsWriter, UnwritableFolderIsAnErrorNamingTheFile) {
   std::filesystem::create_directories(path("busy.cgns") / "inside");
   expect_refused(path("busy.cgns"), mixed_mesh_data(), "cannot rename temporary file into place");
   EXPECT_EQ(files(), std::vector<std::string>{"busy.cgns"});
-  EXPECT_THROW(read_mesh_file(path("m.cgns")), InputError);  // an output format only
 }
 
 int run(const std::string& args) {
@@ -511,7 +613,9 @@ int run(const std::string& args) {
 TEST_F(CgnsWriter, ConvertOfAMeshedCase) {
   const std::string src = HYMESH_SOURCE_DIR;
   ASSERT_EQ(run(fmt::format("mesh {}/cases/naca0012 -o {}", src, path("mesh").string())), 0);
-  ASSERT_EQ(run(fmt::format("convert {} {}", path("mesh/mesh.h5").string(), path("mesh.cgns").string())), 0);
+  ASSERT_EQ(
+      run(fmt::format("convert {} {}", path("mesh/mesh.h5").string(), path("mesh.cgns").string())),
+      0);
   const MeshData d = read_hdf5(path("mesh/mesh.h5"));
   const CgnsContent c = read_cgns(path("mesh.cgns"));
   ASSERT_NE(c.section("Triangles"), nullptr);
@@ -519,15 +623,17 @@ TEST_F(CgnsWriter, ConvertOfAMeshedCase) {
   ASSERT_NE(c.section("Polygons"), nullptr);
   EXPECT_FALSE(expect_mesh(c, d).empty());
   EXPECT_EQ(c.field_names, std::vector<std::string>{"region"});
-  for (const auto& b : c.bcs) EXPECT_EQ(b.type, b.name == "wall" ? CGNS_ENUMV(BCWall) : CGNS_ENUMV(BCFarfield)) << b.name;
+  for (const auto& b : c.bcs)
+    EXPECT_EQ(b.type, b.name == "wall" ? CGNS_ENUMV(BCWall) : CGNS_ENUMV(BCFarfield)) << b.name;
 }
 
 // hymesh solve writes solution.cgns beside solution.h5: the same mesh and values, the markers'
 // BCTypes from the case's [flow.boundary] kinds. Two iterations suffice (exit 3: not converged).
 TEST_F(CgnsWriter, SolveWritesTheSolutionAsTheH5HasIt) {
   const std::string src = HYMESH_SOURCE_DIR;
-  const int rc = run(fmt::format("solve {}/cases/step_m2 -o {} --iterations 2 --threads 1 --no-plots", src,
-                                 path("run").string()));
+  const int rc =
+      run(fmt::format("solve {}/cases/step_m2 -o {} --iterations 2 --threads 1 --no-plots", src,
+                      path("run").string()));
   ASSERT_TRUE(rc == 0 || rc == 3) << rc;
   const MeshData d = read_hdf5(path("run/solution.h5"));
   const CgnsContent c = read_cgns(path("run/solution.cgns"));
@@ -535,8 +641,9 @@ TEST_F(CgnsWriter, SolveWritesTheSolutionAsTheH5HasIt) {
   const std::vector<Index> match = expect_mesh(c, d);
   ASSERT_FALSE(match.empty());
   const std::map<std::string, std::pair<std::string, int>> from = {
-      {"Density", {"rho", 0}},         {"VelocityX", {"u", 0}},         {"VelocityY", {"v", 0}},
-      {"Pressure", {"p", 0}},          {"Mach", {"mach", 0}},           {"MomentumX", {"conserved", 1}},
+      {"Density", {"rho", 0}},         {"VelocityX", {"u", 0}},
+      {"VelocityY", {"v", 0}},         {"Pressure", {"p", 0}},
+      {"Mach", {"mach", 0}},           {"MomentumX", {"conserved", 1}},
       {"MomentumY", {"conserved", 2}}, {"EnergyStagnationDensity", {"conserved", 3}}};
   EXPECT_EQ(c.fields.size(), from.size());
   for (const auto& [name, source] : from) {
@@ -546,11 +653,20 @@ TEST_F(CgnsWriter, SolveWritesTheSolutionAsTheH5HasIt) {
   }
   std::map<std::string, CGNS_ENUMT(BCType_t)> types;
   for (const auto& b : c.bcs) types[b.name] = b.type;
-  EXPECT_EQ(types, (std::map<std::string, CGNS_ENUMT(BCType_t)>{{"inflow", CGNS_ENUMV(BCInflowSupersonic)},
-                                                                {"outflow", CGNS_ENUMV(BCOutflowSupersonic)},
-                                                                {"wall", CGNS_ENUMV(BCWallInviscid)},
-                                                                {"top", CGNS_ENUMV(BCWallInviscid)}}));
-  EXPECT_NE(c.metadata.find("boundary_kind.inflow = supersonic_inflow\n"), std::string::npos) << c.metadata;
+  EXPECT_EQ(types, (std::map<std::string, CGNS_ENUMT(BCType_t)>{
+                       {"inflow", CGNS_ENUMV(BCInflowSupersonic)},
+                       {"outflow", CGNS_ENUMV(BCOutflowSupersonic)},
+                       {"wall", CGNS_ENUMV(BCWallInviscid)},
+                       {"top", CGNS_ENUMV(BCWallInviscid)}}));
+  EXPECT_NE(c.metadata.find("boundary_kind.inflow = supersonic_inflow\n"), std::string::npos)
+      << c.metadata;
+  // Read back by hymesh: the .h5's mesh and fields, and a solve on it from --mesh.
+  expect_read_back(read_mesh_file(path("run/solution.cgns")), d, {});
+  const int again = run(
+      fmt::format("solve {}/cases/step_m2 --mesh {} -o {} --iterations 1 --threads 1 --no-plots",
+                  src, path("run/solution.cgns").string(), path("again").string()));
+  ASSERT_TRUE(again == 0 || again == 3) << again;
+  EXPECT_EQ(read_hdf5(path("again/solution.h5")).mesh.num_cells(), d.mesh.num_cells());
 }
 
 }  // namespace

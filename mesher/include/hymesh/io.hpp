@@ -11,7 +11,7 @@
 // | .su2          | SU2 native (polygons split into triangles)  | yes  | yes   |
 // | .msh          | Gmsh MSH 4.1 ASCII with physical groups     | yes  | yes   |
 // | .vtu          | VTK XML unstructured grid (VTK_POLYGON)     | no   | yes   |
-// | .cgns         | CGNS (HDF5): zone, BCs by marker, solution  | no   | yes   |
+// | .cgns         | CGNS (HDF5): zone, BCs by marker, solution  | yes  | yes   |
 #include <filesystem>
 #include <string_view>
 
@@ -47,6 +47,13 @@ void write_vtu(const std::filesystem::path& path, const MeshData& data);
 // ParaView needs), a BC per marker (BCType from the boundary kind metadata, else the marker's
 // name), the cell fields as a cell-centred FlowSolution under their SIDS names (io_cgns.cpp).
 void write_cgns(const std::filesystem::path& path, const MeshData& data);
+// What write_cgns writes, and the same shapes from elsewhere: one base of dimensions 2 and 2, one
+// unstructured zone, TRI_3 / QUAD_4 / NGON_n cells numbered 1..num_cells, BAR_2 boundary edges,
+// BCs by BAR_2 element (EdgeCenter) or by node (Vertex), a cell-centred FlowSolution. Cells come
+// in the file's order; SIDS arrays become hymesh's fields (Density, VelocityX, ... -> rho, u, ...,
+// conserved when its four arrays are there), "<name>_0", "<name>_1", ... one field; the BCTypes
+// of flow kinds go back into boundary_kind metadata. A marker without edges is not in the file.
+MeshData read_cgns(const std::filesystem::path& path);
 
 // Writes path (.h5) and, beside it, path with extension .xdmf that ParaView and VisIt open.
 MeshData read_hdf5(const std::filesystem::path& path);

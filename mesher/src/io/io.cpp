@@ -51,8 +51,7 @@ MeshData read_mesh_file(const std::filesystem::path& path) {
     }
     case MeshFormat::vtu:
       throw InputError(path.string(), ".vtu is an output format (for ParaView); read .h5, .su2 or .msh");
-    case MeshFormat::cgns:
-      throw InputError(path.string(), ".cgns is an output format (for ParaView and CGNS tools); read .h5, .su2 or .msh");
+    case MeshFormat::cgns: return read_cgns(path);
   }
   throw InputError(path.string(), "unknown mesh format");
 }
