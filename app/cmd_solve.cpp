@@ -11,6 +11,7 @@
 //
 // Writes into the output folder:
 //   solution.h5 + solution.xdmf, solution.vtu   fields rho, u, v, p, mach, conserved (4 comps)
+//   solution.cgns                               the same as CGNS (SIDS names, BCs by marker kind)
 //   wall_cp.csv, wall_cp.png                    Cp at every slip-wall face midpoint, per marker
 //   residual.csv, residual.png                  residual, CL, CD, CM, CFL per iteration
 //   report.json                                 cl, cd, cm, iterations, residual_drop_orders,
@@ -78,6 +79,9 @@ MeshData solution_data(const Mesh& mesh, const std::vector<Conserved>& U, const 
                 {"iterations", fmt::format("{}", r.iterations)},
                 {"cl", fmt::format("{:.10g}", r.forces.cl)},
                 {"cd", fmt::format("{:.10g}", r.forces.cd)}};
+  // The CGNS writer names each marker's BCType from its kind; the .h5 keeps them for a later convert.
+  for (const FlowBoundary& b : cfg.boundaries)
+    d.metadata.emplace_back(std::string(kMetaBoundaryKindPrefix) + b.marker, std::string(bc_kind_name(b.bc.kind)));
   return d;
 }
 
@@ -256,6 +260,9 @@ void write_solve_outputs(const SolveArgs& a, const FlowConfig& cfg, const Mesh& 
                          const std::vector<Conserved>& U, const SolveResult& r, const std::string& mesh_source) {
   const fs::path out(a.out);
   const MeshData solution = solution_data(mesh, U, cfg, r);
+  // The CGNS file first: it is the one that can refuse a mesh (a marker name longer than CGNS's 32
+  // characters), and a refusal then leaves no output at all.
+  write_mesh_file(out / "solution.cgns", solution);
   write_mesh_file(out / "solution.h5", solution);
   write_mesh_file(out / "solution.vtu", solution);
   write_file_atomically(out / "wall_cp.csv", [&](std::ostream& os) {

@@ -32,6 +32,8 @@ target_link_libraries(test_predicates_cgal PRIVATE CGAL::CGAL)
 # GCC 12 with the sanitizers' -O2 reports CGAL's own Epic_converter (a default-constructed
 # Segment_2 returned in a pair, inlined into the exact do_intersect) as maybe uninitialized.
 target_compile_options(test_predicates_cgal PRIVATE -Wno-maybe-uninitialized)
+# The CGNS writer's files are read back with the CGNS library's own reading functions.
+target_link_libraries(test_io_cgns PRIVATE CGNS::CGNS)
 hymesh_test_dir(solver hymesh_solver)
 hymesh_test_dir(adapt hymesh_adapt)
 
@@ -39,7 +41,7 @@ hymesh_test_dir(adapt hymesh_adapt)
 # Those that take more than 20 s also carry the label `slow`, so that `ctest -LE slow` is the quick
 # subset; scripts/test runs every test. solve_triangles solves with two threads, which on a
 # machine whose other core is busy waits most of its 45 s (3 s with the cores free).
-set(slow_cli_tests adapt_surface_spacing solve_triangles mpi_solve)
+set(slow_cli_tests adapt_surface_spacing mpi_solve paraview_client solve_triangles)
 file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
 foreach(script ${cli_tests})
   get_filename_component(name ${script} NAME_WE)
@@ -50,6 +52,9 @@ foreach(script ${cli_tests})
   endif()
   set_tests_properties(cli_${name} PROPERTIES LABELS "${labels}")
 endforeach()
+# Exit 77: pvpython or xvfb-run missing (scripts/setup installs them). `ctest -L paraview` runs it alone.
+set_tests_properties(cli_paraview_client PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+set_property(TEST cli_paraview_client APPEND PROPERTY LABELS paraview)
 
 # Every link and repository path in the README and the documents exists: tests/docs/check_links.py.
 add_test(NAME docs_links COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_links.py
