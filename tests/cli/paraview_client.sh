@@ -52,7 +52,20 @@ json.dump({"run": expected, "tri_quad": tri_quad}, open(out, "w"))
 print("expected:", expected, tri_quad)
 PY
 
-timeout 300 xvfb-run -a pvpython "$src/tests/support/paraview_check.py" "$work/run" "$work/tri_quad.cgns" \
-  "$work/expected.json" "$work/mach.png"
+# Debian's ParaView 5.11 under Xvfb now and then fails to open its render window ("bad X server
+# connection", SIGABRT) on a server that is up: a sphere rendered 6 s after start failed so in 3
+# of 12 runs here, with a fresh or a long-running Xvfb alike. That failure alone is tried again,
+# at most twice; any other failure, or the same one three times, fails the test.
+for attempt in 1 2 3; do
+  rc=0
+  timeout 300 xvfb-run -a -e "$work/xvfb.log" pvpython "$src/tests/support/paraview_check.py" "$work/run" \
+    "$work/tri_quad.cgns" "$work/expected.json" "$work/mach.png" > "$work/pvpython.log" 2>&1 || rc=$?
+  if [ $rc -eq 0 ]; then break; fi
+  if [ $attempt -eq 3 ] || ! grep -q "bad X server connection" "$work/pvpython.log"; then
+    echo "pvpython: exit $rc"; cat "$work/pvpython.log"; echo "the X server's log:"; cat "$work/xvfb.log"; exit 1
+  fi
+  echo "pvpython could not open its X display (attempt $attempt); trying again"
+done
+cat "$work/pvpython.log"
 test -s "$work/mach.png"
 if [ -n "${HYMESH_KEEP_PNG:-}" ]; then cp "$work/mach.png" "$HYMESH_KEEP_PNG"; fi
