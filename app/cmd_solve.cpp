@@ -47,11 +47,14 @@ namespace {
 // The solver's message without its own statement of the outcome ("NOT converged: ...",
 // "converged: ..."), which the closing line gives in front of it.
 std::string without_prefix(const std::string& message, const std::string& outcome) {
-  const std::string head = outcome + ": ";
-  if (message.size() < head.size()) return message;
-  for (std::size_t i = 0; i < head.size(); ++i)
-    if (std::tolower(static_cast<unsigned char>(message[i])) != head[i]) return message;
-  return message.substr(head.size());
+  if (message.size() <= outcome.size()) return message;
+  for (std::size_t i = 0; i < outcome.size(); ++i)
+    if (std::tolower(static_cast<unsigned char>(message[i])) != outcome[i]) return message;
+  // "converged: residual dropped ..." and "diverged at iteration 9: ..." alike.
+  std::size_t rest = outcome.size();
+  if (message[rest] != ':' && message[rest] != ' ') return message;
+  while (rest < message.size() && (message[rest] == ':' || message[rest] == ' ')) ++rest;
+  return message.substr(rest);
 }
 
 namespace fs = std::filesystem;
