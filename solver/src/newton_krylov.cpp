@@ -98,7 +98,6 @@ class NewtonKrylov {
   }
   double norm(std::span<const Conserved> R) { return global_norm(g_, R, dom_); }
   Forces forces_of(const ResidualWorkspace& ws);
-  Forces evaluate_at_own_lift(std::span<const Conserved> U);
   Index first_bad_cell(std::span<const Conserved> U);
   std::string describe(std::span<const Conserved> U, Index bad);
   double limit_update(std::span<const Conserved> U);
@@ -142,16 +141,6 @@ void NewtonKrylov::evaluate(std::span<const Conserved> U, std::span<Conserved> R
 
 Forces NewtonKrylov::forces_of(const ResidualWorkspace& ws) { return global_forces(p_, ws, opt_.forces, dom_); }
 
-// R_ and ws_ at U, with the far field's vortex at U's own lift; returns U's forces.
-Forces NewtonKrylov::evaluate_at_own_lift(std::span<const Conserved> U) {
-  evaluate(U, R_, ws_);
-  const Forces forces = forces_of(ws_);
-  if (has_vortex_correction(p_)) {
-    set_vortex_lift(p_, forces.cl);
-    evaluate(U, R_, ws_);
-  }
-  return forces;
-}
 
 // The first owned cell of U (in the whole mesh's numbering, over all ranks) whose state is not
 // physical; kNoCell when there is none. Every rank gets the same answer.
@@ -328,7 +317,7 @@ SolveResult NewtonKrylov::run(std::vector<Conserved>& U, int first_iteration, do
   const auto seconds = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
   SolveResult result;
   exchange(U);
-  Forces forces = evaluate_at_own_lift(U);
+  Forces forces = evaluate_at_own_lift(p_, opt_.forces, U, R_, ws_, dom_);
   const bool vortex = has_vortex_correction(p_);
   double res = norm(R_);
   const double res0 = reference > 0.0 ? reference : res;
@@ -452,11 +441,7 @@ SolveResult solve_from_first_order(const EulerProblem& problem, const SolverOpti
     EulerProblem second = problem;
     std::vector<Conserved> R(U.size());
     ResidualWorkspace ws;
-    compute_residual(second, U, R, ws);
-    if (has_vortex_correction(second)) {
-      set_vortex_lift(second, global_forces(second, ws, options.forces, dom).cl);
-      compute_residual(second, U, R, ws);
-    }
+    evaluate_at_own_lift(second, options.forces, U, R, ws, dom);
     reference = global_norm(*problem.geometry, R, dom);
   }
   const std::vector<Conserved> initial = U;
@@ -503,9 +488,9 @@ bool has_vortex_correction(const EulerProblem& p) {
 }
 
 Forces evaluate_at_own_lift(EulerProblem& p, const ForceReference& ref, std::span<const Conserved> U,
-                            std::span<Conserved> R, ResidualWorkspace& ws) {
+                            std::span<Conserved> R, ResidualWorkspace& ws, RankDomain* domain) {
   compute_residual(p, U, R, ws);
-  Forces forces = compute_forces(p, ws, ref);
+  const Forces forces = global_forces(p, ws, ref, domain);
   if (has_vortex_correction(p)) {
     set_vortex_lift(p, forces.cl);
     compute_residual(p, U, R, ws);

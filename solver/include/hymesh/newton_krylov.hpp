@@ -35,6 +35,8 @@
 
 namespace hymesh {
 
+class RankDomain;
+
 SolveResult solve_newton_krylov(const EulerProblem& problem, const SolverOptions& options,
                                 std::vector<Conserved>& state);
 
@@ -46,7 +48,8 @@ std::array<double, 4> conserved_scales(const Primitive& ref);
 void set_vortex_lift(EulerProblem& p, double cl);
 bool has_vortex_correction(const EulerProblem& p);
 // R(U) into R and ws with the far field's vortex at U's own lift (set in p); returns U's forces.
+// On one rank's part of a mesh (given its RankDomain), the lift and forces are all ranks'.
 Forces evaluate_at_own_lift(EulerProblem& p, const ForceReference& ref, std::span<const Conserved> U,
-                            std::span<Conserved> R, ResidualWorkspace& ws);
+                            std::span<Conserved> R, ResidualWorkspace& ws, RankDomain* domain = nullptr);
 
 }  // namespace hymesh
