@@ -14,6 +14,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(HYMESH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HYMESH_TESTS "Build the unit tests" ON)
 option(HYMESH_BENCH "Build the Google Benchmark programs" ON)
+option(HYMESH_FUZZ "Build the readers' libFuzzer harnesses (clang; a build folder of its own)" OFF)
 
 include(cmake/hymesh_warnings.cmake)
 
@@ -41,6 +42,17 @@ find_package(MPI REQUIRED COMPONENTS C)
 
 if(HYMESH_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Every library is instrumented for libFuzzer's coverage and checked by the sanitizers; only the
+# harnesses link libFuzzer itself (tests/fuzz).
+if(HYMESH_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "HYMESH_FUZZ needs clang (libFuzzer): configure with CC=clang CXX=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -51,6 +51,9 @@ foreach(script ${cli_tests})
   set_tests_properties(cli_${name} PROPERTIES LABELS "${labels}")
 endforeach()
 
+# The readers' fuzz harnesses and the replay of their seeds and findings: tests/fuzz.
+add_subdirectory(fuzz)
+
 # Every link and repository path in the README and the documents exists: tests/docs/check_links.py.
 add_test(NAME docs_links COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_links.py
          ${PROJECT_SOURCE_DIR})
