@@ -100,7 +100,9 @@ void text(cairo_t* cr, const std::string& s, double x, double y, double size, do
 
 void draw_panel(cairo_t* cr, const XyPanel& panel, double px0, int width, int height) {
   const double L = px0 + 72.0, R = px0 + width - 16.0, T = 34.0, B = height - 52.0;
-  const auto [xr, yr] = data_ranges(panel);
+  // Plain variables, not a structured binding: clang before 16 cannot capture a binding in a lambda.
+  const std::pair<Range, Range> ranges = data_ranges(panel);
+  const Range xr = ranges.first, yr = ranges.second;
   const auto X = [&](double x) { return L + (x - xr.lo) / (xr.hi - xr.lo) * (R - L); };
   const auto Y = [&](double v) {
     const double f = (v - yr.lo) / (yr.hi - yr.lo);
