@@ -3,6 +3,7 @@
 // knows its line numbers, number parsing that names file:line on failure, the orientation repair
 // applied to meshes from elsewhere, the checks that refuse a broken mesh before any byte is
 // written, and a chunked output buffer. Internal to the mesher library (not installed).
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -39,6 +40,9 @@ public:
   // The current line split on blanks (valid until the next call of next_line).
   const std::vector<std::string_view>& tokens();
 
+  // Bytes after the current line.
+  std::size_t bytes_left() const { return text_.size() - pos_; }
+
   std::string where() const { return file_line(file_, line_); }
   std::string where(long line) const { return file_line(file_, line); }
   [[noreturn]] void fail(const std::string& what) const { throw InputError(where(), what); }
@@ -57,6 +61,13 @@ private:
   std::vector<std::string_view> tokens_;
   bool tokenized_ = false;
 };
+
+// How many of the `count` entries a section header announces to reserve room for: no more than
+// the rest of the file has lines (each entry takes at least one, a character and its newline), so
+// that a count a file makes up costs no memory before the entries it announces are read.
+inline std::size_t reserve_count(const TextReader& in, long count) {
+  return std::min(static_cast<std::size_t>(count), in.bytes_left() / 2 + 1);
+}
 
 inline bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
 std::string_view trim(std::string_view s);

@@ -242,9 +242,10 @@ private:
     need_tokens(4, "$Nodes header");
     const long blocks = count(head[0], "number of node blocks");
     const long total = count(head[1], "number of nodes");
-    node_tags_.reserve(static_cast<std::size_t>(total));
-    node_xy_.reserve(static_cast<std::size_t>(total));
-    node_lines_.reserve(static_cast<std::size_t>(total));
+    const std::size_t room = io_detail::reserve_count(in_, total);
+    node_tags_.reserve(room);
+    node_xy_.reserve(room);
+    node_lines_.reserve(room);
     long seen = 0;
     for (long b = 0; b < blocks; ++b) {
       const auto& t = data_line("Nodes", "a node block header 'dim tag parametric numNodes'");
@@ -309,8 +310,9 @@ private:
     need_tokens(4, "$Elements header");
     const long blocks = count(head[0], "number of element blocks");
     const long total = count(head[1], "number of elements");
-    cells_.reserve(static_cast<std::size_t>(total));
-    cell_node_tags_.reserve(4 * static_cast<std::size_t>(total));
+    const std::size_t room = io_detail::reserve_count(in_, total);
+    cells_.reserve(room);
+    cell_node_tags_.reserve(4 * room);
     long seen = 0;
     for (long b = 0; b < blocks; ++b) {
       const auto& t = data_line("Elements", "an element block header 'dim tag type numElements'");
@@ -406,8 +408,9 @@ private:
       if (k == 2) entries = count(t[0], "number of element data entries");
     }
     const std::size_t width = 1 + static_cast<std::size_t>(f.components);
-    f.tags.reserve(static_cast<std::size_t>(entries));
-    f.values.reserve(static_cast<std::size_t>(entries) * (width - 1));
+    const std::size_t room = io_detail::reserve_count(in_, entries);
+    f.tags.reserve(room);
+    f.values.reserve(room * (width - 1));
     for (long k = 0; k < entries; ++k) {
       const auto& t = data_line("ElementData", "an entry 'element-tag values...'");
       if (t.size() != width)

@@ -71,10 +71,11 @@ struct Su2Reader {
 
   void read_elements(long count) {
     Mesh& m = data.mesh;
-    m.cell_offsets.reserve(static_cast<std::size_t>(count) + 1);
-    m.cell_nodes.reserve(static_cast<std::size_t>(count) * 3);
-    m.cell_region.reserve(static_cast<std::size_t>(count));
-    cell_line.reserve(static_cast<std::size_t>(count));
+    const std::size_t room = io_detail::reserve_count(in, count);
+    m.cell_offsets.reserve(room + 1);
+    m.cell_nodes.reserve(room * 3);
+    m.cell_region.reserve(room);
+    cell_line.reserve(room);
     for (long k = 0; k < count; ++k) {
       next_data_line("NELEM", nelem_line, k, count);
       const auto& t = in.tokens();
@@ -107,7 +108,7 @@ struct Su2Reader {
 
   void read_points(long count) {
     auto& pts = data.mesh.points;
-    pts.reserve(static_cast<std::size_t>(count));
+    pts.reserve(io_detail::reserve_count(in, count));
     for (long k = 0; k < count; ++k) {
       next_data_line("NPOIN", npoin_line, k, count);
       const auto& t = in.tokens();
