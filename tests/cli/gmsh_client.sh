@@ -109,7 +109,7 @@ counts=$(gmsh_counts "$tmp/hole_back.msh")
 # (1,0)-(2,1)-(1,1) (stitch).
 "$py" - "$tmp/fields.h5" << 'EOF' || fail "h5py could not write fields.h5"
 import sys, h5py, numpy as np
-with h5py.File(sys.argv[1], "w") as f:
+with h5py.File(sys.argv[1], "w", libver="latest") as f:
     f.attrs["hymesh_format_version"] = np.int32(1)
     m = f.create_group("mesh")
     m["points"] = np.array([[0, 0], [1, 0], [2, 0], [0, 1], [1, 1], [2, 1]], float)

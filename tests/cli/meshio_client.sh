@@ -74,7 +74,7 @@ def build(rows, hanging):
 
 for name, hanging in (("triquad", False), ("mixed", True)):
     pts, cells, region, edges = build(8, hanging)
-    with h5py.File(f"{work}/{name}.h5", "w") as f:
+    with h5py.File(f"{work}/{name}.h5", "w", libver="latest") as f:
         f.attrs["hymesh_format_version"] = np.int32(1)
         f.attrs["source"] = "tests/cli/meshio_client.sh"
         m = f.create_group("mesh")

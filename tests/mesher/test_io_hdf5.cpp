@@ -206,7 +206,7 @@ TEST_F(Hdf5Io, ReadsFilesFromOtherWriters) {
   // all allowed by the layout.
   const int rc = run_python(dir_, fmt::format(R"(
 import h5py, numpy as np
-with h5py.File('{}', 'w') as f:
+with h5py.File('{}', 'w', libver='latest') as f:
     f.attrs['hymesh_format_version'] = np.int64(1)
     f.attrs['zeta'] = np.bytes_('z')
     f.attrs['alpha'] = 'a'
@@ -257,6 +257,40 @@ TEST_F(Hdf5Io, DamagedFilesGiveInputErrorsNamingFileAndDataset) {
   std::filesystem::rename(path("good.h5"), path("moved.h5"));
   const std::string orphan = input_error_of([&] { read_hdf5(path("orphan.xdmf")); });
   EXPECT_NE(orphan.find(path("good.h5").string() + ": no such file (the XDMF sidecar "), std::string::npos) << orphan;
+}
+
+TEST_F(Hdf5Io, OnlyFilesWithChecksummedMetadataAreRead) {
+  // What write_hdf5 writes: superblock version 2 (byte 8 after the signature), the HDF5 1.8 format.
+  write_hdf5(path("new.h5"), mixed_mesh_data());
+  const std::string bytes = slurp(path("new.h5"));
+  ASSERT_GT(bytes.size(), 8u);
+  EXPECT_EQ(bytes.substr(0, 4), "\x89HDF");
+  EXPECT_EQ(static_cast<int>(bytes[8]), 2);
+  // The same layout in the oldest format (h5py's default), which has no metadata checksums.
+  const int rc = run_python(dir_, fmt::format(R"(
+import h5py, numpy as np
+with h5py.File('{}', 'w', libver='earliest') as f:
+    f.attrs['hymesh_format_version'] = np.int64(1)
+    g = f.create_group('mesh')
+    g['points'] = np.array([[0, 0], [1, 0], [0, 1]], dtype=np.float64)
+    g['cell_offsets'] = np.array([0, 3], dtype=np.int64)
+    g['cell_nodes'] = np.array([0, 1, 2], dtype=np.int64)
+    g['cell_region'] = np.array([0], dtype=np.int64)
+    g['boundary'] = np.zeros((0, 3), dtype=np.int64)
+    g['markers'] = np.array([], dtype='S8')
+)",
+                                                path("old.h5").string()));
+  SKIP_WITHOUT_H5PY(rc);
+  ASSERT_EQ(rc, 0);
+  const std::string msg = input_error_of([&] { read_hdf5(path("old.h5")); });
+  EXPECT_NE(msg.find(path("old.h5").string() + ": HDF5 superblock version 0: the file's metadata has no checksums"),
+            std::string::npos)
+      << msg;
+  // The input libFuzzer found: an old-format file whose damaged link index made HDF5 1.10.8 copy
+  // through a null pointer. It is refused before HDF5 opens it.
+  const std::string crash = std::string(HYMESH_SOURCE_DIR) +
+                            "/tests/fuzz/regressions/hdf5/crash-a38ae6dc08fab0253ddff161a1f478b7c886bcf6";
+  EXPECT_NE(input_error_of([&] { read_hdf5(crash); }).find("HDF5 superblock version 0"), std::string::npos);
 }
 
 TEST_F(Hdf5Io, InconsistentDatasetsAreNamed) {

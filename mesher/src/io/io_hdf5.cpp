@@ -20,7 +20,9 @@
 // reader pads z with 0 and meshio accepts XY, so no second copy of the points is stored.
 #include <hdf5.h>
 
+#include <algorithm>
 #include <array>
+#include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <fmt/format.h>
@@ -277,7 +279,11 @@ void write_h5_file(const std::filesystem::path& temp, const MeshData& data, cons
   Hid fcpl(w.check(H5Pcreate(H5P_FILE_CREATE), "file properties"), H5Pclose);
   w.check_status(H5Pset_attr_creation_order(fcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED),
                  "file properties");
-  Hid file(w.check(H5Fcreate(temp.string().c_str(), H5F_ACC_TRUNC, fcpl.get(), H5P_DEFAULT), "the file"),
+  // The HDF5 1.8 file format (superblock version 2): its metadata carries checksums, which the
+  // reader requires (superblock_version), and HDF5 1.8 and later read it.
+  Hid fapl(w.check(H5Pcreate(H5P_FILE_ACCESS), "file access properties"), H5Pclose);
+  w.check_status(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_V18), "file access properties");
+  Hid file(w.check(H5Fcreate(temp.string().c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()), "the file"),
            H5Fclose);
   {
     Hid root(w.check(H5Gopen2(file.get(), "/", H5P_DEFAULT), "the root group"), H5Gclose);
@@ -678,6 +684,21 @@ MeshData read_h5_file(const std::string& where, hid_t file) {
   return data;
 }
 
+// The version of the file's superblock, read before HDF5 sees the file. HDF5 looks for the
+// superblock at offset 0, 512, 1024, 2048... (after a user block); InputError when there is none.
+int superblock_version(const std::string& where) {
+  static constexpr std::array<unsigned char, 8> kSignature = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
+  std::ifstream in(where, std::ios::binary);
+  if (!in) throw InputError(where, fmt::format("cannot open for reading: {}", std::strerror(errno)));
+  std::array<unsigned char, 9> head{};
+  for (std::streamoff at = 0;; at = at == 0 ? 512 : 2 * at) {
+    in.seekg(at);
+    if (!in.read(reinterpret_cast<char*>(head.data()), head.size()))
+      throw InputError(where, "not an HDF5 file (no HDF5 signature)");
+    if (std::equal(kSignature.begin(), kSignature.end(), head.begin())) return head[8];
+  }
+}
+
 // The .h5 a sidecar refers to: the file part of its reference to /mesh/points.
 std::filesystem::path h5_of_sidecar(const std::filesystem::path& xdmf) {
   std::ifstream in(xdmf, std::ios::binary);
@@ -737,6 +758,14 @@ MeshData read_hdf5(const std::filesystem::path& path) {
   if (!std::filesystem::is_regular_file(h5, ec))
     throw InputError(where, sidecar ? fmt::format("no such file (the XDMF sidecar {} refers to it)", path.string())
                                     : std::string("no such file"));
+  // HDF5 1.10 trusts the metadata of the older formats (superblock 0 and 1, which carry no
+  // checksums): on a damaged file it can read through a null pointer instead of failing
+  // (tests/fuzz/regressions/hdf5/crash-*). With checksums it refuses the damage first.
+  if (const int version = superblock_version(where); version < 2)
+    throw InputError(where, fmt::format("HDF5 superblock version {}: the file's metadata has no checksums, "
+                                        "so HDF5 cannot tell a damaged file from a good one (hymesh writes version "
+                                        "2, the HDF5 1.8 format; `h5repack -L IN OUT` rewrites a file so)",
+                                        version));
   const QuietHdf5Errors quiet;
   // Strong close: when the file closes, everything still open in it closes too.
   Hid fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
