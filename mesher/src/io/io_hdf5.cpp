@@ -29,8 +29,10 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <map>
 #include <unordered_set>
 #include <utility>
+#include <vector>
 
 #include "hymesh/atomic_file.hpp"
 #include "hymesh/error.hpp"
@@ -477,8 +479,42 @@ public:
     if (dims.size() != 1) fail(fmt::format("dataset {} has shape {}; expected [n]", path, shape_text(dims)));
     Hid file_type(H5Dget_type(set.get()), H5Tclose);
     Hid space(H5Dget_space(set.get()), H5Sclose);
+    if (file_type.valid() && H5Tis_variable_str(file_type.get()) > 0)
+      check_string_heap(set.get(), path, static_cast<std::size_t>(dims[0]));
     return read_strings(path, file_type.get(), space.get(), static_cast<std::size_t>(dims[0]),
                         [&](hid_t mem, void* buf) { return H5Dread(set.get(), mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf); });
+  }
+
+  // A variable-length string is stored as a descriptor in the dataset's raw data (a 4-byte length,
+  // then the global heap id: an address and a 4-byte index) and its bytes in a global heap
+  // collection. No checksum covers either, and HDF5 1.10.8 trusts both: a damaged length made it
+  // ask for 4 GB, a damaged heap object made it read out of bounds (fuzz_hdf5). So the
+  // descriptors of a contiguous dataset are checked here first against the collections they name,
+  // walked as HDF5 walks them (heap_objects). Compact data lies in the checksummed object header;
+  // chunked string datasets (no writer of this layout makes them) are left to HDF5.
+  void check_string_heap(hid_t set, const std::string& path, std::size_t count) const {
+    const haddr_t offset = H5Dget_offset(set);
+    if (offset == HADDR_UNDEF || count == 0) return;
+    const FileBytes file = file_bytes();
+    const std::size_t stride = 4 + file.sizeof_addr + 4;
+    if (offset > file.size || count > (file.size - offset) / stride)
+      fail(fmt::format("dataset {}: its {} strings would lie past the end of the file", path, count));
+    const std::vector<unsigned char> raw = file.read(offset, count * stride);
+    std::map<std::uint64_t, std::map<std::uint64_t, std::uint64_t>> collections;
+    for (std::size_t k = 0; k < count; ++k) {
+      const unsigned char* d = raw.data() + k * stride;
+      const std::uint64_t length = little_endian(d, 4);
+      const std::uint64_t heap = little_endian(d + 4, file.sizeof_addr);
+      const std::uint64_t index = little_endian(d + 4 + file.sizeof_addr, 4);
+      if (length == 0) continue;
+      auto it = collections.find(heap);
+      if (it == collections.end()) it = collections.emplace(heap, heap_objects(file, path, heap)).first;
+      const auto object = it->second.find(index);
+      if (object == it->second.end() || object->second < length)
+        fail(fmt::format("dataset {}: string {} ({} bytes) is not in the global heap collection at {} "
+                         "(object {} {})",
+                         path, k, length, heap, index, object == it->second.end() ? "missing" : "too short"));
+    }
   }
 
   std::string string_attribute(hid_t object, const std::string& name) const {
@@ -515,6 +551,70 @@ public:
   }
 
 private:
+  // The file's bytes, read past HDF5 for the checks it does not make.
+  struct FileBytes {
+    std::string where;
+    std::uint64_t size = 0;
+    std::size_t sizeof_addr = 8, sizeof_size = 8;
+    std::vector<unsigned char> read(std::uint64_t at, std::size_t n) const {
+      std::vector<unsigned char> out(n);
+      std::ifstream in(where, std::ios::binary);
+      in.seekg(static_cast<std::streamoff>(at));
+      if (!in.read(reinterpret_cast<char*>(out.data()), static_cast<std::streamsize>(n)))
+        throw InputError(where, fmt::format("cannot read {} bytes at offset {}", n, at));
+      return out;
+    }
+  };
+
+  FileBytes file_bytes() const {
+    FileBytes f{where_};
+    Hid fcpl(H5Fget_create_plist(file_), H5Pclose);
+    if (!fcpl.valid() || H5Pget_sizes(fcpl.get(), &f.sizeof_addr, &f.sizeof_size) < 0)
+      fail("cannot read the file's address and length sizes (" + hdf5_reason() + ")");
+    if (f.sizeof_addr > 8 || f.sizeof_size > 8) fail("address or length size above 8 bytes");
+    std::error_code ec;
+    f.size = std::filesystem::file_size(where_, ec);
+    if (ec) fail("cannot read the file's size: " + ec.message());
+    return f;
+  }
+
+  static std::uint64_t little_endian(const unsigned char* p, std::size_t n) {
+    std::uint64_t v = 0;
+    for (std::size_t i = n; i-- > 0;) v = v << 8 | p[i];
+    return v;
+  }
+
+  // The objects (index -> size) of the global heap collection at `at`: "GCOL", version 1, three
+  // reserved bytes, the collection's size, then objects of a 2-byte index, 2-byte reference
+  // count, 4 reserved bytes, a size, and the data padded to 8 bytes; index 0 is the free space.
+  // InputError for a collection that leaves the file or an object that leaves the collection.
+  std::map<std::uint64_t, std::uint64_t> heap_objects(const FileBytes& file, const std::string& path,
+                                                      std::uint64_t at) const {
+    const std::size_t head = 8 + file.sizeof_size;
+    const auto bad = [&](const std::string& what) {
+      fail(fmt::format("dataset {}: the global heap collection at {} {}", path, at, what));
+    };
+    if (at > file.size || file.size - at < head) bad("lies past the end of the file");
+    const std::vector<unsigned char> top = file.read(at, head);
+    if (std::memcmp(top.data(), "GCOL", 4) != 0 || top[4] != 1) bad("has no collection signature");
+    const std::uint64_t size = little_endian(top.data() + 8, file.sizeof_size);
+    if (size < head || size > file.size - at) bad(fmt::format("has a size of {} bytes", size));
+    const std::vector<unsigned char> c = file.read(at, static_cast<std::size_t>(size));
+    std::map<std::uint64_t, std::uint64_t> objects;
+    for (std::uint64_t p = head; size - p >= head;) {
+      const std::uint64_t index = little_endian(c.data() + p, 2);
+      const std::uint64_t n = little_endian(c.data() + p + 8, file.sizeof_size);
+      if (n > size) bad(fmt::format("holds an object of {} bytes", n));
+      // The free space (index 0) counts its own header and is not padded.
+      if (index == 0 && n < head) bad(fmt::format("has a free space of {} bytes, less than its header", n));
+      const std::uint64_t need = index == 0 ? n : head + ((n + 7) / 8) * 8;
+      if (need > size - p) bad(fmt::format("holds object {} ({} bytes) that runs past its end", index, n));
+      if (index != 0) objects[index] = n;
+      p += need;
+    }
+    return objects;
+  }
+
   // Variable-length strings (what we write) and fixed-length ones (what other tools may write).
   template <class ReadFn>
   std::vector<std::string> read_strings(const std::string& what, hid_t file_type, hid_t space,
