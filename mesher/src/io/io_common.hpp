@@ -40,8 +40,9 @@ public:
   // The current line split on blanks (valid until the next call of next_line).
   const std::vector<std::string_view>& tokens();
 
-  // Bytes after the current line.
-  std::size_t bytes_left() const { return text_.size() - pos_; }
+  // Bytes after the current line (none after a last line without a newline, which next_line
+  // steps past as if it had one).
+  std::size_t bytes_left() const { return pos_ < text_.size() ? text_.size() - pos_ : 0; }
 
   std::string where() const { return file_line(file_, line_); }
   std::string where(long line) const { return file_line(file_, line); }
