@@ -20,7 +20,7 @@ double number(const std::string& file, const toml::table& t, std::string_view ke
   const toml::node* n = t.get(key);
   if (!n) return fallback;
   if (!n->is_number()) throw InputError(at(file, *n), fmt::format("'{}' must be a number", key));
-  const double v = n->value<double>().value();
+  const double v = number_value(*n);
   if (!std::isfinite(v) || (lo_inclusive ? v < lo : v <= lo))
     throw InputError(at(file, *n),
                      fmt::format("'{}' = {} must be {} {}", key, v, lo_inclusive ? ">=" : ">", lo));
@@ -55,7 +55,7 @@ AdaptOptions parse_adapt_config(const std::string& text, const std::string& file
     check_schedule_not_empty(a ? a->size() : 0, at(file, *n));
     o.complexities.clear();
     for (const toml::node& e : *a) {
-      const double v = e.value<double>().value_or(std::numeric_limits<double>::quiet_NaN());
+      const double v = number_value(e);
       check_complexity(v, at(file, e));
       o.complexities.push_back(v);
     }

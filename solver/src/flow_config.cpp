@@ -38,7 +38,7 @@ struct Reader : TomlReader {
     const toml::array* a = n->as_array();
     if (!a || a->size() != 2 || !(*a)[0].is_number() || !(*a)[1].is_number())
       throw InputError(at(*n), fmt::format("'{}' must be [x, y]", key));
-    return {(*a)[0].value<double>().value(), (*a)[1].value<double>().value()};
+    return {number_value((*a)[0]), number_value((*a)[1])};
   }
 };
 

@@ -117,6 +117,19 @@ max = [1.1, 0.1]
   EXPECT_EQ(c.zoom[0].name, "te");
 }
 
+TEST(CaseFile, IntegersBeyondADoublesPrecisionAreNumbers) {
+  // 11111111114444446 has no exact double: toml++ gives no double for it, and the reader took
+  // that for one (std::bad_optional_access, found by fuzz_case). It reads as the nearest double.
+  const Case c = parse_case("[[body]]\nfile = \"a.dat\"\nscale = 3\n[[zoom]]\nmin = [-1, 0]\n"
+                            "max = [0.25, 11111111114444446]\n",
+                            kCases + "naca0012/case.toml");
+  ASSERT_EQ(c.zoom.size(), 1u);
+  EXPECT_EQ(c.zoom[0].box.lo, (Vec2{-1.0, 0.0}));
+  EXPECT_EQ(c.zoom[0].box.hi, (Vec2{0.25, 11111111114444446.0}));
+  ASSERT_EQ(c.bodies.size(), 1u);
+  EXPECT_EQ(c.bodies[0].scale, 3.0);
+}
+
 TEST(CaseFile, ErrorsNameFileLineAndKey) {
   std::string e = error_of("[[body]]\nfile = \"a.dat\"\nscal = 2\n");
   EXPECT_NE(e.find("case.toml:3: unknown key 'scal' in [[body]]"), std::string::npos) << e;

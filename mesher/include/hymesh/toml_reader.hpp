@@ -4,7 +4,9 @@
 // that link toml++ (the mesher, solver and adapt libraries do, privately).
 #include <cmath>
 #include <fmt/format.h>
+#include <cstdint>
 #include <initializer_list>
+#include <limits>
 #include <optional>
 #include <span>
 #include <string>
@@ -15,6 +17,16 @@
 #include "hymesh/error.hpp"
 
 namespace hymesh {
+
+// The value of a number node (integer or float) as a double; NaN for any other node. toml++'s
+// value<double>() is empty for an integer no double holds exactly (11111111114444446, which
+// fuzz_case found making the readers throw std::bad_optional_access); such an integer is rounded
+// to the nearest double, as a float written with that many digits would be.
+inline double number_value(const toml::node& n) {
+  if (const toml::value<std::int64_t>* i = n.as_integer()) return static_cast<double>(i->get());
+  if (const toml::value<double>* f = n.as_floating_point()) return f->get();
+  return std::numeric_limits<double>::quiet_NaN();
+}
 
 struct TomlReader {
   std::string file;
@@ -45,7 +57,7 @@ struct TomlReader {
     const toml::node* n = t.get(key);
     if (!n) return std::nullopt;
     if (!n->is_number()) throw InputError(at(*n), fmt::format("'{}' must be a number", key));
-    const double v = n->value<double>().value();
+    const double v = number_value(*n);
     if (!std::isfinite(v)) throw InputError(at(*n), fmt::format("'{}' must be finite", key));
     return v;
   }

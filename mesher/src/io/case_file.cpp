@@ -35,7 +35,7 @@ struct Reader : TomlReader {
     const toml::array* a = n->as_array();
     if (!a || a->size() != 2 || !(*a)[0].is_number() || !(*a)[1].is_number())
       throw InputError(at(*n), fmt::format("'{}' must be a pair of numbers [x, y]", key));
-    const Vec2 v{(*a)[0].value<double>().value(), (*a)[1].value<double>().value()};
+    const Vec2 v{number_value((*a)[0]), number_value((*a)[1])};
     if (!std::isfinite(v.x) || !std::isfinite(v.y))
       throw InputError(at(*n), fmt::format("'{}' must be finite", key));
     return v;
