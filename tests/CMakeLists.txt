@@ -56,6 +56,9 @@ endforeach()
 set_tests_properties(cli_paraview_client PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 set_property(TEST cli_paraview_client APPEND PROPERTY LABELS paraview)
 
+# The readers' fuzz harnesses and the replay of their seeds and findings: tests/fuzz.
+add_subdirectory(fuzz)
+
 # Every link and repository path in the README and the documents exists: tests/docs/check_links.py.
 add_test(NAME docs_links COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_links.py
          ${PROJECT_SOURCE_DIR})
