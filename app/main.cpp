@@ -1,5 +1,6 @@
 // hymesh: mesh, solve, adapt, verify. Sub-commands are in app/cmd_*.cpp.
 #include <exception>
+#include <string_view>
 #include <fmt/core.h>
 
 #include "commands.hpp"
@@ -32,6 +33,15 @@ int main(int argc, char** argv) {
     hymesh::abort_world(code);
     return code;
   };
+  // Only solve and adapt divide their work among MPI ranks; any other command on several ranks
+  // would do the same work and write the same files once per rank.
+  if (argc > 1 && hymesh::world_size() > 1 && std::string_view(argv[1]) != "solve" &&
+      std::string_view(argv[1]) != "adapt") {
+    if (hymesh::world_rank() == 0)
+      fmt::print(stderr, "hymesh: error: '{}' runs on one process; only solve and adapt run on {} MPI ranks\n",
+                 argv[1], hymesh::world_size());
+    return 1;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

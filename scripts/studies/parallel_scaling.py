@@ -62,7 +62,9 @@ def solve(args, case, ranks, tag, iterations=None):
     return r
 
 
-def strong(args):
+def strong(args, earlier):
+    """Runs the --strong-sizes meshes; the rows of other sizes in `earlier` (WORK's last
+    parallel.json) stay in the table."""
     rows = []
     for n in args.strong_sizes:
         case = ogrid_case(args.work, n)
@@ -80,6 +82,8 @@ def strong(args):
                          "halo_cells_max": r["ranks"]["halo_cells_max"], "cl": r["cl"],
                          "rank_peak_mib": r["rank_peak_mib"],
                          "bytes_per_cell": r["rank_peak_mib"] * 2**20 * p / r["cells"]})
+    sizes = {r["cells"] for r in rows}
+    rows = sorted([r for r in earlier if r["cells"] not in sizes] + rows, key=lambda r: (r["cells"], r["ranks"]))
     head = ["| cells | ranks | iterations | Krylov its | residual drop | wall s | speed-up | efficiency | "
             "communication s | halo cells (max) | peak MiB per rank | bytes per cell (all ranks) | CL |",
             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
@@ -191,7 +195,8 @@ def main():
     args.work.mkdir(parents=True, exist_ok=True)
     tables = {}
     results = json.load(open(args.work / "parallel.json")) if (args.work / "parallel.json").exists() else {}
-    for name, fn in [("strong", strong), ("growth", growth), ("partition", partition)]:
+    runs = [("strong", lambda a: strong(a, results.get("strong", []))), ("growth", growth), ("partition", partition)]
+    for name, fn in runs:
         if name in args.only:
             results[name], tables[name] = fn(args)
             print(tables[name], "\n", flush=True)

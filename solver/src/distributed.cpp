@@ -38,21 +38,21 @@ class Stopwatch {
 
 }  // namespace
 
-int world_size() {
-  if (!launched_by_mpi()) return 1;
+namespace {
+
+// MPI_Comm_size or MPI_Comm_rank of the world; `alone` for a process no launcher started.
+int query_world(int (*query)(MPI_Comm, int*), int alone) {
+  if (!launched_by_mpi()) return alone;
   ensure_petsc();
-  int n = 1;
-  MPI_Comm_size(MPI_COMM_WORLD, &n);
-  return n;
+  int value = alone;
+  query(MPI_COMM_WORLD, &value);
+  return value;
 }
 
-int world_rank() {
-  if (!launched_by_mpi()) return 0;
-  ensure_petsc();
-  int r = 0;
-  MPI_Comm_rank(MPI_COMM_WORLD, &r);
-  return r;
-}
+}  // namespace
+
+int world_size() { return query_world(MPI_Comm_size, 1); }
+int world_rank() { return query_world(MPI_Comm_rank, 0); }
 
 void abort_world(int code) {
   if (world_size() > 1) MPI_Abort(MPI_COMM_WORLD, code);

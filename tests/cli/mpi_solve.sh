@@ -79,6 +79,15 @@ test $rc -ne 0 -a $rc -ne 124 || { echo "6 ranks on 4 cells: exit $rc"; cat "$tm
 grep -q "6 ranks for a mesh of 4 cells" "$tmp/tiny.log" || { echo "no clear message"; cat "$tmp/tiny.log"; exit 1; }
 test ! -e "$tmp/tiny/report.json" || { echo "a report was written"; exit 1; }
 
+# Commands other than solve and adapt refuse several ranks instead of running once per rank.
+set +e
+timeout 60 mpirun -np 2 "$HYMESH" mesh "$SRC/cases/naca0012" -o "$tmp/mesh2" > "$tmp/mesh2.log" 2>&1
+rc=$?
+set -e
+test $rc -ne 0 -a $rc -ne 124 && grep -q "only solve and adapt run on 2 MPI ranks" "$tmp/mesh2.log" ||
+  { echo "mesh on 2 ranks: exit $rc"; cat "$tmp/mesh2.log"; exit 1; }
+test ! -e "$tmp/mesh2" || { echo "mesh on 2 ranks wrote $tmp/mesh2"; exit 1; }
+
 # A rank killed mid-solve ends the whole job, with a non-zero exit and no report.
 sed -e 's/^iterations = .*/iterations = 100000/' -e 's/^tolerance = .*/tolerance = 15.0/' "$tmp/ramp.toml" > "$tmp/long.toml"
 timeout 120 mpirun -np 2 "$HYMESH" solve "$tmp/long.toml" -o "$tmp/killed" --no-plots -q > "$tmp/killed.log" 2>&1 &
