@@ -63,25 +63,20 @@ CellPartition describe_partition(const FvGeometry& g, std::vector<int> part, int
 
 std::vector<Index> halo_cells_per_part(const FvGeometry& g, const CellPartition& p, int rings) {
   const NodeCells node = build_node_cells(g);
-  const auto for_each_neighbour = [&](Index c, auto&& visit) {
-    for (Index k = g.cell_face_offsets[c]; k < g.cell_face_offsets[c + 1]; ++k)
-      for (Index a : g.faces.nodes[g.cell_faces[k]])
-        for (Index d : node.at(a)) visit(d);
-  };
   // (part, cell) pairs of each ring, sorted and unique; ring 0 holds only the cells that touch
   // another part, since the others cannot reach a halo.
   using Pairs = std::vector<std::pair<int, Index>>;
   Pairs ring;
   for (Index c = 0; c < g.num_cells(); ++c) {
     bool touches = false;
-    for_each_neighbour(c, [&](Index d) { touches = touches || p.part[d] != p.part[c]; });
+    for_each_node_neighbour(g, node, c, [&](Index d) { touches = touches || p.part[d] != p.part[c]; });
     if (touches) ring.emplace_back(p.part[c], c);
   }
   Pairs halo;
   for (int k = 1; k <= rings; ++k) {
     Pairs next;
     for (const auto& [q, c] : ring)
-      for_each_neighbour(c, [&](Index d) {
+      for_each_node_neighbour(g, node, c, [&](Index d) {
         if (p.part[d] != q) next.emplace_back(q, d);
       });
     std::sort(next.begin(), next.end());

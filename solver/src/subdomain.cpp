@@ -23,13 +23,12 @@ std::vector<std::vector<Index>> halo_rings(const FvGeometry& global, std::span<c
   const NodeCells node = build_node_cells(global);
   for (int k = 1; k <= rings; ++k) {
     for (Index c : out[k - 1])
-      for (Index j = global.cell_face_offsets[c]; j < global.cell_face_offsets[c + 1]; ++j)
-        for (Index a : global.faces.nodes[global.cell_faces[j]])
-          for (Index d : node.at(a))
-            if (ring_of[d] < 0) {
-              ring_of[d] = k;
-              out[k].push_back(d);
-            }
+      for_each_node_neighbour(global, node, c, [&](Index d) {
+        if (ring_of[d] < 0) {
+          ring_of[d] = k;
+          out[k].push_back(d);
+        }
+      });
     std::sort(out[k].begin(), out[k].end());
   }
   return out;

@@ -46,4 +46,13 @@ void build_cell_faces(FvGeometry& g);
 // both their cells, boundary faces their one.
 NodeCells build_node_cells(const FvGeometry& g);
 
+// visit(d) for every cell d sharing a node with cell c (c itself included, and a cell once per
+// shared face end: callers that need each once deduplicate or mark).
+template <class Visit>
+void for_each_node_neighbour(const FvGeometry& g, const NodeCells& node, Index c, Visit&& visit) {
+  for (Index k = g.cell_face_offsets[c]; k < g.cell_face_offsets[c + 1]; ++k)
+    for (Index a : g.faces.nodes[g.cell_faces[k]])
+      for (Index d : node.at(a)) visit(d);
+}
+
 }  // namespace hymesh
