@@ -1,6 +1,7 @@
 // hymesh adapt: the closed loop of mesh, solve, metric, remesh (adapt/adapt_run.hpp).
 //
 //   hymesh adapt cases/naca0012 -o out/adapt
+//   hymesh adapt cases/naca0012 -o out/adapt --resume     after a stop: on from the last complete cycle
 //
 // The case folder's case.toml gives the geometry and mesh settings, its [flow] table the flow
 // (or --flow FILE), its [adapt] table the schedule. An option that sets a table's key is read as
@@ -112,6 +113,9 @@ void register_adapt(CLI::App& app) {
                   "adapted cycles: the metric from the density Hessian ('density') or from the "
                   "flux Hessians weighted by the drag adjoint ('drag'; [adapt] goal)");
   cmd->add_flag("!--no-pictures", a->run.pictures, "skip the PNG pictures");
+  cmd->add_flag("--resume", a->run.resume,
+                "continue the run in the output folder after its last complete cycle (the same case, "
+                "flow file and options; from cycle 0 when none is complete)");
   cmd->add_flag("-q,--quiet", a->quiet,
                 "print nothing on stdout (no stage or cycle lines, no closing line); errors still go to stderr");
   cmd->callback([a] { run_adapt(*a); });

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <fmt/format.h>
 
 #include "hymesh/error.hpp"
 #include "hymesh/text_file.hpp"
@@ -23,6 +25,15 @@ std::vector<CaseOverride> overrides_of(std::span<const CaseOverride> all, bool f
   return out;
 }
 
+std::string fnv1a_digest(const std::string& text) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (unsigned char ch : text) {
+    h ^= ch;
+    h *= 1099511628211ull;
+  }
+  return fmt::format("{:016x}", h);
+}
+
 }  // namespace
 
 AdaptCase parse_adapt_case(const std::string& case_text, const std::filesystem::path& case_file,
@@ -33,6 +44,9 @@ AdaptCase parse_adapt_case(const std::string& case_text, const std::filesystem::
   c.flow_file = flow_file;
   const std::vector<CaseOverride> mesh = overrides_of(overrides, false);
   const std::vector<CaseOverride> flow = overrides_of(overrides, true);
+  c.case_digest = fnv1a_digest(case_text);
+  c.flow_digest = fnv1a_digest(flow_text);
+  for (const CaseOverride& o : overrides) c.overrides.push_back(o.origin + " = " + o.value);
   c.geometry = parse_case(case_text, case_file, mesh);
   c.flow = parse_flow_config(flow_text, flow_file, flow);
   c.options = parse_adapt_config(flow_text, flow_file.string(), flow, uniform);

@@ -78,7 +78,69 @@ double wall_turn_limit(const AdaptOptions& options, double complexity) {
   return options.wall_turn_deg * std::sqrt(options.wall_turn_complexity / complexity);
 }
 
-AdaptResult run_adaptation(const AdaptOptions& options, const AdaptCallbacks& cb) {
+namespace {
+
+// The previous cycle's solution on the new mesh, the initial state of its solve.
+std::vector<Conserved> transferred_state(const Mesh& previous_mesh, std::span<const Conserved> previous_state,
+                                         const Mesh& mesh) {
+  std::vector<double> flat(previous_state.size() * 4);
+  for (std::size_t c = 0; c < previous_state.size(); ++c)
+    for (int q = 0; q < 4; ++q) flat[4 * c + q] = previous_state[c][q];
+  const auto moved = transfer_cell_field(previous_mesh, flat, 4, mesh);
+  std::vector<Conserved> state(mesh.num_cells());
+  std::optional<CellLocator> locator;
+  for (Index c = 0; c < mesh.num_cells(); ++c) {
+    for (int q = 0; q < 4; ++q) state[c][q] = moved[4 * c + q];
+    // The linear reconstruction can overshoot across a shock; fall back to the plain cell
+    // value where it would leave the state unphysical.
+    if (!is_physical(state[c])) {
+      if (!locator) locator.emplace(previous_mesh);
+      const Vec2 p = cell_centroid(mesh, c);
+      Index src = locator->locate(p);
+      if (src == kNoCell) src = locator->nearest(p);
+      state[c] = previous_state[src];
+    }
+  }
+  return state;
+}
+
+void record_outcome(CycleRecord& rec, const SolveOutcome& out) {
+  rec.cl = out.cl;
+  rec.cd = out.cd;
+  rec.cm = out.cm;
+  rec.iterations = out.iterations;
+  rec.converged = out.converged;
+  rec.residual_drop_orders = out.residual_drop_orders;
+  rec.adjoint_s = out.adjoint_s;
+  rec.adjoint_drop_orders = out.adjoint_drop_orders;
+  rec.adjoint_converged = out.adjoint_converged;
+  rec.adjoint_iterations = out.adjoint_iterations;
+}
+
+// Whether the loop stops after `cycles.back()`: both forces within the tolerance of the cycle before.
+bool forces_settled(const AdaptOptions& options, const std::vector<CycleRecord>& cycles) {
+  if (cycles.size() < 2 || options.force_tolerance <= 0.0) return false;
+  const CycleRecord& before = cycles[cycles.size() - 2];
+  const CycleRecord& last = cycles.back();
+  return std::fabs(last.cl - before.cl) < options.force_tolerance &&
+         std::fabs(last.cd - before.cd) < options.force_tolerance;
+}
+
+void check_start(const AdaptStart& start) {
+  if (start.done.empty()) throw InputError("adapt", "a resumed loop needs at least one complete cycle");
+  for (std::size_t k = 0; k < start.done.size(); ++k)
+    if (start.done[k].cycle != static_cast<int>(k))
+      throw InputError("adapt", fmt::format("the complete cycles must be 0, 1, 2, ...; entry {} is cycle {}", k,
+                                            start.done[k].cycle));
+  const auto cells = static_cast<std::size_t>(start.mesh.num_cells());
+  if (start.state.size() != cells || start.metric.size() != cells)
+    throw InputError("adapt", fmt::format("cycle {}: its mesh has {} cells, its solution {} and its metric {}",
+                                          start.done.back().cycle, cells, start.state.size(), start.metric.size()));
+}
+
+}  // namespace
+
+AdaptResult run_adaptation(const AdaptOptions& options, const AdaptCallbacks& cb, const AdaptStart* start) {
   check_schedule_not_empty(options.complexities.size(), "adapt");
   for (double n : options.complexities) check_complexity(n, "adapt");
   check_cycles(options.max_cycles, "adapt");
@@ -91,7 +153,22 @@ AdaptResult run_adaptation(const AdaptOptions& options, const AdaptCallbacks& cb
   const int cycles = std::min<int>(options.max_cycles,
                                    static_cast<int>(options.complexities.size()) + 1);
   result.stop_reason = cycles == options.max_cycles ? "max_cycles" : "schedule";
-  for (int k = 0; k < cycles; ++k) {
+  int first = 0;
+  if (start) {
+    check_start(*start);
+    result.cycles = start->done;
+    if (forces_settled(options, result.cycles)) {
+      result.stop_reason = "forces settled";
+      return result;
+    }
+    first = static_cast<int>(start->done.size());
+    previous_mesh = start->mesh;
+    previous_state = start->state;
+    previous_metric = start->metric;
+    // The split-tree sources exactly as the stopped run made them from the same metric field.
+    if (first < cycles) sources = sources_from_metric_field(previous_mesh, previous_metric, adapted_cells(previous_mesh));
+  }
+  for (int k = first; k < cycles; ++k) {
     const auto t_cycle = std::chrono::steady_clock::now();
     CycleRecord rec;
     rec.cycle = k;
@@ -106,41 +183,13 @@ AdaptResult run_adaptation(const AdaptOptions& options, const AdaptCallbacks& cb
 
     t = std::chrono::steady_clock::now();
     std::vector<Conserved> state;
-    if (k > 0) {
-      std::vector<double> flat(previous_state.size() * 4);
-      for (std::size_t c = 0; c < previous_state.size(); ++c)
-        for (int q = 0; q < 4; ++q) flat[4 * c + q] = previous_state[c][q];
-      const auto moved = transfer_cell_field(previous_mesh, flat, 4, mesh);
-      state.resize(mesh.num_cells());
-      std::optional<CellLocator> locator;
-      for (Index c = 0; c < mesh.num_cells(); ++c) {
-        for (int q = 0; q < 4; ++q) state[c][q] = moved[4 * c + q];
-        // The linear reconstruction can overshoot across a shock; fall back to the plain cell
-        // value where it would leave the state unphysical.
-        if (!is_physical(state[c])) {
-          if (!locator) locator.emplace(previous_mesh);
-          const Vec2 p = cell_centroid(mesh, c);
-          Index src = locator->locate(p);
-          if (src == kNoCell) src = locator->nearest(p);
-          state[c] = previous_state[src];
-        }
-      }
-    }
+    if (k > 0) state = transferred_state(previous_mesh, previous_state, mesh);
     rec.transfer_s = seconds_since(t);
 
     t = std::chrono::steady_clock::now();
     const SolveOutcome out = cb.solve(k, mesh, state);
     rec.solve_s = seconds_since(t) - out.adjoint_s;  // the adjoint's solve counted on its own
-    rec.cl = out.cl;
-    rec.cd = out.cd;
-    rec.cm = out.cm;
-    rec.iterations = out.iterations;
-    rec.converged = out.converged;
-    rec.residual_drop_orders = out.residual_drop_orders;
-    rec.adjoint_s = out.adjoint_s;
-    rec.adjoint_drop_orders = out.adjoint_drop_orders;
-    rec.adjoint_converged = out.adjoint_converged;
-    rec.adjoint_iterations = out.adjoint_iterations;
+    record_outcome(rec, out);
     if (options.goal == MetricGoal::drag && out.adjoint.size() != state.size())
       throw std::logic_error(fmt::format("cycle {}: the drag goal needs the solve's adjoint ({} values "
                                          "for {} cells)", k, out.adjoint.size(), state.size()));
@@ -166,13 +215,9 @@ AdaptResult run_adaptation(const AdaptOptions& options, const AdaptCallbacks& cb
     result.cycles.push_back(rec);
     if (cb.progress) cb.progress(rec);
 
-    if (k > 0 && options.force_tolerance > 0.0) {
-      const CycleRecord& before = result.cycles[k - 1];
-      if (std::fabs(rec.cl - before.cl) < options.force_tolerance &&
-          std::fabs(rec.cd - before.cd) < options.force_tolerance) {
-        result.stop_reason = "forces settled";
-        break;
-      }
+    if (forces_settled(options, result.cycles)) {
+      result.stop_reason = "forces settled";
+      break;
     }
     previous_mesh = std::move(mesh);
     previous_state = std::move(state);

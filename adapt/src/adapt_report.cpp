@@ -4,6 +4,7 @@
 #include <omp.h>
 
 #include "hymesh/background_mesh.hpp"
+#include "hymesh/error.hpp"
 
 namespace hymesh {
 
@@ -34,6 +35,42 @@ nlohmann::json cycle_json(const CycleRecord& r) {
             {"clipped_max_size", r.metric_stats.clipped_max_size},
             {"clipped_aspect", r.metric_stats.clipped_aspect},
             {"clipped_floor", r.metric_stats.clipped_floor}}}};
+}
+
+CycleRecord cycle_record_from_json(const nlohmann::json& j, const std::string& where) {
+  CycleRecord r;
+  try {
+    r.cycle = j.at("cycle").get<int>();
+    r.cells = j.at("cells").get<Index>();
+    r.complexity = j.at("complexity").get<double>();
+    r.cl = j.at("cl").get<double>();
+    r.cd = j.at("cd").get<double>();
+    r.cm = j.at("cm").get<double>();
+    r.iterations = j.at("iterations").get<int>();
+    r.converged = j.at("converged").get<bool>();
+    r.residual_drop_orders = j.at("residual_drop_orders").get<double>();
+    const nlohmann::json& adjoint = j.at("adjoint");
+    r.adjoint_s = adjoint.at("time_s").get<double>();
+    r.adjoint_drop_orders = adjoint.at("drop_orders").get<double>();
+    r.adjoint_converged = adjoint.at("converged").get<bool>();
+    r.adjoint_iterations = adjoint.at("gmres_iterations").get<int>();
+    r.time_s = j.at("time_s").get<double>();
+    const nlohmann::json& stage = j.at("stage_time_s");
+    r.mesh_s = stage.at("mesh").get<double>();
+    r.transfer_s = stage.at("transfer").get<double>();
+    r.solve_s = stage.at("solve").get<double>();
+    r.metric_s = stage.at("metric").get<double>();
+    r.write_s = stage.at("write").get<double>();
+    const nlohmann::json& next = j.at("next_metric");
+    r.metric_stats.complexity = next.at("complexity").get<double>();
+    r.metric_stats.clipped_min_size = next.at("clipped_min_size").get<Index>();
+    r.metric_stats.clipped_max_size = next.at("clipped_max_size").get<Index>();
+    r.metric_stats.clipped_aspect = next.at("clipped_aspect").get<Index>();
+    r.metric_stats.clipped_floor = next.at("clipped_floor").get<Index>();
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(where, fmt::format("not a cycle's record: {}", e.what()));
+  }
+  return r;
 }
 
 nlohmann::json surface_json(const SurfaceSpacingStats& st, double max_turn_deg, double gradation) {
@@ -90,6 +127,8 @@ nlohmann::json run_settings_json(const AdaptCase& c, const CyclePlan& plan) {
   report["flow"] = c.flow_file.string();
   report["mach"] = c.flow.mach;
   report["alpha_deg"] = c.flow.alpha_deg;
+  report["inputs"] = {{"case_file_digest", c.case_digest}, {"flow_file_digest", c.flow_digest},
+                      {"overrides", c.overrides}, {"surface_level", plan.surface_level}};
   report["threads"] = omp_get_max_threads();
   return report;
 }

@@ -183,3 +183,85 @@ TEST(AdaptLoop, RejectsBadSchedulesWithTheReadersChecks) {
     EXPECT_EQ(reader_message("cycles = " + std::to_string(cycles)), "c.toml:2: 'cycles' must be an integer from 1 to 100");
   }
 }
+
+// A loop resumed after cycle 1 from that cycle's mesh, solution and metric (what its files hold)
+// makes the cycles the uninterrupted loop made, and stops where it stopped.
+TEST(AdaptLoop, AResumedLoopMakesTheUninterruptedLoopsCycles) {
+  AdaptOptions o;
+  o.complexities = {500.0, 1000.0, 2000.0};
+  o.max_cycles = 4;
+  o.force_tolerance = 0.0;
+  o.metric.h_min = 1e-3;
+  o.metric.h_max = 0.25;
+  Harness whole;
+  AdaptStart start;
+  AdaptCallbacks cb = whole.callbacks;
+  cb.write_cycle = [&](const CycleRecord& r, const Mesh& mesh, std::span<const Conserved> state,
+                       std::span<const Metric> metric) {
+    if (r.cycle != 1) return;
+    start.mesh = mesh;
+    start.state.assign(state.begin(), state.end());
+    start.metric.assign(metric.begin(), metric.end());
+  };
+  const AdaptResult full = run_adaptation(o, cb);
+  ASSERT_EQ(full.cycles.size(), 4u);
+  start.done = {full.cycles[0], full.cycles[1]};
+
+  Harness rest;
+  rest.meshes = {start.mesh};  // the harness checks each request against the mesh before it
+  std::vector<int> made;
+  AdaptCallbacks cb2 = rest.callbacks;
+  cb2.progress = [&](const CycleRecord& r) { made.push_back(r.cycle); };
+  const AdaptResult resumed = run_adaptation(o, cb2, &start);
+  EXPECT_EQ(made, (std::vector<int>{2, 3}));
+  ASSERT_EQ(resumed.cycles.size(), 4u);
+  EXPECT_EQ(resumed.stop_reason, full.stop_reason);
+  for (std::size_t k = 0; k < 4; ++k) {
+    EXPECT_EQ(resumed.cycles[k].cycle, static_cast<int>(k));
+    EXPECT_EQ(resumed.cycles[k].cells, full.cycles[k].cells) << k;
+    EXPECT_EQ(resumed.cycles[k].cl, full.cycles[k].cl) << k;
+    EXPECT_EQ(resumed.cycles[k].cd, full.cycles[k].cd) << k;
+  }
+  // The resumed loop's meshes are the whole loop's last two, node for node.
+  ASSERT_EQ(rest.meshes.size(), 3u);
+  for (std::size_t k = 1; k < 3; ++k) {
+    EXPECT_EQ(rest.meshes[k].points.size(), whole.meshes[k + 1].points.size()) << k;
+    EXPECT_EQ(rest.meshes[k].cell_nodes, whole.meshes[k + 1].cell_nodes) << k;
+  }
+  for (bool ok : rest.request_ok) EXPECT_TRUE(ok);
+
+  // A start whose cycles end the schedule makes nothing.
+  start.done = full.cycles;
+  Harness none;
+  EXPECT_EQ(run_adaptation(o, none.callbacks, &start).cycles.size(), 4u);
+  EXPECT_TRUE(none.meshes.empty());
+}
+
+TEST(AdaptLoop, RefusesAStartThatDoesNotFit) {
+  Harness h;
+  AdaptOptions o;
+  o.complexities = {500.0};
+  AdaptStart start;
+  EXPECT_THROW(run_adaptation(o, h.callbacks, &start), InputError);  // no cycle
+  CycleRecord r;
+  r.cycle = 1;
+  start.done = {r};
+  try {
+    run_adaptation(o, h.callbacks, &start);
+    FAIL() << "a start at cycle 1 without cycle 0";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("entry 0 is cycle 1"), std::string::npos) << e.what();
+  }
+  start.done[0].cycle = 0;
+  start.mesh.points = {{0, 0}, {1, 0}, {1, 1}};
+  start.mesh.add_cell({0, 1, 2});
+  start.state.resize(1);
+  try {
+    run_adaptation(o, h.callbacks, &start);
+    FAIL() << "a metric of 0 tensors for 1 cell";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("its mesh has 1 cells, its solution 1 and its metric 0"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_TRUE(h.meshes.empty());
+}

@@ -34,6 +34,11 @@ struct AdaptCase {
   // metric's anisotropy capped at what the split-tree can make (asked_max_aspect: the table's).
   AdaptOptions options;
   double asked_max_aspect = 0.0;
+  // What the run was read from, so that a resumed run (adapt_run.hpp) can tell it is the same:
+  // 64-bit FNV-1a digests of the case file's and the flow file's texts, and the overrides as
+  // "origin = value".
+  std::string case_digest, flow_digest;
+  std::vector<std::string> overrides;
 };
 
 AdaptCase read_adapt_case(const AdaptCaseSource& source);

@@ -144,7 +144,20 @@ void check_schedule_not_empty(std::size_t complexities, const std::string& where
 void check_complexity(double complexity, const std::string& where);
 void check_cycles(long long cycles, const std::string& where);
 
-// Throws InputError (at "adapt") for a schedule the checks above refuse.
-AdaptResult run_adaptation(const AdaptOptions& options, const AdaptCallbacks& callbacks);
+// Where a resumed loop starts: the records of its complete cycles 0 to K-1 and what cycle K is
+// made from, cycle K-1's mesh, solution and metric field (as its files hold them), so that the
+// loop goes on exactly as it would have without the stop.
+struct AdaptStart {
+  std::vector<CycleRecord> done;  // cycles 0, 1, ..., K-1 in order (at least one)
+  Mesh mesh;
+  std::vector<Conserved> state;  // one per cell of `mesh`
+  std::vector<Metric> metric;    // one per cell of `mesh`
+};
+
+// Throws InputError (at "adapt") for a schedule the checks above refuse, and for a start that
+// does not fit it (cycles out of order, sizes that do not match the mesh). With a start whose
+// cycles already end the schedule (or whose forces settled), returns its records.
+AdaptResult run_adaptation(const AdaptOptions& options, const AdaptCallbacks& callbacks,
+                           const AdaptStart* start = nullptr);
 
 }  // namespace hymesh

@@ -14,6 +14,10 @@ namespace hymesh {
 // Cells, forces, convergence, the adjoint's solve, stage times and the next metric's clipping.
 nlohmann::json cycle_json(const CycleRecord& r);
 
+// The record cycle_json wrote, back (a resumed run's complete cycles); InputError naming `where`
+// when a figure is missing or of the wrong type.
+CycleRecord cycle_record_from_json(const nlohmann::json& j, const std::string& where);
+
 // The metric surface spacing of a cycle: the split's counts, the wall's normal spacing, the
 // first heights' factors and the outer loop's segments.
 nlohmann::json surface_json(const SurfaceSpacingStats& st, double max_turn_deg, double gradation);

@@ -2,7 +2,10 @@
 // An adaptation run of a case, as `hymesh adapt` makes it: the loop (adapt_loop.hpp) with the
 // cycle's mesh (cycle_mesh.hpp), solve and adjoint (cycle_solve.hpp), files (cycle_output.hpp)
 // and pictures (cycle_pictures.hpp), a progress line per cycle (AdaptRunOptions::on_line), and DIR/report.json
-// listing every cycle (cells, cl, cd, cm, time_s and each stage's time) after the run's settings.
+// listing every complete cycle (cells, cl, cd, cm, time_s and each stage's time) after the run's
+// settings, rewritten after each cycle with "finished" false until the run ends. A cycle's folder
+// is written whole under DIR/incomplete/ and renamed into place, so a run stopped at any moment
+// (SIGKILL included) leaves complete cycles only, and `resume` continues it (adapt_resume.hpp).
 //
 // The uniform sequence (CyclePlan::uniform_levels) replaces the adaptation by uniformly refined
 // meshes of the same kind: one cycle per level, started from the previous level's transferred
@@ -28,6 +31,9 @@ struct AdaptRunOptions {
   std::filesystem::path out;  // DIR: cycle-K/ folders and report.json
   CyclePlan plan;
   bool pictures = true;
+  // Start after the last complete cycle DIR/report.json lists (adapt_resume.hpp), the settings
+  // checked against the stopped run's; from cycle 0 when DIR holds none.
+  bool resume = false;
   // Where the run's lines go (each cycle's progress line, solver notes, the closing line); empty:
   // stdout.
   std::function<void(const std::string& line)> on_line;
