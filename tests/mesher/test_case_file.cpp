@@ -130,6 +130,17 @@ TEST(CaseFile, IntegersBeyondADoublesPrecisionAreNumbers) {
   EXPECT_EQ(c.bodies[0].scale, 3.0);
 }
 
+// A box of finite corners whose sides overflow (a zoom window from -1e308 to 1e308) is refused
+// at its line, with its corners: a picture of it was drawn with a NaN scale and no cell.
+TEST(CaseFile, BoxesWhoseSidesOverflowAreRefused) {
+  const std::string e = error_of("[[body]]\nfile = \"a.dat\"\n[[zoom]]\nname = \"huge\"\n"
+                                 "min = [-1e308, 0]\nmax = [1e308, 1]\n");
+  EXPECT_NE(e.find("case.toml:3: [[zoom]]: min [-1e+308, 0] and max [1e+308, 1] are too far apart"),
+            std::string::npos) << e;
+  EXPECT_NO_THROW(parse_case("[[body]]\nfile = \"a.dat\"\n[[zoom]]\nmin = [-1e307, 0]\nmax = [1e307, 1]\n",
+                             kCases + "naca0012/case.toml"));
+}
+
 TEST(CaseFile, ErrorsNameFileLineAndKey) {
   std::string e = error_of("[[body]]\nfile = \"a.dat\"\nscal = 2\n");
   EXPECT_NE(e.find("case.toml:3: unknown key 'scal' in [[body]]"), std::string::npos) << e;

@@ -46,6 +46,10 @@ struct Reader : TomlReader {
       throw InputError(at(t), fmt::format("{} needs 'min = [x, y]' and 'max = [x, y]'", what));
     if (!(lo->x < hi->x && lo->y < hi->y))
       throw InputError(at(t), fmt::format("{}: min must be below and left of max", what));
+    // Every use of the box (a picture's scale, a spacing box's extent) divides by its sides.
+    if (!std::isfinite(hi->x - lo->x) || !std::isfinite(hi->y - lo->y))
+      throw InputError(at(t), fmt::format("{}: min [{:g}, {:g}] and max [{:g}, {:g}] are too far apart: "
+                                          "the box's sides overflow a double", what, lo->x, lo->y, hi->x, hi->y));
     return {*lo, *hi};
   }
   // An array of tables under `key` (TOML [[key]]); a single table is accepted as one.
