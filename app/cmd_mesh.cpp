@@ -47,6 +47,10 @@ void register_mesh(CLI::App& app) {
   cmd->add_option("-o,--output", opt->out_dir, "output folder")->required();
   cmd->add_option("--form", opt->mesh.form, "cell form, overriding the case: polygon, mixed, triangles")
       ->check(CLI::IsMember({"polygon", "mixed", "triangles"}));
+  cmd->add_option("--memory-limit", opt->mesh.memory_limit_gib,
+                  "GiB the full mesh may take: a mesh estimated larger (before the stitch) is refused "
+                  "(default: the memory this machine has available)")
+      ->check(CLI::PositiveNumber);
   cmd->add_flag("-q,--quiet", opt->quiet, "print nothing on stdout (no stage lines, no summary); errors still go to stderr");
   cmd->callback([opt] { run_mesh(*opt); });
 }

@@ -8,6 +8,7 @@
 #include "hymesh/atomic_file.hpp"
 #include "hymesh/error.hpp"
 #include "hymesh/io.hpp"
+#include "hymesh/memory.hpp"
 #include "hymesh/plot.hpp"
 #include "hymesh/quality_report.hpp"
 
@@ -159,6 +160,13 @@ nlohmann::json mesh_report(const MeshedCase& m, Stage stage, const std::string& 
       {"files", written}};
   if (stage != Stage::background) report["viscous"] = viscous_json(r.viscous);
   if (stage == Stage::full) {
+    // The estimate made before the stitch (pipeline.hpp) against what the run then held.
+    const std::size_t peak = peak_resident_bytes();
+    report["memory"] = {{"estimated_cells", r.memory.cells},
+                        {"estimated_bytes", r.memory.bytes},
+                        {"limit_bytes", r.memory.limit_bytes},
+                        {"peak_bytes", peak},
+                        {"peak_bytes_per_cell", r.mesh.num_cells() > 0 ? static_cast<double>(peak) / r.mesh.num_cells() : 0.0}};
     report["stitch"] = stitch_json(r.carved);
     report["stitch"]["clearance_retries"] = r.clearance_retries;
     report["crossing_edges"] = r.crossing_edges;
@@ -204,6 +212,7 @@ MeshedCase mesh_case(const fs::path& case_path, const fs::path& dir, const MeshC
   PipelineOptions po;
   po.stitch.steiner = options.steiner;
   po.front_sources = options.front_sources;
+  if (options.memory_limit_gib) po.memory_limit_bytes = *options.memory_limit_gib * 1024.0 * 1024.0 * 1024.0;
   po.on_stage = [&](std::string_view s) { progress.update(fmt::format("meshing {}: {}", m.c.name, s), true); };
   m.result = run_pipeline(m.c, *stage, po);
 

@@ -3,6 +3,7 @@
 // with neither --mesh nor [flow.mesh]: the pipeline (pipeline.hpp), the mesh in the case's
 // formats, its pictures and its report, written into one folder.
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,9 @@ struct MeshCaseOptions {
   std::string form;            // overrides the case's [mesh] output when set
   bool pictures = true;
   std::string report_name = "report.json";
+  // The memory the full mesh may take (PipelineOptions::memory_limit_bytes); unset: what the
+  // machine has available.
+  std::optional<double> memory_limit_gib;
 };
 
 struct MeshedCase {

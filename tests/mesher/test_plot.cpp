@@ -177,3 +177,44 @@ TEST_F(PlotTest, DefaultWindowCoversTheMesh) {
   const auto p = pixel_of(w, img.width, img.height, 0.5, 0.5);
   EXPECT_EQ(img.pixel(p[0], p[1]), region_fill_rgb(Region::viscous));
 }
+
+// A boundary of many tiny edges draws as the same line as one of a few long edges: the chained
+// edges become one polyline, points within a quarter pixel of the last one drawn passed over
+// (a 10^6-segment wall drew in 48 s as separate strokes, 1.8 s as polylines). The fine square
+// here has 8000 edges, so its line is stroked in two chunks.
+TEST_F(PlotTest, ABoundaryOfTinyEdgesDrawsAsItsLine) {
+  const auto square = [](int per_side) {
+    Mesh m;
+    const Vec2 corners[5] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}, {0, 0}};
+    std::vector<Index> nodes;
+    for (int side = 0; side < 4; ++side)
+      for (int k = 0; k < per_side; ++k) {
+        const double t = static_cast<double>(k) / per_side;
+        const Vec2 a = corners[side], b = corners[side + 1];
+        nodes.push_back(m.add_point({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)}));
+      }
+    m.add_cell(std::span<const Index>(nodes), Region::background);
+    mark_open_edges(m, "wall");
+    return m;
+  };
+  PlotOptions opt;
+  opt.window = PlotWindow{-0.1, 1.1, -0.1, 1.1};
+  opt.width = 240;
+  write_mesh_png(dir_ / "coarse.png", square(1), opt);
+  write_mesh_png(dir_ / "fine.png", square(2000), opt);
+  const RgbImage a = read_png(dir_ / "coarse.png"), b = read_png(dir_ / "fine.png");
+  ASSERT_EQ(a.width, b.width);
+  ASSERT_EQ(a.height, b.height);
+  const std::array<std::uint8_t, 3> fill = region_fill_rgb(Region::background), white{255, 255, 255};
+  int line = 0, differ = 0;
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x) {
+      const auto pa = a.pixel(x, y), pb = b.pixel(x, y);
+      if (pa != fill && pa != white) ++line;
+      int d = 0;
+      for (int k = 0; k < 3; ++k) d = std::max(d, std::abs(int(pa[k]) - int(pb[k])));
+      if (d > 40) ++differ;
+    }
+  EXPECT_GT(line, 4 * 200);  // the square's four sides, some pixels thick, and the corner text
+  EXPECT_LT(differ, line / 50) << differ << " of " << line << " line pixels differ";
+}

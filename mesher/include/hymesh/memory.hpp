@@ -3,6 +3,7 @@
 // programs, and the pages of the split-tree's node pool.
 #include <cstddef>
 #include <memory>
+#include <optional>
 
 namespace hymesh {
 
@@ -22,6 +23,12 @@ void* map_own_pages(std::size_t bytes);
 // Returns a block of map_own_pages to the system at once; false (nothing done) for a block that
 // map_own_pages would not have mapped.
 bool unmap_own_pages(void* p, std::size_t bytes);
+
+// The process's peak resident memory so far (getrusage), in bytes; 0 where unknown.
+std::size_t peak_resident_bytes();
+// The memory the system can give without swapping (Linux: MemAvailable of /proc/meminfo);
+// std::nullopt where unknown.
+std::optional<std::size_t> available_memory_bytes();
 
 // The split-tree node pool's allocator. Building a tree touches tens of bytes of fresh memory
 // per leaf as the pool doubles; with 4 KiB pages the first touches (page faults) took a quarter

@@ -50,6 +50,23 @@ struct StageTiming {
                              // done, where the wall time also counts waiting for a core)
 };
 
+// The memory a full mesh will take, estimated before the stitch (the stage that makes most of
+// the cells of a fine wall): the layers' and the background's cells are known then, and the
+// stitch makes about kStitchCellsPerFrontPoint triangles per point of the fronts it meshes
+// between (the viscous fronts and the loops without layers). A run holds about
+// kPeakBytesPerCell bytes per output cell at its peak (meshing, checking and writing) on top of
+// kBaseBytes (the program and its libraries). Measured with `hymesh mesh` (docs/mesher.md,
+// "Large inputs"); the estimate errs high.
+inline constexpr double kStitchCellsPerFrontPoint = 4.0;
+inline constexpr double kPeakBytesPerCell = 600.0;
+inline constexpr double kBaseBytes = 128.0 * 1024.0 * 1024.0;
+
+struct MemoryEstimate {
+  Index cells = 0;           // estimated cells of the full mesh
+  double bytes = 0.0;        // kBaseBytes + cells x kPeakBytesPerCell
+  double limit_bytes = 0.0;  // what it was held against (0: unknown, not checked)
+};
+
 struct PipelineResult {
   Geometry geometry;              // validated, oriented
   GeometryReport geometry_report;
@@ -66,6 +83,7 @@ struct PipelineResult {
   Index crossing_edges = 0;
   Index clearance_retries = 0;    // extrusions repeated with more front clearance (see options)
   std::vector<StageTiming> timings;
+  MemoryEstimate memory;          // stage full: made before the stitch
 };
 
 struct PipelineOptions {
@@ -87,9 +105,16 @@ struct PipelineOptions {
   // clearance, up to clearance_retries times; the better stitch is kept.
   double retry_below_deg = 1.0;
   int clearance_retries = 2;
+  // The full mesh's estimated memory (MemoryEstimate) is held against this many bytes before
+  // the stitch, and the run refused with InputError when over it; unset: the memory the system
+  // can give (available_memory_bytes), not checked where that is unknown.
+  std::optional<double> memory_limit_bytes;
   // Called as each stage starts, with its name (progress lines); may be empty.
   std::function<void(std::string_view stage)> on_stage;
 };
+
+// The estimate for a geometry's layers and background (above).
+MemoryEstimate estimate_mesh_memory(const Geometry& geometry, const ViscousResult& viscous, const Mesh& background);
 
 // The root voxel for a geometry: its bounding box grown by `margin` times its larger side.
 Box background_root_box(const Geometry& geometry, double margin);

@@ -4,11 +4,15 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <fmt/format.h>
+#include <optional>
 
 #include "hymesh/assemble.hpp"
 #include "hymesh/background_mesh.hpp"
 #include "hymesh/carve.hpp"
+#include "hymesh/error.hpp"
 #include "hymesh/io.hpp"
+#include "hymesh/memory.hpp"
 
 namespace hymesh {
 
@@ -141,6 +145,38 @@ MeshForm assembled_form(OutputForm f) {
 
 }  // namespace
 
+MemoryEstimate estimate_mesh_memory(const Geometry& geometry, const ViscousResult& viscous, const Mesh& background) {
+  double front_points = 0.0;
+  for (const auto& front : viscous.fronts) front_points += static_cast<double>(front.size());
+  std::vector<char> layered(geometry.loops.size(), 0);
+  for (Index f : viscous.front_loop) layered[static_cast<std::size_t>(f)] = 1;
+  for (std::size_t l = 0; l < geometry.loops.size(); ++l)
+    if (!layered[l]) front_points += static_cast<double>(geometry.loops[l].points.size());
+  MemoryEstimate e;
+  e.cells = viscous.layers.num_cells() + background.num_cells() +
+            static_cast<Index>(kStitchCellsPerFrontPoint * front_points);
+  e.bytes = kBaseBytes + kPeakBytesPerCell * static_cast<double>(e.cells);
+  return e;
+}
+
+namespace {
+
+void check_memory_estimate(MemoryEstimate& e, const PipelineOptions& options, const std::string& where) {
+  const std::optional<std::size_t> available = available_memory_bytes();
+  e.limit_bytes = options.memory_limit_bytes ? *options.memory_limit_bytes
+                                             : (available ? static_cast<double>(*available) : 0.0);
+  if (e.limit_bytes <= 0.0 || e.bytes <= e.limit_bytes) return;
+  constexpr double kGiB = 1024.0 * 1024.0 * 1024.0;
+  throw InputError(where, fmt::format("this mesh would need about {:.3g} GiB (about {} cells at {:.0f} bytes "
+                                       "each and the program), more than the {:.3g} GiB {}; coarsen the geometry's "
+                                       "segments or the case's spacing, or give a larger memory limit",
+                                       e.bytes / kGiB, e.cells, kPeakBytesPerCell, e.limit_bytes / kGiB,
+                                       options.memory_limit_bytes ? "of the memory limit"
+                                                                  : "this machine has available"));
+}
+
+}  // namespace
+
 PipelineResult run_pipeline(const Case& c, Stage last, const PipelineOptions& options) {
   using Clock = std::chrono::steady_clock;
   PipelineResult r;
@@ -200,6 +236,8 @@ PipelineResult run_pipeline(const Case& c, Stage last, const PipelineOptions& op
   });
   if (last == Stage::background) return r;
 
+  r.memory = estimate_mesh_memory(r.geometry, r.viscous, r.mesh);
+  check_memory_estimate(r.memory, options, c.file.empty() ? std::string("mesh") : c.file.string());
   Barriers b = carving_barriers(r.geometry, r.viscous);
   timed("carve_stitch", [&] {
     r.carved = carve_and_stitch(r.mesh, b.barriers, b.gap, options.carve, options.stitch,

@@ -2,13 +2,17 @@
 
 #include <cstdint>
 #include <cstdlib>
+#include <fstream>
 #include <new>
+#include <sstream>
+#include <string>
 
 #if defined(__GLIBC__)
 #include <malloc.h>
 #endif
 #if defined(__linux__)
 #include <sys/mman.h>
+#include <sys/resource.h>
 #include <unistd.h>
 #endif
 
@@ -67,6 +71,26 @@ bool unmap_own_pages([[maybe_unused]] void* p, [[maybe_unused]] std::size_t byte
   }
 #endif
   return false;
+}
+
+std::size_t peak_resident_bytes() {
+#if defined(__linux__)
+  rusage u{};
+  if (getrusage(RUSAGE_SELF, &u) == 0) return static_cast<std::size_t>(u.ru_maxrss) * 1024;  // KiB on Linux
+#endif
+  return 0;
+}
+
+std::optional<std::size_t> available_memory_bytes() {
+  std::ifstream in("/proc/meminfo");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.starts_with("MemAvailable:")) {
+      std::istringstream fields(line.substr(13));
+      std::size_t kib = 0;
+      if (fields >> kib) return kib * 1024;  // "MemAvailable:   123456 kB"
+    }
+  return std::nullopt;
 }
 
 }  // namespace hymesh

@@ -139,6 +139,56 @@ private:
   bool any_ = false;
 };
 
+// Boundary edges as polylines: an edge that starts where the previous one ended continues the
+// line, and a point within a quarter pixel of the last one drawn is passed over (its line still
+// ends at the chain's last point). A wall of 10^6 segments is then a few hundred segments on the
+// page instead of 10^6 round-capped strokes, which cairo draws in minutes. Stroked in chunks:
+// cairo's stroker slows down badly on one path of millions of segments.
+class BoundaryPen {
+public:
+  explicit BoundaryPen(cairo_t* cr) : cr_(cr) { cairo_new_path(cr_); }
+  void edge(Index a, Vec2 pa, Index b, Vec2 pb) {
+    if (a != end_) {
+      lift();
+      cairo_move_to(cr_, pa.x, pa.y);
+      drawn_ = pa;
+      open_ = true;
+    }
+    end_ = b;
+    end_px_ = pb;
+    if (std::hypot(pb.x - drawn_.x, pb.y - drawn_.y) >= 0.25) draw_to_end();
+    else pending_ = true;
+  }
+  // Ends the current line (at its last point) and strokes what the path holds.
+  void lift() {
+    if (pending_) draw_to_end();
+    if (open_ || segments_ > 0) cairo_stroke(cr_);
+    open_ = false;
+    segments_ = 0;
+    end_ = kNoIndex;
+  }
+
+private:
+  static constexpr Index kNoIndex = -1;
+  static constexpr int kChunk = 4096;
+  void draw_to_end() {
+    cairo_line_to(cr_, end_px_.x, end_px_.y);
+    drawn_ = end_px_;
+    pending_ = false;
+    if (++segments_ == kChunk) {
+      // Stroke and go on from the same point: the chunk's end is the next chunk's start.
+      cairo_stroke(cr_);
+      cairo_move_to(cr_, drawn_.x, drawn_.y);
+      segments_ = 0;
+    }
+  }
+  cairo_t* cr_;
+  Index end_ = kNoIndex;  // the node the line ends at
+  Vec2 end_px_{}, drawn_{};
+  bool pending_ = false, open_ = false;
+  int segments_ = 0;
+};
+
 bool window_ok(const PlotWindow& w) {
   return std::isfinite(w.xmin) && std::isfinite(w.xmax) && std::isfinite(w.ymin) &&
          std::isfinite(w.ymax) && w.xmax > w.xmin && w.ymax > w.ymin;
@@ -348,8 +398,8 @@ public:
     std::vector<bool> marker_drawn(mesh_.markers.size() + 1, false);
     for (std::size_t m = 0; m <= mesh_.markers.size(); ++m) {
       const int marker = m < mesh_.markers.size() ? static_cast<int>(m) : kNoMarker;
-      cairo_new_path(cr_);
-      bool any = false;
+      set_colour(cr_, marker == kNoMarker ? Rgb{0.5, 0.5, 0.5} : kMarkerColours[m % kMarkerColours.size()]);
+      BoundaryPen pen(cr_);
       for (const auto& e : mesh_.boundary) {
         const bool match = marker == kNoMarker
                                ? (e.marker < 0 || e.marker >= static_cast<int>(mesh_.markers.size()))
@@ -357,16 +407,14 @@ public:
         if (!match || e.a < 0 || e.a >= np || e.b < 0 || e.b >= np) continue;
         const Vec2 a = mesh_.points[e.a], b = mesh_.points[e.b];
         if (std::max(a.x, b.x) < l_.vx0 || std::min(a.x, b.x) > l_.vx1 ||
-            std::max(a.y, b.y) < l_.vy0 || std::min(a.y, b.y) > l_.vy1)
+            std::max(a.y, b.y) < l_.vy0 || std::min(a.y, b.y) > l_.vy1) {
+          pen.lift();
           continue;
-        cairo_move_to(cr_, tf_.px(a.x), tf_.py(a.y));
-        cairo_line_to(cr_, tf_.px(b.x), tf_.py(b.y));
-        any = true;
+        }
+        pen.edge(e.a, {tf_.px(a.x), tf_.py(a.y)}, e.b, {tf_.px(b.x), tf_.py(b.y)});
+        marker_drawn[m] = true;
       }
-      if (!any) continue;
-      marker_drawn[m] = true;
-      set_colour(cr_, marker == kNoMarker ? Rgb{0.5, 0.5, 0.5} : kMarkerColours[m % kMarkerColours.size()]);
-      cairo_stroke(cr_);
+      pen.lift();
     }
     return marker_drawn;
   }

@@ -375,7 +375,10 @@ class Refiner {
     FH loc;
     Cdt::Locate_type lt;
     int li;
-    const FH start = cdt_.locate(Point(old.x, old.y), lt, li);
+    // From a face at the hole: a locate without a hint walks from anywhere in the triangulation,
+    // O(sqrt n) faces per vertex, which made smoothing grow faster than the stitch (7 % of a
+    // 3.8M-triangle stitch against under 1.5 % at 380k).
+    const FH start = cdt_.locate(Point(old.x, old.y), lt, li, link.front()->face());
     // Evaluating a point leaves the triangulation as it is, so many can be tried.
     auto consider = [&](Vec2 x) {
       const Evaluation ev = evaluate({x, 0.0, start, old, {}, {}}, FH(), false, &bar);
