@@ -180,7 +180,7 @@ TEST_F(PlotTest, DefaultWindowCoversTheMesh) {
 
 // A boundary of many tiny edges draws as the same line as one of a few long edges: the chained
 // edges become one polyline, points within a quarter pixel of the last one drawn passed over
-// (a 10^6-segment wall drew in 48 s as separate strokes, 1.8 s as polylines). The fine square
+// (tests/bench/baselines/plot_boundary.json: a 10^6-edge wall as separate strokes against polylines). The fine square
 // here has 8000 edges, so its line is stroked in two chunks.
 TEST_F(PlotTest, ABoundaryOfTinyEdgesDrawsAsItsLine) {
   const auto square = [](int per_side) {
