@@ -62,10 +62,7 @@ void run_adapt(AdaptArgs a) {
   };
   const AdaptCaseSource source{a.case_path, a.flow, overrides(a), !a.run.plan.uniform_levels.empty()};
   a.run.out = a.out;
-  AdaptCase c = read_adapt_case(source);
-  // Each loop of a several-loop body file is refined as a body of its own.
-  c.geometry = one_loop_per_body(std::move(c.geometry));
-  run_adapt_case(std::move(c), a.run);
+  run_adapt_files(source, a.run);
 }
 
 }  // namespace

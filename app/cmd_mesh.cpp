@@ -3,12 +3,12 @@
 // DIR/<base>.png with one picture per zoom window of the case, and DIR/report.json (geometry
 // notes, stage timings, split-tree statistics and constraint checks, viscous and stitching
 // figures, mesh quality and validity). <base> is "mesh" for the full pipeline, else the stage.
-// The work is in mesh_case.cpp, which `hymesh solve` shares.
+// The work is in adapt/mesh_case.hpp, which `hymesh solve` and the Python module share.
 #include <memory>
 #include <string>
 
 #include "commands.hpp"
-#include "mesh_case.hpp"
+#include "hymesh/mesh_case.hpp"
 #include "output_folder.hpp"
 #include "progress.hpp"
 
@@ -26,7 +26,10 @@ struct MeshCommandOptions {
 void run_mesh(const MeshCommandOptions& opt) {
   check_output_folder(opt.out_dir);
   Progress progress(progress_mode(opt.quiet));
-  mesh_case(opt.case_path, opt.out_dir, opt.mesh, progress);
+  MeshCaseOptions mo = opt.mesh;
+  mo.on_stage = [&](std::string_view s) { progress.update(s, true); };
+  mo.on_line = [&](std::string_view l) { progress.line(l); };
+  mesh_case(opt.case_path, opt.out_dir, mo);
 }
 
 }  // namespace

@@ -32,25 +32,15 @@ void run_quality(const QualityArgs& a) {
   keep_freed_memory_for_reuse();
   const MeshData data = read_mesh_file(a.input);
   const Mesh& mesh = data.mesh;
-  const QualitySummary summary = summarize_quality(mesh);
-  const ValidityReport validity = check_mesh(mesh);
-  bool valid = validity.ok(a.area_tol);
-
-  fmt::print("{}\n{}", a.input, quality_table(mesh, summary, validity));
-  nlohmann::json j = quality_json(mesh, summary, validity);
+  const QualityCheck q = check_quality(mesh, a.area_tol, a.crossings);
+  fmt::print("{}\n{}", a.input, quality_table(mesh, q.summary, q.validity));
+  nlohmann::json j = q.json;
   j["file"] = a.input;
-  j["valid"]["area_tolerance"] = a.area_tol;
-  j["valid"]["ok"] = valid;
   if (a.crossings) {
-    const CrossingReport cr = find_crossing_edges(mesh);
-    fmt::print("crossing or touching edge pairs: {}\n", cr.count);
-    for (const auto& p : cr.pairs) fmt::print("  edge {}-{} meets edge {}-{}\n", p[0], p[1], p[2], p[3]);
-    j["valid"]["crossing_edges"] = cr.count;
-    if (cr.count > 0) {
-      valid = false;
-      j["valid"]["ok"] = false;
-    }
+    fmt::print("crossing or touching edge pairs: {}\n", q.crossings.count);
+    for (const auto& p : q.crossings.pairs) fmt::print("  edge {}-{} meets edge {}-{}\n", p[0], p[1], p[2], p[3]);
   }
+  const bool valid = q.valid;
   fmt::print("{}: {}\n", a.input, valid ? "valid" : "INVALID");
   if (!a.json.empty()) {
     write_file_atomically(a.json, [&](std::ostream& os) { os << j.dump(2) << '\n'; });

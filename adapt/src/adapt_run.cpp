@@ -132,4 +132,10 @@ AdaptResult run_adapt_case(AdaptCase c, const AdaptRunOptions& run) {
   return result;
 }
 
+AdaptResult run_adapt_files(const AdaptCaseSource& source, const AdaptRunOptions& run) {
+  AdaptCase c = read_adapt_case(source);
+  c.geometry = one_loop_per_body(std::move(c.geometry));
+  return run_adapt_case(std::move(c), run);
+}
+
 }  // namespace hymesh

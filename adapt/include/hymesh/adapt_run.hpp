@@ -44,5 +44,9 @@ AdaptOptions uniform_schedule(AdaptOptions options, std::size_t levels);
 // DIR/cycle-K-failed/. NotConvergedError (after the report is written) when a cycle's solve did
 // not converge.
 AdaptResult run_adapt_case(AdaptCase c, const AdaptRunOptions& run);
+// The run `hymesh adapt` makes of a case's files: read_adapt_case, each loop of a several-loop
+// body file as a body of its own (one_loop_per_body: the loop refines one loop per body), then
+// run_adapt_case.
+AdaptResult run_adapt_files(const AdaptCaseSource& source, const AdaptRunOptions& run);
 
 }  // namespace hymesh

@@ -103,6 +103,13 @@ std::filesystem::path case_file_of(const std::filesystem::path& path);
 // replace the text's values before any check (case_override.hpp).
 Case parse_case(std::string_view text, const std::filesystem::path& file,
                 std::span<const CaseOverride> overrides = {});
+// The same without the check that the case has a domain (check_case_domain), for a program that
+// adds the bodies or the outer loop itself (the Python module).
+Case parse_case_settings(std::string_view text, const std::filesystem::path& file,
+                         std::span<const CaseOverride> overrides = {});
+// InputError naming the case file when it has no body and an outer boundary that needs one (a
+// generated circle or box).
+void check_case_domain(const Case& c);
 
 // Reads the body files, places them, and makes the outer boundary. Not yet validated: call
 // validate_geometry on the result.

@@ -45,4 +45,16 @@ std::string quality_table(const Mesh& mesh);
 std::string quality_table(const Mesh& mesh, const QualitySummary& summary,
                           const ValidityReport& validity);
 
+// What `hymesh quality` decides of a mesh: the quality JSON with "valid" completed by the accepted
+// relative area difference ("area_tolerance") and its verdict ("ok"), and with `crossings` the
+// count of crossing or touching edge pairs ("crossing_edges"; any one makes the mesh invalid).
+struct QualityCheck {
+  QualitySummary summary;
+  ValidityReport validity;
+  CrossingReport crossings;  // empty unless asked for
+  nlohmann::json json;
+  bool valid = false;
+};
+QualityCheck check_quality(const Mesh& mesh, double area_tolerance = 1e-10, bool crossings = false);
+
 }  // namespace hymesh

@@ -149,4 +149,20 @@ std::string quality_table(const Mesh& mesh) {
   return quality_table(mesh, summarize_quality(mesh), check_mesh(mesh));
 }
 
+QualityCheck check_quality(const Mesh& mesh, double area_tolerance, bool crossings) {
+  QualityCheck q;
+  q.summary = summarize_quality(mesh);
+  q.validity = check_mesh(mesh);
+  q.valid = q.validity.ok(area_tolerance);
+  q.json = quality_json(mesh, q.summary, q.validity);
+  q.json["valid"]["area_tolerance"] = area_tolerance;
+  if (crossings) {
+    q.crossings = find_crossing_edges(mesh);
+    q.json["valid"]["crossing_edges"] = q.crossings.count;
+    if (q.crossings.count > 0) q.valid = false;
+  }
+  q.json["valid"]["ok"] = q.valid;
+  return q;
+}
+
 }  // namespace hymesh

@@ -248,8 +248,8 @@ void read_mesh(const Reader& r, const toml::table& t, Case& c) {
 
 }  // namespace
 
-Case parse_case(std::string_view text, const std::filesystem::path& file,
-               std::span<const CaseOverride> overrides) {
+Case parse_case_settings(std::string_view text, const std::filesystem::path& file,
+                         std::span<const CaseOverride> overrides) {
   Reader r{{file.string()}};
   toml::table root;
   try {
@@ -274,11 +274,6 @@ Case parse_case(std::string_view text, const std::filesystem::path& file,
   for (const toml::table* t : r.tables(root, "body")) read_body(r, *t, c);
   if (const toml::table* t = r.table(root, "outer")) read_outer(r, *t, c);
 
-  // A loop file as outer boundary is a complete domain on its own (a channel such as ramp30);
-  // generated circles and boxes only make sense around bodies.
-  if (c.bodies.empty() && c.outer.kind != OuterBoundary::Kind::file)
-    throw InputError(file.string(), "the case has no [[body]] (only an [outer] type = \"file\" domain may have none)");
-
   for (const toml::table* t : r.tables(root, "spacing_box")) read_spacing_box(r, *t, c);
   for (const toml::table* t : r.tables(root, "spacing_mesh")) read_spacing_mesh(r, *t, c);
   if (const toml::table* t = r.table(root, "mesh")) read_mesh(r, *t, c);
@@ -289,6 +284,19 @@ Case parse_case(std::string_view text, const std::filesystem::path& file,
     ++k;
     c.zoom.push_back({r.string(*t, "name").value_or(fmt::format("zoom{}", k)), r.box(*t, "[[zoom]]")});
   }
+  return c;
+}
+
+void check_case_domain(const Case& c) {
+  // A loop file as outer boundary is a complete domain on its own (a channel such as ramp30);
+  // generated circles and boxes only make sense around bodies.
+  if (c.bodies.empty() && c.outer.kind != OuterBoundary::Kind::file)
+    throw InputError(c.file.string(), "the case has no [[body]] (only an [outer] type = \"file\" domain may have none)");
+}
+
+Case parse_case(std::string_view text, const std::filesystem::path& file, std::span<const CaseOverride> overrides) {
+  Case c = parse_case_settings(text, file, overrides);
+  check_case_domain(c);
   return c;
 }
 

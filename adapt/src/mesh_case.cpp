@@ -1,4 +1,4 @@
-#include "mesh_case.hpp"
+#include "hymesh/mesh_case.hpp"
 
 #include <fmt/format.h>
 #include <map>
@@ -11,7 +11,7 @@
 #include "hymesh/plot.hpp"
 #include "hymesh/quality_report.hpp"
 
-namespace hymesh::app {
+namespace hymesh {
 
 namespace fs = std::filesystem;
 
@@ -168,11 +168,13 @@ nlohmann::json mesh_report(const MeshedCase& m, Stage stage, const std::string& 
 }
 
 void print_summary(const MeshedCase& m, const std::vector<std::string>& written, double total,
-                   Progress& progress) {
+                   const std::function<void(std::string_view)>& on_line) {
+  if (!on_line) return;
+  const auto line = [&](const std::string& text) { on_line(text); };
   const Case& c = m.c;
   const PipelineResult& r = m.result;
-  for (const std::string& n : r.geometry_report.notes) progress.line(fmt::format("note: {}", n));
-  progress.line(fmt::format(
+  for (const std::string& n : r.geometry_report.notes) line(fmt::format("note: {}", n));
+  line(fmt::format(
       "{}: {} leaves (depth {}, {} sources), {} cells, {} points; constraints {}, metric {}; {:.3f} s", c.name,
       r.tree_stats.leaves, r.tree_stats.max_depth, r.sources.size(), r.mesh.num_cells(), r.mesh.num_points(),
       r.tree_violations.empty() ? "ok" : fmt::format("{} violations", r.tree_violations.size()),
@@ -180,31 +182,40 @@ void print_summary(const MeshedCase& m, const std::vector<std::string>& written,
       total));
   if (r.validity) {
     const ValidityReport& v = *r.validity;
-    progress.line(fmt::format(
+    line(fmt::format(
         "full mesh: {} cells ({} viscous, {} background, {} stitch), {} points; {} negative, {} crossing edges, "
         "watertight {}, area error {:.2e}; stitch min angle {:.2f} deg ({} Steiner points)",
         r.mesh.num_cells(), count_region(r.mesh, Region::viscous), count_region(r.mesh, Region::background),
         count_region(r.mesh, Region::stitch), r.mesh.num_points(), v.negative_cells, r.crossing_edges,
         v.watertight, v.area_relative_error, r.carved.stitch.min_angle_deg, r.carved.stitch.num_steiner));
-    if (!v.ok() || r.crossing_edges != 0) progress.line(fmt::format("INVALID: {}", v.summary()));
+    if (!v.ok() || r.crossing_edges != 0) line(fmt::format("INVALID: {}", v.summary()));
   }
-  progress.line(fmt::format("wrote {}", fmt::join(written, ", ")));
+  line(fmt::format("wrote {}", fmt::join(written, ", ")));
 }
 
 }  // namespace
 
-MeshedCase mesh_case(const fs::path& case_path, const fs::path& dir, const MeshCaseOptions& options,
-                     Progress& progress) {
+MeshedCase mesh_case(const fs::path& case_path, const fs::path& dir, const MeshCaseOptions& options) {
+  return mesh_case(read_case(case_path), dir, options);
+}
+
+MeshedCase mesh_case(Case c, const fs::path& dir, const MeshCaseOptions& options) {
   keep_freed_memory_for_reuse();
+  check_case_domain(c);
   MeshedCase m;
-  m.c = read_case(case_path);
-  if (!options.form.empty()) m.c.mesh.output = output_form_from_name(options.form).value();
+  m.c = std::move(c);
+  if (!options.form.empty()) {
+    const auto form = output_form_from_name(options.form);
+    if (!form) throw InputError("form", fmt::format("unknown cell form '{}' (polygon, mixed, triangles)", options.form));
+    m.c.mesh.output = *form;
+  }
   const auto stage = stage_from_name(options.stage);
   if (!stage) throw InputError("--stage", fmt::format("unknown stage '{}'", options.stage));
   PipelineOptions po;
   po.stitch.steiner = options.steiner;
   po.front_sources = options.front_sources;
-  po.on_stage = [&](std::string_view s) { progress.update(fmt::format("meshing {}: {}", m.c.name, s), true); };
+  if (options.on_stage)
+    po.on_stage = [&](std::string_view s) { options.on_stage(fmt::format("meshing {}: {}", m.c.name, s)); };
   m.result = run_pipeline(m.c, *stage, po);
 
   fs::create_directories(dir);
@@ -217,11 +228,36 @@ MeshedCase mesh_case(const fs::path& case_path, const fs::path& dir, const MeshC
   double total = 0.0;
   for (const StageTiming& t : m.result.timings) total += t.seconds;
   m.report = dir / options.report_name;
-  const nlohmann::json report = mesh_report(m, *stage, base, written, total);
-  write_file_atomically(m.report, [&](std::ostream& os) { os << report.dump(2) << "\n"; });
+  m.report_json = mesh_report(m, *stage, base, written, total);
+  write_file_atomically(m.report, [&](std::ostream& os) { os << m.report_json.dump(2) << "\n"; });
   written.push_back(m.report.string());
-  print_summary(m, written, total, progress);
+  print_summary(m, written, total, options.on_line);
   return m;
 }
 
-}  // namespace hymesh::app
+Mesh solve_mesh(const fs::path& case_path, const FlowConfig& flow, const fs::path& mesh_path, const fs::path& dir,
+                MeshCaseOptions options, std::string& source) {
+  if (!mesh_path.empty()) {
+    source = mesh_path.string();
+    return read_mesh_file(mesh_path).mesh;
+  }
+  if (flow.mesh) {
+    source = "[flow.mesh] " + flow.mesh->generator;
+    return generate_flow_mesh(*flow.mesh);
+  }
+  if (options.on_line)
+    options.on_line(fmt::format("hymesh solve: no --mesh and no [flow.mesh]: meshing the case first, as `hymesh mesh` "
+                                "does, into {}",
+                                dir.string()));
+  options.report_name = "mesh_report.json";  // report.json is the solve's
+  try {
+    MeshedCase m = mesh_case(case_path, dir, options);
+    source = m.meshes.empty() ? m.report.string() : m.meshes.front().string();
+    return std::move(m.result.mesh);
+  } catch (const InputError& e) {
+    throw InputError(flow.file.string(), fmt::format("no --mesh and no [flow.mesh], and the case does not mesh: {}",
+                                                     e.what()));
+  }
+}
+
+}  // namespace hymesh
