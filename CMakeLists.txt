@@ -15,6 +15,7 @@ option(HYMESH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(HYMESH_TESTS "Build the unit tests" ON)
 option(HYMESH_BENCH "Build the Google Benchmark programs" ON)
 option(HYMESH_FUZZ "Build the readers' libFuzzer harnesses (clang; a build folder of its own)" OFF)
+option(HYMESH_PYTHON "Build the Python module (python/, pybind11)" ON)
 
 include(cmake/hymesh_warnings.cmake)
 
@@ -73,6 +74,13 @@ add_subdirectory(mesher)
 add_subdirectory(solver)
 add_subdirectory(adapt)
 add_subdirectory(app)
+# The Python module (python/) is a shared object that links the static libraries into it, so
+# their code must be position-independent; the programs and tests keep their own flags.
+set_target_properties(hymesh_mesher hymesh_pictures hymesh_solver hymesh_adapt PROPERTIES
+  POSITION_INDEPENDENT_CODE ON)
+if(HYMESH_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(HYMESH_TESTS)
   enable_testing()

@@ -10,8 +10,8 @@ tests/data/README.md. In each it checks
     #fragment dropped) must exist relative to the document; http(s), mailto and pure #anchors are
     not checked;
   - repository paths in `backticks` and in indented code blocks: every word that starts with one
-    of the project's top-level folders (adapt/ app/ cases/ cmake/ docs/ mesher/ scripts/ solver/
-    tests/) or with ./ or ../ (relative to the document) must exist. Words with a placeholder are
+    of the project's top-level folders (adapt/ app/ cases/ cmake/ docs/ mesher/ python/ scripts/
+    solver/ tests/) or with ./ or ../ (relative to the document) must exist. Words with a placeholder are
     skipped: <...>, {...}, *, $, "...", or a path part in capitals without a dot (NAME, DIR, CASE,
     K) or ending in -K or -N (cycle-K).
 Prints each broken reference as FILE:LINE: what, and exits 1 if there is any.
@@ -21,7 +21,7 @@ import os
 import re
 import sys
 
-TOP = ("adapt/", "app/", "cases/", "cmake/", "docs/", "mesher/", "scripts/", "solver/", "tests/")
+TOP = ("adapt/", "app/", "cases/", "cmake/", "docs/", "mesher/", "python/", "scripts/", "solver/", "tests/")
 LINK = re.compile(r"!?\[[^\]]*\]\(([^)\s]+)(?:\s+\"[^\"]*\")?\)")
 CODE = re.compile(r"`([^`]+)`")
 
