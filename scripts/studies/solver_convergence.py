@@ -1,23 +1,29 @@
-#!/usr/bin/env python3
-"""Runs `hymesh solve` from free stream on the shipped flow cases, in every output form of the
-hybrid cases, and writes the table of iterations, residual drop, time and forces that
-solver/README.md shows (between its <!-- convergence begin/end --> marks).
+#!/usr/bin/python3
+"""Solves from free stream the shipped flow cases, in every output form of the hybrid cases,
+through the Python module (the same meshes and solves as `hymesh mesh` and `hymesh solve`), and
+writes the table of iterations, residual drop, time and forces that solver/README.md shows
+(between its <!-- convergence begin/end --> marks).
 
-Usage: /usr/bin/python3 scripts/studies/solver_convergence.py WORK [--hymesh BIN] [--jobs N]
-       [--only NAME ...] [--forms FORM ...] [--iterations N] [--preconditioner PC] [--no-readme]
-With --preconditioner (hymesh solve's option) the table goes between the marks
-<!-- convergence PC begin/end --> instead.
-Each run uses one thread; --jobs runs that many at a time (times are then per run, on a shared
-machine). WORK keeps every run's folder (report.json, residual.csv)."""
+Usage: /usr/bin/python3 scripts/studies/solver_convergence.py WORK [--jobs N] [--only NAME ...]
+       [--forms FORM ...] [--iterations N] [--preconditioner PC] [--no-readme]
+The module is the one scripts/build makes (build/python). With --preconditioner (hymesh solve's
+option) the table goes between the marks <!-- convergence PC begin/end --> instead.
+Each run uses one thread; --jobs runs that many at a time, each in a process of its own (times
+are then per run, on a shared machine). WORK keeps every run's folder (mesh/ and solve/ as the
+program writes them)."""
 import argparse
 import concurrent.futures as cf
-import json
+import multiprocessing
 import os
 import pathlib
-import subprocess
 import sys
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "build" / "python"))
+# The solver starts MPI (through PETSc) in the process; Open MPI refuses root without these.
+os.environ.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
+os.environ.setdefault("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
+import hymesh  # noqa: E402
 FORMS = ["polygon", "mixed", "triangles"]
 # (name, case, meshing): meshing "su2" = SU2's NACA 0012 mesh from tests/data, "flow" = the
 # case's [flow.mesh], "forms" = the case meshed by hymesh in each form.
@@ -33,33 +39,22 @@ RUNS = [
 ]
 
 
-def run(cmd, log):
-    with open(log, "w") as f:
-        return subprocess.run(cmd, stdout=f, stderr=subprocess.STDOUT, env=dict(os.environ, OMP_NUM_THREADS="1")).returncode
-
-
-def one(args, name, case, mesh, form, work):
+def one(name, case, mesh, form, work, iterations, preconditioner):
     tag = (name + ("-" + form if form else "")).replace(" ", "_").replace("[", "").replace("]", "").replace(".", "")
     d = work / tag
     d.mkdir(parents=True, exist_ok=True)
-    cmd = [args.hymesh, "solve", str(ROOT / case), "-o", str(d / "solve"), "--no-plots", "--threads", "1"]
-    if mesh == "su2":
-        cmd += ["--mesh", str(ROOT / "tests/data/mesh_NACA0012_inv.su2")]
-    elif mesh == "forms":
-        if run([args.hymesh, "mesh", str(ROOT / case), "--form", form, "-o", str(d / "mesh")], d / "mesh.log") != 0:
-            return {"name": name, "form": form, "error": "meshing failed"}
-        cmd += ["--mesh", str(d / "mesh" / "mesh.h5")]
-    if args.iterations:
-        cmd += ["--iterations", str(args.iterations)]
-    if args.preconditioner:
-        cmd += ["--preconditioner", args.preconditioner]
-    rc = run(cmd, d / "solve.log")
-    rep = d / "solve" / "report.json"
-    if not rep.exists():
-        return {"name": name, "form": form, "error": f"exit {rc}, no report"}
-    r = json.load(open(rep))
-    r.update(name=name, form=form or "-", exit=rc)
-    return r
+    try:
+        if mesh == "su2":
+            mesh = ROOT / "tests/data/mesh_NACA0012_inv.su2"
+        elif mesh == "forms":
+            mesh = hymesh.mesh_case(ROOT / case, d / "mesh", form=form, pictures=False).mesh
+        else:
+            mesh = None  # the case's [flow.mesh]
+        s = hymesh.solve(ROOT / case, d / "solve", mesh=mesh, plots=False, threads=1, iterations=iterations,
+                         preconditioner=preconditioner)
+    except (ValueError, RuntimeError) as e:
+        return {"name": name, "form": form, "error": str(e).replace("|", "/")}
+    return dict(s.report, name=name, form=form or "-")
 
 
 def table(rows):
@@ -79,7 +74,6 @@ def table(rows):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("work", type=pathlib.Path)
-    ap.add_argument("--hymesh", default=str(ROOT / "build/app/hymesh"))
     ap.add_argument("--jobs", type=int, default=1)
     ap.add_argument("--only", nargs="*", default=None)
     ap.add_argument("--iterations", type=int, default=None)
@@ -93,8 +87,10 @@ def main():
             continue
         for form in (args.forms if mesh == "forms" else [None]):
             jobs.append((name, case, mesh, form))
-    with cf.ThreadPoolExecutor(max_workers=args.jobs) as ex:
-        rows = list(ex.map(lambda j: one(args, *j, args.work), jobs))
+    # Processes of their own, started fresh (not forked): each solve holds the interpreter, and
+    # each process starts its own MPI and PETSc.
+    with cf.ProcessPoolExecutor(max_workers=args.jobs, mp_context=multiprocessing.get_context("spawn")) as ex:
+        rows = list(ex.map(one, *zip(*[(*j, args.work, args.iterations, args.preconditioner) for j in jobs])))
     text = table(rows)
     print(text)
     (args.work / "convergence.md").write_text(text + "\n")
