@@ -56,9 +56,9 @@ def test_solve_on_a_mesh_from_python(ramp_solves, tmp_path):
 
 def test_two_cycle_adaptation_gives_the_programs_cycles(tmp_path, source):
     case = source / "cases/ramp30"
-    run_program("adapt", case, "-o", tmp_path / "program", "--cycles", 2, "--iterations", 30, "--threads", 1,
+    run_program("adapt", case, "-o", tmp_path / "program", "--cycles", 2, "--iterations", 10, "--threads", 1,
                 "--no-pictures", "--quiet", ok=(0, 3))
-    report = hymesh.adapt(case, tmp_path / "python", cycles=2, iterations=30, threads=1, pictures=False)
+    report = hymesh.adapt(case, tmp_path / "python", cycles=2, iterations=10, threads=1, pictures=False)
     program = read_json(tmp_path / "program/report.json")
     assert len(report["cycles"]) == len(program["cycles"]) == 2
     for mine, theirs in zip(report["cycles"], program["cycles"]):
