@@ -78,12 +78,14 @@ add_subdirectory(app)
 # their code must be position-independent; the programs and tests keep their own flags.
 set_target_properties(hymesh_mesher hymesh_pictures hymesh_solver hymesh_adapt PROPERTIES
   POSITION_INDEPENDENT_CODE ON)
-if(HYMESH_PYTHON)
-  add_subdirectory(python)
-endif()
 
 if(HYMESH_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+
+# After enable_testing(): the module's pytest suite is a ctest test.
+if(HYMESH_PYTHON)
+  add_subdirectory(python)
 endif()
