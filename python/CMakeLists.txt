@@ -19,9 +19,10 @@ target_link_libraries(hymesh_python PRIVATE hymesh_adapt hymesh_solver hymesh_pi
 hymesh_warnings(hymesh_python)
 
 if(HYMESH_TESTS)
-  # pytest on the module, driving the program beside it to compare (tests/test_*.py).
+  # pytest on the module, driving the program beside it to compare (tests/test_*.py); no
+  # bytecode written into the source tree.
   add_test(NAME python_module
     COMMAND ${HYMESH_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   set_tests_properties(python_module PROPERTIES LABELS python TIMEOUT 300
-    ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};HYMESH_BINARY=$<TARGET_FILE:hymesh>;HYMESH_SOURCE_DIR=${PROJECT_SOURCE_DIR};OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+    ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};HYMESH_BINARY=$<TARGET_FILE:hymesh>;HYMESH_SOURCE_DIR=${PROJECT_SOURCE_DIR};OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 endif()
