@@ -95,8 +95,7 @@ nlohmann::json stitch_json(const CarvedStitch& cs) {
 std::vector<fs::path> write_meshes(const MeshedCase& m, const fs::path& dir, const std::string& base) {
   MeshData data;
   data.mesh = m.result.mesh;
-  data.metadata = {{"case", m.c.name}, {"stage", base},
-                   {"output_form", std::string(output_form_name(m.c.mesh.output))}};
+  data.metadata = m.metadata;
   std::vector<fs::path> written;
   for (const std::string& ext : m.c.mesh.formats) {
     const fs::path p = dir / (base + "." + ext);
@@ -220,6 +219,7 @@ MeshedCase mesh_case(Case c, const fs::path& dir, const MeshCaseOptions& options
 
   fs::create_directories(dir);
   const std::string base = *stage == Stage::full ? "mesh" : std::string(stage_name(*stage));
+  m.metadata = {{"case", m.c.name}, {"stage", base}, {"output_form", std::string(output_form_name(m.c.mesh.output))}};
   m.meshes = write_meshes(m, dir, base);
   std::vector<std::string> written;
   for (const fs::path& p : m.meshes) written.push_back(p.string());

@@ -99,6 +99,7 @@ MeshResult run_mesh_case(const py::object& case_or_path, const py::object& out, 
   MeshResult result;
   auto data = std::make_shared<MeshData>();
   data->mesh = std::move(r.result.mesh);
+  data->metadata = std::move(r.metadata);
   result.mesh = mesh_object(std::move(data));
   result.report = to_python(r.report_json);
   for (const auto& f : r.report_json["files"]) result.files.push_back(f.get<std::string>());

@@ -13,7 +13,8 @@ def test_the_documents_example_runs(tmp_path, source):
     (tmp_path / "cases").symlink_to(source / "cases")
     (tmp_path / "tests").symlink_to(source / "tests")
     (tmp_path / "example.py").write_text(example)
-    env = dict(os.environ, PYTHONPATH=os.path.dirname(os.path.abspath(hymesh.__file__)))
+    # One OpenMP thread: on a busy machine a second one mostly waits at the solver's barriers.
+    env = dict(os.environ, PYTHONPATH=os.path.dirname(os.path.abspath(hymesh.__file__)), OMP_NUM_THREADS="1")
     p = subprocess.run([sys.executable, "example.py"], cwd=tmp_path, capture_output=True, text=True, env=env)
     assert p.returncode == 0, p.stderr
     printed = re.search(r"It prints[^\n]*\n\n((?:    .*\n)+)", text).group(1)

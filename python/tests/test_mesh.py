@@ -32,6 +32,7 @@ def test_mesh_case_gives_the_programs_mesh(ramp):
     program = hymesh.read_mesh(root / "program/mesh.h5")
     same_mesh(result.mesh, program)
     same_mesh(hymesh.read_mesh(root / "python/mesh.h5"), program)
+    assert result.mesh.metadata == program.metadata and program.metadata["case"] == "ramp30"
     report = read_json(root / "program/report.json")
     assert result.report["cells_by_region"] == report["cells_by_region"]
     assert result.report["quality"] == report["quality"]

@@ -6,6 +6,7 @@
 #include <functional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -33,6 +34,7 @@ struct MeshedCase {
   Case c;
   PipelineResult result;
   std::vector<std::filesystem::path> meshes;  // DIR/<base>.<ext>, one per format of the case
+  std::vector<std::pair<std::string, std::string>> metadata;  // what the mesh files carry with the mesh
   std::filesystem::path report;
   nlohmann::json report_json;  // what `report` holds
 };
