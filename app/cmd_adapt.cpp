@@ -11,8 +11,8 @@
 #include <optional>
 
 #include "commands.hpp"
-#include "output_folder.hpp"
 #include "progress.hpp"
+#include "hymesh/output_folder.hpp"
 #include "hymesh/adapt_case.hpp"
 #include "hymesh/adapt_run.hpp"
 #include "hymesh/distributed.hpp"

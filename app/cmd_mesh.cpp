@@ -8,8 +8,8 @@
 #include <string>
 
 #include "commands.hpp"
+#include "hymesh/output_folder.hpp"
 #include "hymesh/mesh_case.hpp"
-#include "output_folder.hpp"
 #include "progress.hpp"
 
 namespace hymesh::app {

@@ -22,7 +22,7 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "output_folder.hpp"
+#include "hymesh/output_folder.hpp"
 #include "hymesh/atomic_file.hpp"
 #include "hymesh/error.hpp"
 #include "hymesh/io.hpp"

@@ -21,8 +21,8 @@
 #include <stdexcept>
 
 #include "commands.hpp"
-#include "output_folder.hpp"
 #include "progress.hpp"
+#include "hymesh/output_folder.hpp"
 #include "hymesh/distributed.hpp"
 #include "hymesh/error.hpp"
 #include "hymesh/flow_config.hpp"

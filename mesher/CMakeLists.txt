@@ -4,12 +4,13 @@
 # their own (hymesh_pictures) that the chain does not depend on.
 set(mesher_sources
   # core: the data model, boxes and ids, exact predicates, the spatial index, cell splitting,
-  # atomic files, memory
+  # atomic files, output folders, memory
   src/core/atomic_file.cpp
   src/core/box_tree.cpp
   src/core/cell_split.cpp
   src/core/memory.cpp
   src/core/mesh.cpp
+  src/core/output_folder.cpp
   src/core/predicates.cpp
   src/core/segment_tree.cpp
   # geometry: loops, the case's placed bodies and outer boundary, smooth curves, random bodies

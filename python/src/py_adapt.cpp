@@ -6,6 +6,7 @@
 #include "bindings.hpp"
 #include "hymesh/adapt_run.hpp"
 #include "hymesh/error.hpp"
+#include "hymesh/output_folder.hpp"
 #include "hymesh/steady_solver.hpp"
 
 namespace hymesh::python {
@@ -42,6 +43,7 @@ py::object run_adapt(const py::object& case_path, const py::object& out, const p
                      std::optional<int> cycles, std::optional<int> iterations,
                      std::optional<std::vector<double>> complexities, std::vector<int> uniform,
                      const py::dict& overrides, bool pictures, int threads, bool verbose) {
+  check_output_folder(to_path(out));
   py::dict all;
   if (cycles) all["adapt.cycles"] = *cycles;
   if (iterations) all["flow.iterations"] = *iterations;

@@ -9,6 +9,7 @@
 #include "hymesh/case_file.hpp"
 #include "hymesh/error.hpp"
 #include "hymesh/mesh_case.hpp"
+#include "hymesh/output_folder.hpp"
 
 namespace hymesh::python {
 
@@ -84,6 +85,7 @@ struct MeshResult {
 MeshResult run_mesh_case(const py::object& case_or_path, const py::object& out, const std::string& stage,
                          const std::string& form, bool steiner, bool front_sources, bool pictures,
                          const std::string& report_name, bool verbose) {
+  check_output_folder(to_path(out));
   MeshCaseOptions o;
   o.stage = stage;
   o.form = form;

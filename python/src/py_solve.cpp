@@ -6,6 +6,7 @@
 
 #include "bindings.hpp"
 #include "hymesh/mesh_case.hpp"
+#include "hymesh/output_folder.hpp"
 #include "hymesh/solution_output.hpp"
 #include "hymesh/solve_run.hpp"
 
@@ -56,6 +57,7 @@ std::shared_ptr<Solution> run(const py::object& case_path, const py::object& out
                               const py::object& restart, SolveSettings settings, bool plots, int threads,
                               bool verbose) {
   const std::filesystem::path case_file = to_path(case_path), dir = to_path(out);
+  check_output_folder(dir);
   const FlowConfig cfg = read_solve_config(case_file, settings);
   if (threads > 0) omp_set_num_threads(threads);
   auto s = std::make_shared<Solution>();

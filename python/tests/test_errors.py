@@ -54,3 +54,15 @@ def test_bad_solve_and_adapt_input(tmp_path, source):
         hymesh.adapt(source / "cases/ramp30", tmp_path / "a", overrides={"cycles": 2})
     with pytest.raises(hymesh.InputError, match=r"overrides\['adapt.cycles'\]"):
         hymesh.adapt(source / "cases/ramp30", tmp_path / "a", overrides={"adapt.cycles": -1})
+
+
+def test_output_folder_checked_before_any_work(tmp_path, source):
+    taken = tmp_path / "a_file"
+    taken.write_text("")
+    for call in (lambda: hymesh.mesh_case(source / "cases/ramp30", taken),
+                 lambda: hymesh.solve(source / "cases/ramp30", taken, iterations=1),
+                 lambda: hymesh.adapt(source / "cases/ramp30", taken / "sub", cycles=1)):
+        with pytest.raises(hymesh.InputError, match=f"output folder '{taken}.*': (it exists and is not a folder|"
+                                                    "it cannot be made)"):
+            call()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a_file"]

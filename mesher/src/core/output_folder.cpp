@@ -1,4 +1,4 @@
-#include "output_folder.hpp"
+#include "hymesh/output_folder.hpp"
 
 #include <fmt/format.h>
 #include <system_error>
@@ -6,7 +6,7 @@
 
 #include "hymesh/error.hpp"
 
-namespace hymesh::app {
+namespace hymesh {
 
 namespace fs = std::filesystem;
 
@@ -39,4 +39,4 @@ void check_output_folder(const fs::path& dir) {
     throw InputError(where, fmt::format("it cannot be made: '{}' is not writable", parent.string()));
 }
 
-}  // namespace hymesh::app
+}  // namespace hymesh
