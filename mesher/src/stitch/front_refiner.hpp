@@ -9,6 +9,7 @@
 #include <limits>
 #include <numbers>
 #include <queue>
+#include <unordered_set>
 #include <utility>
 #include <vector>
 
@@ -297,13 +298,25 @@ class Refiner {
   // vertex nearly on the line between two others (a sliver with an angle near 180 degrees) is
   // the typical case. The vertex goes to the centroid of its neighbours, or half-way there, or
   // away (the hole is triangulated again); it stays when none of these beats its star.
+  //
+  // Only the first pass scans every face. A face is bad in a later pass only if it was bad in
+  // the pass before or a relocation made it; either way it has a vertex that the relocations
+  // of that pass touched (the moved vertex, or one of its neighbours), so a later pass examines
+  // the faces around those vertices alone. Scanning the whole triangulation each pass made
+  // smoothing grow with the stitch's size times its passes (100 times the time for 10 times the
+  // triangles, at 3.8M triangles 17 % of the meshing).
   void smooth() {
     std::vector<Item> bad;
     for (int pass = 0; pass < kSmoothPasses; ++pass) {
       bad.clear();
-      for (auto f = cdt_.finite_faces_begin(); f != cdt_.finite_faces_end(); ++f)
-        if (f->info().side == 1 && angle_bad(f))
-          bad.push_back({face_angle(f), {f->vertex(0), f->vertex(1), f->vertex(2)}});
+      if (pass == 0) {
+        for (auto f = cdt_.finite_faces_begin(); f != cdt_.finite_faces_end(); ++f)
+          if (f->info().side == 1 && angle_bad(f))
+            bad.push_back({face_angle(f), {f->vertex(0), f->vertex(1), f->vertex(2)}});
+      } else {
+        bad_faces_near_touched(bad);
+      }
+      touched_.clear();
       std::sort(bad.begin(), bad.end(), [](const Item& a, const Item& b) { return a.key < b.key; });
       // The Steiner vertices of the bad faces, then those next to them (room for the first),
       // by id, not handle: a moved vertex is a new object.
@@ -325,6 +338,25 @@ class Refiner {
         if (u != VH() && relocate(u)) changed = true;
       }
       if (!changed) break;
+    }
+  }
+
+  // The bad faces around the vertices the last pass's relocations touched (touched_), each
+  // once, in the order met: Steiner vertices by id (a moved one is a new object, a removed one
+  // is gone), the fronts' vertices, which smoothing never moves, by handle.
+  void bad_faces_near_touched(std::vector<Item>& bad) {
+    std::unordered_set<const void*> seen;
+    for (const auto& [id, handle] : touched_) {
+      const VH t = id >= first_id_ ? steiner_[static_cast<std::size_t>(id - first_id_)] : handle;
+      if (t == VH()) continue;
+      auto fc = cdt_.incident_faces(t);
+      const auto done = fc;
+      do {
+        if (cdt_.is_infinite(fc) || !seen.insert(&*fc).second) continue;
+        const FH f = fc;
+        if (f->info().side == 1 && angle_bad(f))
+          bad.push_back({face_angle(f), {f->vertex(0), f->vertex(1), f->vertex(2)}});
+      } while (++fc != done);
     }
   }
 
@@ -356,6 +388,10 @@ class Refiner {
     centroid = (1.0 / static_cast<double>(link.size())) * centroid;
     const Vec2 old = vec(v);
     const VertexInfo info = v->info();
+    // Every face this relocation makes or changes has v (its new object) or a link vertex.
+    touched_.push_back({info.id, VH()});
+    for (const VH u : link)
+      if (!cdt_.is_infinite(u)) touched_.push_back({u->info().id, u});
     steiner_[static_cast<std::size_t>(info.id - first_id_)] = VH();
     cdt_.remove(v);
     double hole_min = std::numbers::pi;
@@ -774,6 +810,7 @@ class Refiner {
   static constexpr int kCompassSteps = 24;
   Index first_id_ = 0;
   std::vector<VH> steiner_;                  // by id - first_id_; null once removed
+  std::vector<std::pair<Index, VH>> touched_;  // smooth(): the vertices one pass touched
   unsigned stamp_ = 0;                       // the open repair transaction, or 0
   unsigned last_stamp_ = 0;
   std::vector<VH> txn_vertices_;
