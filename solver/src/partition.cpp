@@ -75,10 +75,13 @@ std::vector<Index> halo_cells_per_part(const FvGeometry& g, const CellPartition&
   Pairs halo;
   for (int k = 1; k <= rings; ++k) {
     Pairs next;
-    for (const auto& [q, c] : ring)
-      for_each_node_neighbour(g, node, c, [&](Index d) {
+    for (const auto& entry : ring) {
+      // Named copies: clang 14 cannot capture structured bindings in a lambda.
+      const int q = entry.first;
+      for_each_node_neighbour(g, node, entry.second, [&](Index d) {
         if (p.part[d] != q) next.emplace_back(q, d);
       });
+    }
     std::sort(next.begin(), next.end());
     next.erase(std::unique(next.begin(), next.end()), next.end());
     Pairs fresh;
