@@ -9,13 +9,8 @@
 // (mesh_case.hpp): its mesh files and pictures go into the output folder too, its meshing report
 // as mesh_report.json.
 //
-// Writes into the output folder:
-//   solution.h5 + solution.xdmf, solution.vtu   fields rho, u, v, p, mach, conserved (4 comps)
-//   solution.cgns                               the same as CGNS (SIDS names, BCs by marker kind)
-//   wall_cp.csv, wall_cp.png                    Cp at every slip-wall face midpoint, per marker
-//   residual.csv, residual.png                  residual, CL, CD, CM, CFL per iteration
-//   report.json                                 cl, cd, cm, iterations, residual_drop_orders,
-//                                               converged, cells, time_s, ...
+// Writes into the output folder what solve_folder.hpp lists: the solution (.h5/.xdmf, .vtu,
+// .cgns), wall Cp and residual (CSV + PNG), report.json.
 // A divergence writes the last good state and report.json, then exits non-zero.
 #include <cctype>
 #include <cstdio>
@@ -23,7 +18,6 @@
 #include <filesystem>
 #include <fmt/core.h>
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 #include <omp.h>
 #include <stdexcept>
 
@@ -31,14 +25,13 @@
 #include "mesh_case.hpp"
 #include "output_folder.hpp"
 #include "progress.hpp"
-#include "hymesh/atomic_file.hpp"
 #include "hymesh/distributed.hpp"
 #include "hymesh/error.hpp"
 #include "hymesh/flow_config.hpp"
 #include "hymesh/io.hpp"
 #include "hymesh/solution_output.hpp"
+#include "hymesh/solve_folder.hpp"
 #include "hymesh/steady_solver.hpp"
-#include "hymesh/xy_plot.hpp"
 
 namespace hymesh::app {
 
@@ -73,21 +66,6 @@ struct SolveArgs {
   bool quiet = false;
 };
 
-MeshData solution_data(const Mesh& mesh, const std::vector<Conserved>& U, const FlowConfig& cfg,
-                       const SolveResult& r) {
-  MeshData d = solution_mesh_data(mesh, U);
-  d.metadata = {{"solver", "hymesh solve"},
-                {"mach", fmt::format("{}", cfg.mach)},
-                {"alpha_deg", fmt::format("{}", cfg.alpha_deg)},
-                {"iterations", fmt::format("{}", r.iterations)},
-                {"cl", fmt::format("{:.10g}", r.forces.cl)},
-                {"cd", fmt::format("{:.10g}", r.forces.cd)}};
-  // The CGNS writer names each marker's BCType from its kind; the .h5 keeps them for a later convert.
-  for (const FlowBoundary& b : cfg.boundaries)
-    d.metadata.emplace_back(std::string(kMetaBoundaryKindPrefix) + b.marker, std::string(bc_kind_name(b.bc.kind)));
-  return d;
-}
-
 FlowConfig flow_config(const SolveArgs& a) {
   std::vector<CaseOverride> overrides;
   if (a.preconditioner)
@@ -102,111 +80,6 @@ FlowConfig flow_config(const SolveArgs& a) {
   return cfg;
 }
 
-// The mesh to solve on: --mesh, else the case's [flow.mesh], else the case meshed as `hymesh
-// mesh` meshes it, its files written into the output folder. `source` names it for report.json.
-Mesh read_or_make_mesh(const SolveArgs& a, const FlowConfig& cfg, Progress& progress, std::string& source) {
-  if (!a.mesh.empty()) {
-    source = a.mesh;
-    return read_mesh_file(a.mesh).mesh;
-  }
-  if (cfg.mesh) {
-    source = "[flow.mesh] " + cfg.mesh->generator;
-    return generate_flow_mesh(*cfg.mesh);
-  }
-  progress.line(fmt::format("hymesh solve: no --mesh and no [flow.mesh]: meshing the case first, as `hymesh mesh` "
-                            "does, into {}",
-                            a.out));
-  MeshCaseOptions mo;
-  mo.pictures = a.plots;
-  mo.report_name = "mesh_report.json";  // report.json is the solve's
-  try {
-    MeshedCase m = mesh_case(a.case_path, a.out, mo, progress);
-    source = m.meshes.empty() ? m.report.string() : m.meshes.front().string();
-    return std::move(m.result.mesh);
-  } catch (const InputError& e) {
-    throw InputError(cfg.file.string(), fmt::format("no --mesh and no [flow.mesh], and the case does not mesh: {}",
-                                                    e.what()));
-  }
-}
-
-// Under mpirun, rank 0 reads or makes the mesh and sends it to the others.
-Mesh solve_mesh(const SolveArgs& a, const FlowConfig& cfg, Progress& progress, std::string& source) {
-  Mesh mesh;
-  if (world_rank() == 0) mesh = read_or_make_mesh(a, cfg, progress, source);
-  broadcast_mesh(mesh);
-  return mesh;
-}
-
-nlohmann::json solve_report(const SolveArgs& a, const FlowConfig& cfg, const FvGeometry& g, const SolveResult& r,
-                            const std::string& mesh_source) {
-  nlohmann::json j;
-  j["case"] = cfg.file.string();
-  j["mesh"] = mesh_source;
-  j["mach"] = cfg.mach;
-  j["alpha_deg"] = cfg.alpha_deg;
-  j["flux"] = std::string(flux_scheme_name(cfg.disc.flux.scheme));
-  j["order"] = cfg.disc.order;
-  j["scheme"] = cfg.solver.scheme == TimeScheme::newton_krylov ? "newton_krylov" : "explicit";
-  j["cl"] = r.forces.cl;
-  j["cd"] = r.forces.cd;
-  j["cm"] = r.forces.cm;
-  j["iterations"] = r.iterations;
-  j["first_order_iterations"] = r.first_order_iterations;  // of "iterations": the first-order start's
-  j["residual_initial"] = r.initial_residual;
-  j["residual_final"] = r.final_residual;
-  j["residual_drop_orders"] = r.drop_orders;
-  j["converged"] = r.converged;
-  j["diverged"] = r.diverged;
-  j["message"] = r.message;
-  j["linear_iterations"] = r.linear_iterations();
-  j["rejected_steps"] = r.rejected_steps();
-  j["cells"] = g.num_cells();
-  j["faces"] = g.num_faces();
-  j["threads"] = omp_get_max_threads();
-  j["time_s"] = r.time_s;
-  j["restart"] = a.restart;
-  j["ranks"] = {{"ranks", r.ranks.ranks},
-                {"edge_cut", r.ranks.edge_cut},
-                {"imbalance", r.ranks.imbalance},
-                {"halo_cells_max", r.ranks.halo_cells_max},
-                {"communication_s", r.ranks.communication_s}};
-  return j;
-}
-
-// In-process charts (xy_plot.hpp): a Python start-up per picture cost more than a whole solve's
-// output on SU2's mesh.
-void write_plots(const fs::path& out, const FvGeometry& g, const SolveResult& r) {
-  XyPanel cp{"wall pressure coefficient", "x", "Cp (negative up)", false, true, {}};
-  for (std::size_t m = 0; m < g.markers.size(); ++m) {
-    XySeries s{g.markers[m], {}, {}, true};
-    for (const WallPoint& w : r.wall_cp)
-      if (w.marker == static_cast<int>(m)) {
-        s.x.push_back(w.x.x);
-        s.y.push_back(w.cp);
-      }
-    if (!s.x.empty()) cp.series.push_back(std::move(s));
-  }
-  write_xy_png(out / "wall_cp.png", {cp}, 840, 540);
-  XyPanel res{"convergence", "iteration", "RMS density residual", true, false, {}};
-  XyPanel forces{"forces", "iteration", "", false, false, {}};
-  XySeries rs{"", {}, {}, false}, cl{"CL", {}, {}, false}, cd{"CD", {}, {}, false};
-  for (const IterationRecord& h : r.history) {
-    rs.x.push_back(h.iteration);
-    rs.y.push_back(h.residual);
-    cl.x.push_back(h.iteration);
-    cl.y.push_back(h.cl);
-    cd.x.push_back(h.iteration);
-    cd.y.push_back(h.cd);
-  }
-  res.series.push_back(std::move(rs));
-  forces.series.push_back(std::move(cl));
-  forces.series.push_back(std::move(cd));
-  write_xy_png(out / "residual.png", {res, forces}, 600, 480);
-}
-
-void write_solve_outputs(const SolveArgs& a, const FlowConfig& cfg, const Mesh& mesh, const FvGeometry& g,
-                         const std::vector<Conserved>& U, const SolveResult& r, const std::string& mesh_source);
-
 void run_solve(const SolveArgs& a) {
   // Under mpirun, rank 0 alone prints and writes; every rank solves its part.
   const bool root = world_rank() == 0;
@@ -216,7 +89,7 @@ void run_solve(const SolveArgs& a) {
   if (a.threads > 0) omp_set_num_threads(a.threads);
 
   std::string mesh_source;
-  const Mesh mesh = solve_mesh(a, cfg, progress, mesh_source);
+  const Mesh mesh = flow_mesh({a.case_path, a.mesh, a.out, a.plots, "hymesh solve"}, cfg, progress, mesh_source);
   const FvGeometry g = build_fv_geometry(mesh);
   const EulerProblem problem = make_problem(cfg, g);
 
@@ -244,7 +117,13 @@ void run_solve(const SolveArgs& a) {
                             g.num_faces(), cfg.mach, cfg.alpha_deg, world_size(), world_size() == 1 ? "rank" : "ranks",
                             omp_get_max_threads(), world_size() == 1 ? "" : " each"));
   const SolveResult r = solve_steady(problem, so, U);
-  if (root) write_solve_outputs(a, cfg, mesh, g, U, r, mesh_source);
+  if (root) {
+    SolveFolderInfo info;
+    info.mesh_source = mesh_source;
+    info.restart = a.restart;
+    info.plots = a.plots;
+    write_solve_folder(out, cfg, mesh, g, U, r, info);
+  }
   // The closing line whether or not stdout is a terminal: a redirected run's log ends with its
   // outcome.
   const std::string outcome = r.diverged ? "diverged" : (r.converged ? "converged" : "not converged");
@@ -257,26 +136,6 @@ void run_solve(const SolveArgs& a) {
   if (!r.converged)
     throw NotConvergedError(fmt::format("the solve did not converge ({}); its last state is in {}", r.message,
                                         (out / "solution.h5").string()));
-}
-
-void write_solve_outputs(const SolveArgs& a, const FlowConfig& cfg, const Mesh& mesh, const FvGeometry& g,
-                         const std::vector<Conserved>& U, const SolveResult& r, const std::string& mesh_source) {
-  const fs::path out(a.out);
-  const MeshData solution = solution_data(mesh, U, cfg, r);
-  // The CGNS file first: it is the one that can refuse a mesh (a marker name longer than CGNS's 32
-  // characters), and a refusal then leaves no output at all.
-  write_mesh_file(out / "solution.cgns", solution);
-  write_mesh_file(out / "solution.h5", solution);
-  write_mesh_file(out / "solution.vtu", solution);
-  write_file_atomically(out / "wall_cp.csv", [&](std::ostream& os) {
-    os << "marker,face,x,y,cp\n";
-    for (const WallPoint& w : r.wall_cp)
-      os << fmt::format("{},{},{:.10g},{:.10g},{:.10g}\n", g.markers[w.marker], w.face, w.x.x, w.x.y, w.cp);
-  });
-  write_file_atomically(out / "residual.csv", [&](std::ostream& os) { write_iteration_history(os, r.history); });
-  const nlohmann::json j = solve_report(a, cfg, g, r, mesh_source);
-  write_file_atomically(out / "report.json", [&](std::ostream& os) { os << j.dump(2) << "\n"; });
-  if (a.plots) write_plots(out, g, r);
 }
 
 }  // namespace

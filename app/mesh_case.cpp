@@ -6,6 +6,7 @@
 #include <ostream>
 
 #include "hymesh/atomic_file.hpp"
+#include "hymesh/distributed.hpp"
 #include "hymesh/error.hpp"
 #include "hymesh/io.hpp"
 #include "hymesh/plot.hpp"
@@ -222,6 +223,46 @@ MeshedCase mesh_case(const fs::path& case_path, const fs::path& dir, const MeshC
   written.push_back(m.report.string());
   print_summary(m, written, total, progress);
   return m;
+}
+
+}  // namespace hymesh::app
+
+namespace hymesh::app {
+
+namespace {
+
+Mesh read_or_make_mesh(const FlowMeshSource& from, const FlowConfig& cfg, Progress& progress, std::string& source) {
+  if (!from.mesh_file.empty()) {
+    source = from.mesh_file;
+    return read_mesh_file(from.mesh_file).mesh;
+  }
+  if (cfg.mesh) {
+    source = "[flow.mesh] " + cfg.mesh->generator;
+    return generate_flow_mesh(*cfg.mesh);
+  }
+  progress.line(fmt::format("{}: no --mesh and no [flow.mesh]: meshing the case first, as `hymesh mesh` "
+                            "does, into {}",
+                            from.command, from.out.string()));
+  MeshCaseOptions mo;
+  mo.pictures = from.pictures;
+  mo.report_name = "mesh_report.json";  // report.json is the solve's
+  try {
+    MeshedCase m = mesh_case(from.case_path, from.out, mo, progress);
+    source = m.meshes.empty() ? m.report.string() : m.meshes.front().string();
+    return std::move(m.result.mesh);
+  } catch (const InputError& e) {
+    throw InputError(cfg.file.string(), fmt::format("no --mesh and no [flow.mesh], and the case does not mesh: {}",
+                                                    e.what()));
+  }
+}
+
+}  // namespace
+
+Mesh flow_mesh(const FlowMeshSource& from, const FlowConfig& cfg, Progress& progress, std::string& source) {
+  Mesh mesh;
+  if (world_rank() == 0) mesh = read_or_make_mesh(from, cfg, progress, source);
+  broadcast_mesh(mesh);
+  return mesh;
 }
 
 }  // namespace hymesh::app

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "hymesh/case_file.hpp"
+#include "hymesh/flow_config.hpp"
 #include "hymesh/pipeline.hpp"
 #include "progress.hpp"
 
@@ -33,5 +34,20 @@ struct MeshedCase {
 // DIR/<report_name>. Each stage is shown on `progress` as it starts, the summary as lines.
 MeshedCase mesh_case(const std::filesystem::path& case_path, const std::filesystem::path& dir,
                      const MeshCaseOptions& options, Progress& progress);
+
+// Where a flow command (solve, polar) takes its mesh from.
+struct FlowMeshSource {
+  std::filesystem::path case_path;
+  std::string mesh_file;          // --mesh; empty: none given
+  std::filesystem::path out;      // where a case meshed first writes its files
+  bool pictures = true;
+  std::string command;            // "hymesh solve", for the line saying the case is meshed first
+};
+
+// The mesh to solve on: the mesh file, else the flow's [flow.mesh], else the case meshed as
+// `hymesh mesh` meshes it, its files written into `out` (its report as mesh_report.json).
+// `source` names it for report.json. Under mpirun rank 0 reads or makes it and sends it to the
+// others (collective).
+Mesh flow_mesh(const FlowMeshSource& from, const FlowConfig& cfg, Progress& progress, std::string& source);
 
 }  // namespace hymesh::app
