@@ -12,7 +12,7 @@
 #include "hymesh/io.hpp"
 #include "hymesh/metric_field.hpp"
 #include "hymesh/quality_report.hpp"
-#include "hymesh/solution_output.hpp"
+#include "hymesh/solve_folder.hpp"
 #include "hymesh/uniform_refinement.hpp"
 
 namespace hymesh {
@@ -45,14 +45,11 @@ void write_metric_file(const fs::path& path, const CycleData& d) {
 }
 
 void write_solution_files(const fs::path& dir, const CycleData& d) {
-  MeshData data = solution_mesh_data(d.mesh, d.state);
-  data.metadata = {{"solver", "hymesh adapt"},
-                   {"cycle", std::to_string(d.record.cycle)},
-                   {"mach", fmt::format("{}", d.flow.mach)},
-                   {"alpha_deg", fmt::format("{}", d.flow.alpha_deg)},
-                   {"iterations", fmt::format("{}", d.record.iterations)},
-                   {"cl", fmt::format("{:.10g}", d.record.cl)},
-                   {"cd", fmt::format("{:.10g}", d.record.cd)}};
+  const Forces forces{d.record.cl, d.record.cd, d.record.cm};
+  MeshData data = solution_file_data(d.mesh, d.state, d.flow, "hymesh adapt", d.record.iterations, forces);
+  data.metadata.emplace_back("cycle", std::to_string(d.record.cycle));
+  // CGNS first, as `hymesh solve` writes it: the writer that can refuse a mesh.
+  write_mesh_file(dir / "solution.cgns", data);
   write_mesh_file(dir / "solution.h5", data);
   write_mesh_file(dir / "solution.vtu", data);
 }

@@ -1,8 +1,9 @@
 #pragma once
 // The files of an adaptation cycle, in DIR/cycle-K/:
 //   mesh.h5 (+ .xdmf)      the cycle's hybrid mesh (as `hymesh mesh` writes it)
-//   solution.h5 (+ .xdmf), solution.vtu   the solution as `hymesh solve` writes it (fields rho,
-//                          u, v, p, mach, conserved), a restart for `hymesh solve --restart`
+//   solution.h5 (+ .xdmf), solution.vtu, solution.cgns   the solution as `hymesh solve` writes it
+//                          (fields rho, u, v, p, mach, conserved; the CGNS file with the boundary
+//                          conditions by marker kind), a restart for `hymesh solve --restart`
 //   metric.h5 (+ .xdmf)    the metric field the solution asks for: tensor components metric_m11,
 //                          metric_m12, metric_m22 and spacings metric_h1 <= metric_h2 with the
 //                          direction of h1, metric_angle_deg (and the drag adjoint that weighted it)
