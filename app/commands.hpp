@@ -13,5 +13,6 @@ void register_mesh(CLI::App& app);
 void register_solve(CLI::App& app);
 void register_random_geometry(CLI::App& app);
 void register_partition(CLI::App& app);
+void register_polar(CLI::App& app);
 
 }  // namespace hymesh::app

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   hymesh::app::register_adapt(app);
   hymesh::app::register_random_geometry(app);
   hymesh::app::register_partition(app);
+  hymesh::app::register_polar(app);
   // Under mpirun an error may strike one rank alone while the others wait for it in a collective
   // call: it ends every rank (abort_world). Not converging is decided by all ranks together, so
   // they all return 3 in the ordinary way; rank 0 alone says it.
@@ -33,12 +34,12 @@ int main(int argc, char** argv) {
     hymesh::abort_world(code);
     return code;
   };
-  // Only solve and adapt divide their work among MPI ranks; any other command on several ranks
-  // would do the same work and write the same files once per rank.
-  if (argc > 1 && hymesh::world_size() > 1 && std::string_view(argv[1]) != "solve" &&
-      std::string_view(argv[1]) != "adapt") {
+  // Only solve, adapt and polar divide their work among MPI ranks; any other command on several
+  // ranks would do the same work and write the same files once per rank.
+  const auto ranked = [](std::string_view c) { return c == "solve" || c == "adapt" || c == "polar"; };
+  if (argc > 1 && hymesh::world_size() > 1 && !ranked(argv[1])) {
     if (hymesh::world_rank() == 0)
-      fmt::print(stderr, "hymesh: error: '{}' runs on one process; only solve and adapt run on {} MPI ranks\n",
+      fmt::print(stderr, "hymesh: error: '{}' runs on one process; only solve, adapt and polar run on {} MPI ranks\n",
                  argv[1], hymesh::world_size());
     return 1;
   }

@@ -70,6 +70,12 @@ AdaptCallbacks callbacks(RunState& s) {
   };
   cb.solve = [&s](int cycle, const Mesh& mesh, std::vector<Conserved>& state) {
     stage(s.run, cycle, "solving");
+    if (cycle == 0 && !s.run.initial_state.empty()) {
+      if (s.run.initial_state.size() != static_cast<std::size_t>(mesh.num_cells()))
+        throw std::logic_error(fmt::format("cycle 0: an initial state of {} cells for a mesh of {}",
+                                           s.run.initial_state.size(), mesh.num_cells()));
+      state = s.run.initial_state;
+    }
     s.solution = solve_cycle(s.c.flow, mesh, state, s.c.options.goal, cycle);
     if (s.solution.solve.diverged) {
       const fs::path dir = s.root ? write_failed_cycle(s.run.out, cycle, mesh, s.solution.solve) : fs::path();
@@ -81,6 +87,7 @@ AdaptCallbacks callbacks(RunState& s) {
   };
   cb.write_cycle = [&s](const CycleRecord& r, const Mesh& mesh, std::span<const Conserved> state,
                         std::span<const Metric> metric) {
+    if (s.run.on_cycle) s.run.on_cycle(r, state);
     if (!s.root) return;
     stage(s.run, r.cycle, "writing");
     nlohmann::json extra = nlohmann::json::object();

@@ -84,7 +84,7 @@ set +e
 timeout 60 mpirun -np 2 "$HYMESH" mesh "$SRC/cases/naca0012" -o "$tmp/mesh2" > "$tmp/mesh2.log" 2>&1
 rc=$?
 set -e
-test $rc -ne 0 -a $rc -ne 124 && grep -q "only solve and adapt run on 2 MPI ranks" "$tmp/mesh2.log" ||
+test $rc -ne 0 -a $rc -ne 124 && grep -q "only solve, adapt and polar run on 2 MPI ranks" "$tmp/mesh2.log" ||
   { echo "mesh on 2 ranks: exit $rc"; cat "$tmp/mesh2.log"; exit 1; }
 test ! -e "$tmp/mesh2" || { echo "mesh on 2 ranks wrote $tmp/mesh2"; exit 1; }
 

@@ -16,7 +16,9 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <span>
 #include <string_view>
+#include <vector>
 
 #include "hymesh/adapt_case.hpp"
 #include "hymesh/adapt_loop.hpp"
@@ -33,6 +35,12 @@ struct AdaptRunOptions {
   std::function<void(const std::string& line)> on_line;
   // Called as a cycle's stage starts ("meshing", "solving", "writing"), for progress; may be empty.
   std::function<void(int cycle, std::string_view stage)> on_stage;
+  // Cycle 0's initial state, one per cell of its mesh (a neighbouring angle's cycle-0 solution on
+  // the same case, as `hymesh polar --adapt` passes it); empty: the free stream. Of another size
+  // than the mesh: a logic_error.
+  std::vector<Conserved> initial_state;
+  // Called on every rank after each cycle's solve, with its record and solution; may be empty.
+  std::function<void(const CycleRecord& record, std::span<const Conserved> state)> on_cycle;
 };
 
 // The schedule of the uniform sequence: one cycle per level, no early stop, the complexities
