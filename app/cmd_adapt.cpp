@@ -6,6 +6,8 @@
 // (or --flow FILE), its [adapt] table the schedule. An option that sets a table's key is read as
 // that key, with its check (adapt_case.hpp). adapt_run.hpp and cycle_output.hpp say what the
 // output folder holds.
+#include <algorithm>
+#include <chrono>
 #include <fmt/format.h>
 #include <omp.h>
 #include <optional>
@@ -16,6 +18,7 @@
 #include "hymesh/adapt_case.hpp"
 #include "hymesh/adapt_run.hpp"
 #include "hymesh/distributed.hpp"
+#include "hymesh/time_left.hpp"
 
 namespace hymesh::app {
 namespace {
@@ -57,12 +60,23 @@ void run_adapt(AdaptArgs a) {
   if (a.threads > 0) omp_set_num_threads(a.threads);
   Progress progress(root ? progress_mode(a.quiet) : ProgressMode::quiet);
   a.run.on_line = [&progress](const std::string& line) { progress.line(line); };
-  a.run.on_stage = [&progress](int cycle, std::string_view stage) {
-    progress.update(fmt::format("cycle {}: {}", cycle, stage), true);
-  };
   const AdaptCaseSource source{a.case_path, a.flow, overrides(a), !a.run.plan.uniform_levels.empty()};
   a.run.out = a.out;
   AdaptCase c = read_adapt_case(source);
+  // The time left: the cycles still planned at the mean time of those done (time_left.hpp); the
+  // loop may stop sooner when the forces settle.
+  const std::size_t cycles = static_cast<std::size_t>(planned_cycles(
+      a.run.plan.uniform_levels.empty() ? c.options : uniform_schedule(c.options, a.run.plan.uniform_levels.size())));
+  const auto t0 = std::chrono::steady_clock::now();
+  std::size_t done = 0;
+  a.run.on_cycle = [&done](const CycleRecord&, std::span<const Conserved>) { ++done; };
+  a.run.on_stage = [&progress, &done, cycles, t0](int cycle, std::string_view stage) {
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const std::string eta = time_left_text(items_time_left(std::min(done, cycles), cycles, elapsed));
+    progress.update(fmt::format("cycle {}: {}{}", cycle, stage,
+                                eta.empty() ? "" : fmt::format("  ({} of at most {} cycles done, {})", done, cycles, eta)),
+                    true);
+  };
   // Each loop of a several-loop body file is refined as a body of its own.
   c.geometry = one_loop_per_body(std::move(c.geometry));
   run_adapt_case(std::move(c), a.run);

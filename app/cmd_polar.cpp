@@ -24,6 +24,7 @@
 #include "hymesh/error.hpp"
 #include "hymesh/polar.hpp"
 #include "hymesh/steady_solver.hpp"
+#include "hymesh/time_left.hpp"
 
 namespace hymesh::app {
 namespace {
@@ -51,13 +52,14 @@ std::vector<CaseOverride> overrides(const PolarArgs& a) {
   return o;
 }
 
-std::string point_line(const PolarPoint& p, std::size_t done, std::size_t total) {
+std::string point_line(const PolarPoint& p, std::size_t done, std::size_t total, const std::string& eta) {
   const std::string from = p.warm_from ? fmt::format("from alpha {:+.2f}", *p.warm_from) : "cold start";
   const std::string outcome = p.failed ? fmt::format("FAILED ({})", p.message)
                                        : (p.converged ? "converged" : fmt::format("NOT converged ({})", p.message));
   return fmt::format("alpha {:+.2f}: {}; CL {:.6f} CD {:.6f} CM {:.6f}; {} iterations, drop {:.2f} orders, {}; "
-                     "{:.1f} s [{} of {}]",
-                     p.alpha_deg, outcome, p.cl, p.cd, p.cm, p.iterations, p.drop_orders, from, p.time_s, done, total);
+                     "{:.1f} s [{} of {}{}{}]",
+                     p.alpha_deg, outcome, p.cl, p.cd, p.cm, p.iterations, p.drop_orders, from, p.time_s, done, total,
+                     eta.empty() ? "" : ", ", eta);
 }
 
 // The closing lines and the exit: a failed angle is an error (2), an unconverged one exit 3.
@@ -105,8 +107,11 @@ void run_polar(const PolarArgs& a) {
   run.alphas = alphas;
   run.jobs = a.jobs;
   run.plots = a.plots;
+  // The time left: the angles left at the mean time of those done, over the worker processes.
+  auto t_sweep = std::chrono::steady_clock::now();
   run.on_point = [&](const PolarPoint& p, std::size_t done, std::size_t total) {
-    progress.line(point_line(p, done, total));
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_sweep).count();
+    progress.line(point_line(p, done, total, time_left_text(items_time_left(done, total, elapsed, a.jobs))));
   };
   run.on_update = [&](const std::string& text) { progress.update(text); };
   std::vector<PolarPoint> points;
@@ -119,6 +124,7 @@ void run_polar(const PolarArgs& a) {
     settings = {{"case", c.case_file.string()}, {"mach", c.flow.mach}, {"adapt", true}};
     progress.line(fmt::format("hymesh polar: {} angles from {} to {} deg, M {}, adaptation loops, {} {}", alphas.size(),
                               alphas.front(), alphas.back(), c.flow.mach, a.jobs, a.jobs == 1 ? "process" : "processes"));
+    t_sweep = std::chrono::steady_clock::now();
     points = run_adapt_polar(c, CyclePlan{}, run);
   } else {
     const FlowConfig cfg = read_flow_config(a.case_path, overrides(a));
@@ -131,6 +137,7 @@ void run_polar(const PolarArgs& a) {
     progress.line(fmt::format("hymesh polar: {} angles from {} to {} deg, M {}, {} cells, {} {}, {} {}", alphas.size(),
                               alphas.front(), alphas.back(), cfg.mach, mesh.num_cells(), a.jobs,
                               a.jobs == 1 ? "process" : "processes", world_size(), world_size() == 1 ? "rank" : "ranks"));
+    t_sweep = std::chrono::steady_clock::now();
     points = run_solve_polar(cfg, mesh, source, run);
   }
   const double time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

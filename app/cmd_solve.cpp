@@ -13,6 +13,7 @@
 // .cgns), wall Cp and residual (CSV + PNG), report.json.
 // A divergence writes the last good state and report.json, then exits non-zero.
 #include <cctype>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -32,6 +33,7 @@
 #include "hymesh/solution_output.hpp"
 #include "hymesh/solve_folder.hpp"
 #include "hymesh/steady_solver.hpp"
+#include "hymesh/time_left.hpp"
 
 namespace hymesh::app {
 
@@ -107,9 +109,13 @@ void run_solve(const SolveArgs& a) {
   SolverOptions so = cfg.solver;
   so.first_order_start = a.restart.empty();
   bool first = true;
+  SolveTimeLeft left(so.residual_drop_orders, so.max_iterations);
+  const auto t0 = std::chrono::steady_clock::now();
   so.on_iteration = [&](int it, double res, double drop, double cfl, const Forces& f) {
-    progress.update(fmt::format("iter {:6d}  residual {:.3e}  drop {:5.2f}  CFL {:9.3g}  CL {:.6f}  CD {:.6f}", it,
-                                res, drop, cfl, f.cl, f.cd),
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const std::string eta = time_left_text(left.update(it, drop, elapsed));
+    progress.update(fmt::format("iter {:6d}  residual {:.3e}  drop {:5.2f}  CFL {:9.3g}  CL {:.6f}  CD {:.6f}{}{}", it,
+                                res, drop, cfl, f.cl, f.cd, eta.empty() ? "" : "  ", eta),
                     first);
     first = false;
   };

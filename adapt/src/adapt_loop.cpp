@@ -78,6 +78,10 @@ double wall_turn_limit(const AdaptOptions& options, double complexity) {
   return options.wall_turn_deg * std::sqrt(options.wall_turn_complexity / complexity);
 }
 
+int planned_cycles(const AdaptOptions& options) {
+  return std::min<int>(options.max_cycles, static_cast<int>(options.complexities.size()) + 1);
+}
+
 AdaptResult run_adaptation(const AdaptOptions& options, const AdaptCallbacks& cb) {
   check_schedule_not_empty(options.complexities.size(), "adapt");
   for (double n : options.complexities) check_complexity(n, "adapt");
@@ -88,8 +92,7 @@ AdaptResult run_adaptation(const AdaptOptions& options, const AdaptCallbacks& cb
   std::vector<Conserved> previous_state;
   std::vector<MetricSource> sources;
   std::vector<Metric> previous_metric;
-  const int cycles = std::min<int>(options.max_cycles,
-                                   static_cast<int>(options.complexities.size()) + 1);
+  const int cycles = planned_cycles(options);
   result.stop_reason = cycles == options.max_cycles ? "max_cycles" : "schedule";
   for (int k = 0; k < cycles; ++k) {
     const auto t_cycle = std::chrono::steady_clock::now();

@@ -87,16 +87,17 @@ AdaptCallbacks callbacks(RunState& s) {
   };
   cb.write_cycle = [&s](const CycleRecord& r, const Mesh& mesh, std::span<const Conserved> state,
                         std::span<const Metric> metric) {
+    if (s.root) {
+      stage(s.run, r.cycle, "writing");
+      nlohmann::json extra = nlohmann::json::object();
+      if (auto it = s.surface.find(r.cycle); it != s.surface.end()) extra["surface_spacing"] = it->second;
+      const CycleData d{r, mesh, state, metric, s.solution, s.made.geometry, s.c.flow};
+      s.listed[r.cycle] = write_cycle_files(s.run.out, d, extra);
+      if (s.run.pictures)
+        write_cycle_pictures(s.run.out / fmt::format("cycle-{}", r.cycle), s.c.geometry, r.cycle, mesh, state,
+                             metric, s.solution.outcome.adjoint);
+    }
     if (s.run.on_cycle) s.run.on_cycle(r, state);
-    if (!s.root) return;
-    stage(s.run, r.cycle, "writing");
-    nlohmann::json extra = nlohmann::json::object();
-    if (auto it = s.surface.find(r.cycle); it != s.surface.end()) extra["surface_spacing"] = it->second;
-    const CycleData d{r, mesh, state, metric, s.solution, s.made.geometry, s.c.flow};
-    s.listed[r.cycle] = write_cycle_files(s.run.out, d, extra);
-    if (s.run.pictures)
-      write_cycle_pictures(s.run.out / fmt::format("cycle-{}", r.cycle), s.c.geometry, r.cycle, mesh, state,
-                           metric, s.solution.outcome.adjoint);
   };
   cb.progress = [&s](const CycleRecord& r) {
     const auto it = s.surface.find(r.cycle);

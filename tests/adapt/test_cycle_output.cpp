@@ -1,5 +1,5 @@
 // A cycle's files (cycle_output.hpp) on a small structured ramp with the free stream as its
-// "solution": every file of DIR/cycle-K/ is there, its report.json holds the record and the
+// "solution": every file of DIR/cycle-K/ is there (the CGNS solution read back), its report.json holds the record and the
 // extra figures, the metric file's fields follow the adjoint, a refined loop held in memory is
 // written, and a failed cycle goes to its own folder.
 #include <gtest/gtest.h>
@@ -53,9 +53,17 @@ TEST(CycleOutput, WritesEveryFileOfTheCycle) {
   const nlohmann::json listed =
       write_cycle_files(out, CycleData{r, mesh, state, metric, s, geometry, flow}, {{"surface_spacing", {{"pieces", 4}}}});
   const fs::path dir = out / "cycle-3";
-  for (const char* f : {"mesh.h5", "solution.h5", "solution.vtu", "metric.h5", "wall_cp.csv", "residual.csv",
-                        "report.json", "geometry/outer.dat"})
+  for (const char* f : {"mesh.h5", "solution.h5", "solution.vtu", "solution.cgns", "metric.h5", "wall_cp.csv",
+                        "residual.csv", "report.json", "geometry/outer.dat"})
     EXPECT_TRUE(fs::exists(dir / f)) << f;
+  // The CGNS solution reads back with the mesh's cells, markers and the state.
+  const MeshData cgns = read_mesh_file(dir / "solution.cgns");
+  EXPECT_EQ(cgns.mesh.num_cells(), mesh.num_cells());
+  EXPECT_EQ(cgns.mesh.markers, mesh.markers);
+  const CellField* rho = cgns.find_field("rho");
+  ASSERT_NE(rho, nullptr);
+  ASSERT_EQ(rho->values.size(), state.size());
+  EXPECT_DOUBLE_EQ(rho->values[7], 1.0);
   EXPECT_EQ(listed["transfer_residual_orders"].get<double>(), 1.25);
   EXPECT_EQ(listed["surface_spacing"]["pieces"], 4);
   std::ifstream in(dir / "report.json");

@@ -41,7 +41,7 @@ for a in -1.00 +0.00 +1.00; do
     test -s "$tmp/j1/alpha_$a/$f" || fail "no alpha_$a/$f"
   done
 done
-grep -q "^alpha +1.00: converged; .* from alpha +0.00; .*\[2 of 3\]" "$tmp/j1.out" || fail "no angle line: $(cat "$tmp/j1.out")"
+grep -Eq "^alpha \+1.00: converged; .* from alpha \+0.00; .*\[2 of 3, [0-9.]+ (s|min) left\]$" "$tmp/j1.out" || fail "no angle line: $(cat "$tmp/j1.out")"
 tail -n 1 "$tmp/j1.out" | grep -q "^hymesh polar: 3 angles, 3 converged, 0 not converged, 0 failed" ||
   fail "no closing line: $(cat "$tmp/j1.out")"
 timeout 120 "$HYMESH" polar "$tmp/naca.toml" --alpha -1:1:1 -o "$tmp/j2" -j 2 --no-plots -q

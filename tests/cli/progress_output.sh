@@ -2,7 +2,9 @@
 # Progress when stdout is a file: hymesh solve prints its header, plain iteration lines (no
 # carriage returns) and always the closing line; hymesh mesh one line per stage; hymesh adapt a
 # line per cycle stage, the cycle's line and the closing line. --quiet leaves stdout empty while
-# errors and the not-converged message still reach stderr.
+# errors and the not-converged message still reach stderr. On a terminal (script(1)) the solve's
+# updating line carries the time left; the adaptation loop's stage lines after its first cycle
+# carry the cycles done and the time left.
 set -euo pipefail
 HYMESH="$1"
 SRC="$2"
@@ -59,4 +61,20 @@ rc=0
 test $rc -eq 0 -o $rc -eq 3 || fail "adapt --quiet: exit $rc"
 test ! -s "$tmp/adapt_quiet.out" || fail "adapt --quiet printed: $(cat "$tmp/adapt_quiet.out")"
 test -s "$tmp/adapt_quiet/report.json" || fail "adapt --quiet wrote no report"
+# On a terminal: one line rewritten in place, with the time left once the residual's rate of fall
+# is known (a coarse O-grid solve of about a second).
+sed -e 's/^points_per_side = .*/points_per_side = 48/' -e 's/^radial_cells = .*/radial_cells = 32/' \
+  -e 's/^farfield_radius = .*/farfield_radius = 20.0/' "$SRC/cases/naca0012/flow_m05.toml" > "$tmp/naca.toml"
+script -qec "'$HYMESH' solve '$tmp/naca.toml' -o '$tmp/tty' --threads 1 --no-plots" /dev/null > "$tmp/tty.out"
+tr '\r' '\n' < "$tmp/tty.out" | grep -Eq "^iter +[0-9]+  residual .*  CD [0-9.]+  [0-9.]+ (s|min) left" ||
+  fail "terminal: no iteration line with the time left: $(tr '\r' '\n' < "$tmp/tty.out")"
+
+# Two cycles: the second cycle's stages say how many are done and the time left.
+cp -r "$SRC/cases/ramp30" "$tmp/ramp"
+sed -i -e 's/^complexities = .*/complexities = [400]/' -e 's/^h_min = .*/h_min = 1.0e-2/' "$tmp/ramp/case.toml"
+rc=0
+"$HYMESH" adapt "$tmp/ramp" -o "$tmp/adapt2" --cycles 2 --threads 1 --no-pictures > "$tmp/adapt2.out" 2>&1 || rc=$?
+test $rc -eq 0 || fail "adapt 2 cycles: exit $rc: $(cat "$tmp/adapt2.out")"
+grep -Eq "^cycle 1: solving  \(1 of at most 2 cycles done, [0-9.]+ (s|min) left\)$" "$tmp/adapt2.out" ||
+  fail "adapt: no time left on cycle 1: $(cat "$tmp/adapt2.out")"
 echo ok

@@ -118,6 +118,10 @@ struct AdaptCallbacks {
   std::function<void(const CycleRecord& record)> progress;
 };
 
+// The cycles the loop runs unless the forces settle first: max_cycles, at most one more than the
+// complexities.
+int planned_cycles(const AdaptOptions& options);
+
 struct AdaptResult {
   std::vector<CycleRecord> cycles;
   std::string stop_reason;  // "schedule", "max_cycles" or "forces settled"

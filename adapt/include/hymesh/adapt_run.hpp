@@ -39,7 +39,8 @@ struct AdaptRunOptions {
   // the same case, as `hymesh polar --adapt` passes it); empty: the free stream. Of another size
   // than the mesh: a logic_error.
   std::vector<Conserved> initial_state;
-  // Called on every rank after each cycle's solve, with its record and solution; may be empty.
+  // Called on every rank after each cycle (its files written), with its record and solution; may
+  // be empty.
   std::function<void(const CycleRecord& record, std::span<const Conserved> state)> on_cycle;
 };
 
