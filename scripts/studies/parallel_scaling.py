@@ -27,6 +27,8 @@ import re
 import subprocess
 import sys
 
+from doc_marks import write_between_marks
+
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 ENV = dict(os.environ, OMP_NUM_THREADS="1", OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
 
@@ -164,15 +166,7 @@ def model(args, results):
 
 
 def write_docs(tables):
-    doc = ROOT / "docs/parallel.md"
-    s = doc.read_text()
-    for name, text in tables.items():
-        a, b = f"<!-- parallel {name} begin -->", f"<!-- parallel {name} end -->"
-        if a not in s or b not in s:
-            print(f"{doc}: no {a} ... {b} marks; table not written there", file=sys.stderr)
-            continue
-        s = s[: s.index(a) + len(a)] + "\n" + text + "\n" + s[s.index(b):]
-    doc.write_text(s)
+    write_between_marks(ROOT / "docs/parallel.md", "parallel", tables)
 
 
 def main():
