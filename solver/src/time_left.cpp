@@ -35,10 +35,10 @@ std::optional<double> items_time_left(std::size_t done, std::size_t total, doubl
   if (done > total) throw InputError("time left", fmt::format("{} items done of {}", done, total));
   if (workers < 1) throw InputError("time left", "at least one worker");
   if (done == 0) return std::nullopt;
+  // The whole work at the rate so far, less the time spent: with several workers the items under
+  // way are partly done.
   const double per_item = elapsed_s * workers / static_cast<double>(done);
-  const auto left = static_cast<double>(total - done);
-  // The last items cannot share more workers than there are items.
-  return per_item * left / std::min<double>(workers, std::max(1.0, left));
+  return std::max(0.0, per_item * static_cast<double>(total) / workers - elapsed_s);
 }
 
 std::string time_left_text(std::optional<double> seconds) {

@@ -50,8 +50,10 @@ TEST(TimeLeft, ItemsLeft) {
   EXPECT_NEAR(*items_time_left(2, 10, 20.0), 80.0, 1e-12);
   // Two workers: 4 done in 20 s means 10 s each; 6 left over 2 workers, 30 s.
   EXPECT_NEAR(*items_time_left(4, 10, 20.0, 2), 30.0, 1e-12);
-  // One left on two workers: one item's time.
-  EXPECT_NEAR(*items_time_left(9, 10, 45.0, 2), 10.0, 1e-12);
+  // One left on two workers, started while the ninth ran: half an item's time.
+  EXPECT_NEAR(*items_time_left(9, 10, 45.0, 2), 5.0, 1e-12);
+  // One of two done on two workers: the other is half done.
+  EXPECT_NEAR(*items_time_left(1, 2, 9.0, 2), 9.0, 1e-12);
   EXPECT_NEAR(*items_time_left(10, 10, 45.0, 2), 0.0, 1e-12);
   EXPECT_THROW(items_time_left(11, 10, 1.0), InputError);
   EXPECT_THROW(items_time_left(1, 10, 1.0, 0), InputError);

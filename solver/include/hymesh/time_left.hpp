@@ -6,7 +6,7 @@
 // recent time per iteration, and bounded by the iteration limit. Newton-Krylov's fall steepens
 // as it converges, so the estimate errs long near the end; a residual that is not falling gives
 // the limit's bound. Work of like items (an adaptation loop's cycles, a polar's angles): the
-// items left times the mean time of those done, shared among the workers running them.
+// whole work at the mean rate of the items done over the workers, less the time spent.
 #include <cstddef>
 #include <optional>
 #include <string>
@@ -33,7 +33,8 @@ class SolveTimeLeft {
   std::vector<Sample> recent_;
 };
 
-// (total - done) items at the mean time of the done ones, over `workers` running at once; none
+// The time of all `total` items at the mean rate of the done ones over `workers` running at once,
+// less the time spent (for one worker: the items left at the mean time of those done); none
 // before the first is done. InputError for done > total or workers < 1.
 std::optional<double> items_time_left(std::size_t done, std::size_t total, double elapsed_s, int workers = 1);
 
