@@ -79,7 +79,7 @@ test $rc -ne 0 -a $rc -ne 124 || { echo "6 ranks on 4 cells: exit $rc"; cat "$tm
 grep -q "6 ranks for a mesh of 4 cells" "$tmp/tiny.log" || { echo "no clear message"; cat "$tmp/tiny.log"; exit 1; }
 test ! -e "$tmp/tiny/report.json" || { echo "a report was written"; exit 1; }
 
-# Commands other than solve and adapt refuse several ranks instead of running once per rank.
+# Commands other than solve, adapt and polar refuse several ranks instead of running once per rank.
 set +e
 timeout 60 mpirun -np 2 "$HYMESH" mesh "$SRC/cases/naca0012" -o "$tmp/mesh2" > "$tmp/mesh2.log" 2>&1
 rc=$?
