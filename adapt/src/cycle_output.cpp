@@ -54,15 +54,6 @@ void write_solution_files(const fs::path& dir, const CycleData& d) {
   write_mesh_file(dir / "solution.vtu", data);
 }
 
-void write_wall_cp(const fs::path& path, const CycleSolution& s) {
-  write_file_atomically(path, [&](std::ostream& os) {
-    os << "marker,face,x,y,cp\n";
-    for (const WallPoint& w : s.solve.wall_cp)
-      os << fmt::format("{},{},{:.10g},{:.10g},{:.10g}\n", s.geometry.markers[w.marker], w.face,
-                        w.x.x, w.x.y, w.cp);
-  });
-}
-
 // The loops the mesher took from memory: those a refinement split.
 void write_cycle_geometry(const fs::path& dir, const Case& c) {
   for (const CaseBody& b : c.bodies)
@@ -122,7 +113,7 @@ nlohmann::json write_cycle_files(const fs::path& out, const CycleData& d, const 
   write_cycle_mesh(dir / "mesh.h5", d.mesh, r.cycle);
   write_solution_files(dir, d);
   if (!d.metric.empty()) write_metric_file(dir / "metric.h5", d);
-  write_wall_cp(dir / "wall_cp.csv", s);
+  write_wall_cp_csv(dir / "wall_cp.csv", s.geometry, s.solve.wall_cp);
   write_residual_csv(dir / "residual.csv", s.solve.history);
   write_cycle_geometry(dir / "geometry", d.geometry);
   nlohmann::json listed = {{"transfer_residual_orders", s.transfer_orders},

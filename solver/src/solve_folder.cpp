@@ -61,6 +61,14 @@ MeshData solution_file_data(const Mesh& mesh, std::span<const Conserved> state, 
   return d;
 }
 
+void write_wall_cp_csv(const fs::path& path, const FvGeometry& g, std::span<const WallPoint> wall_cp) {
+  write_file_atomically(path, [&](std::ostream& os) {
+    os << "marker,face,x,y,cp\n";
+    for (const WallPoint& w : wall_cp)
+      os << fmt::format("{},{},{:.10g},{:.10g},{:.10g}\n", g.markers[w.marker], w.face, w.x.x, w.x.y, w.cp);
+  });
+}
+
 nlohmann::json solve_report_json(const FlowConfig& flow, const FvGeometry& g, const SolveResult& r,
                                  const SolveFolderInfo& info) {
   nlohmann::json j;
@@ -105,11 +113,7 @@ void write_solve_folder(const fs::path& out, const FlowConfig& flow, const Mesh&
   write_mesh_file(out / "solution.cgns", solution);
   write_mesh_file(out / "solution.h5", solution);
   write_mesh_file(out / "solution.vtu", solution);
-  write_file_atomically(out / "wall_cp.csv", [&](std::ostream& os) {
-    os << "marker,face,x,y,cp\n";
-    for (const WallPoint& w : r.wall_cp)
-      os << fmt::format("{},{},{:.10g},{:.10g},{:.10g}\n", g.markers[w.marker], w.face, w.x.x, w.x.y, w.cp);
-  });
+  write_wall_cp_csv(out / "wall_cp.csv", g, r.wall_cp);
   write_file_atomically(out / "residual.csv", [&](std::ostream& os) { write_iteration_history(os, r.history); });
   const nlohmann::json j = solve_report_json(flow, g, r, info);
   write_file_atomically(out / "report.json", [&](std::ostream& os) { os << j.dump(2) << "\n"; });

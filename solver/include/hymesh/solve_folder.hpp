@@ -32,6 +32,9 @@ struct SolveFolderInfo {
 MeshData solution_file_data(const Mesh& mesh, std::span<const Conserved> state, const FlowConfig& flow,
                             const std::string& program, int iterations, const Forces& forces);
 
+// wall_cp.csv: marker, face, x, y, cp of every slip-wall face midpoint.
+void write_wall_cp_csv(const std::filesystem::path& path, const FvGeometry& g, std::span<const WallPoint> wall_cp);
+
 // report.json of a solve on `g`.
 nlohmann::json solve_report_json(const FlowConfig& flow, const FvGeometry& g, const SolveResult& r,
                                  const SolveFolderInfo& info);
