@@ -40,6 +40,7 @@ struct PolarArgs {
   int threads = 0;
   bool plots = true;
   bool quiet = false;
+  bool replot = false;
 };
 
 std::vector<CaseOverride> overrides(const PolarArgs& a) {
@@ -82,6 +83,13 @@ void conclude(const std::vector<PolarPoint>& points, const fs::path& out, double
                                         "drop)", unconverged));
 }
 
+// --replot: DIR/polar.json's angles drawn again (and its csv and json rewritten), nothing solved.
+void replot(const PolarArgs& a, Progress& progress) {
+  const PolarFile f = read_polar_file(fs::path(a.out) / "polar.json");
+  write_polar_files(a.out, f.points, f.title, f.settings);
+  conclude(f.points, a.out, f.settings.value("time_s", 0.0), progress);
+}
+
 void run_polar(const PolarArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
   const bool root = world_rank() == 0;
@@ -101,6 +109,7 @@ void run_polar(const PolarArgs& a) {
   if (a.jobs > 1) omp_set_num_threads(1);
   const int threads = omp_get_max_threads();
   Progress progress(root ? progress_mode(a.quiet) : ProgressMode::quiet);
+  if (a.replot) return replot(a, progress);
 
   PolarRun run;
   run.out = a.out;
@@ -170,6 +179,7 @@ void register_polar(CLI::App& app) {
   cmd->add_option("--cycles", a->cycles, "with --adapt: at most this many cycles per angle ([adapt] cycles)");
   cmd->add_flag("!--no-plots", a->plots, "skip each angle's PNGs (the polar's own are drawn)");
   cmd->add_flag("-q,--quiet", a->quiet, "print nothing on stdout; errors still go to stderr");
+  cmd->add_flag("--replot", a->replot, "solve nothing: draw DIR/polar.json's angles again (csv, json, PNGs)");
   cmd->callback([a] { run_polar(*a); });
 }
 

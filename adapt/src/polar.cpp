@@ -1,12 +1,14 @@
 #include "hymesh/polar.hpp"
 
 #include <chrono>
+#include <fstream>
 #include <fmt/format.h>
 
 #include "hymesh/adapt_run.hpp"
 #include "hymesh/atomic_file.hpp"
 #include "hymesh/cycle_solve.hpp"
 #include "hymesh/distributed.hpp"
+#include "hymesh/error.hpp"
 #include "hymesh/solve_folder.hpp"
 #include "hymesh/xy_plot.hpp"
 
@@ -144,13 +146,16 @@ std::vector<PolarPoint> run_adapt_polar(const AdaptCase& c, const CyclePlan& pla
 
 namespace {
 
-// The solved angles as a curve and the unconverged ones again as points, so they stand out.
+// The converged angles as a curve with its points; the unconverged ones as points alone, off the
+// curve: their forces are where the iteration stopped, not a solution.
 std::vector<XySeries> polar_series(std::span<const PolarPoint> points, double PolarPoint::*x, double PolarPoint::*y) {
-  XySeries all{"", {}, {}, false}, marks{"solved", {}, {}, true}, open{"not converged", {}, {}, true};
+  XySeries all{"", {}, {}, false}, marks{"converged", {}, {}, true}, open{"not converged", {}, {}, true};
   for (const PolarPoint& p : points) {
     if (p.failed) continue;
-    all.x.push_back(p.*x);
-    all.y.push_back(p.*y);
+    if (p.converged) {
+      all.x.push_back(p.*x);
+      all.y.push_back(p.*y);
+    }
     XySeries& s = p.converged ? marks : open;
     s.x.push_back(p.*x);
     s.y.push_back(p.*y);
@@ -202,6 +207,21 @@ void write_polar_files(const fs::path& out, std::span<const PolarPoint> points, 
   j["failed"] = failed;
   write_file_atomically(out / "polar.json", [&](std::ostream& os) { os << j.dump(2) << "\n"; });
   write_polar_plots(out, points, title);
+}
+
+PolarFile read_polar_file(const fs::path& polar_json) {
+  std::ifstream in(polar_json);
+  if (!in) throw InputError(polar_json.string(), "cannot open the polar's file");
+  try {
+    PolarFile f;
+    f.settings = nlohmann::json::parse(in);
+    for (const nlohmann::json& a : f.settings.at("angles")) f.points.push_back(polar_point_from_json(a));
+    f.title = f.settings.at("title").get<std::string>();
+    for (const char* k : {"angles", "title", "count", "converged", "failed"}) f.settings.erase(k);
+    return f;
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(polar_json.string(), fmt::format("not a polar.json of hymesh polar: {}", e.what()));
+  }
 }
 
 }  // namespace hymesh

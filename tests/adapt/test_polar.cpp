@@ -10,6 +10,7 @@
 #include <sstream>
 #include <unistd.h>
 
+#include "hymesh/error.hpp"
 #include "hymesh/io.hpp"
 #include "hymesh/polar.hpp"
 #include "png_image.hpp"
@@ -94,6 +95,14 @@ TEST(Polar, SolvesWarmStartConvergeAndWriteTheirFiles) {
   EXPECT_EQ(j.at("converged").get<int>(), 5);
   EXPECT_EQ(j.at("angles").size(), 5u);
   EXPECT_DOUBLE_EQ(j.at("angles")[3].at("cl").get<double>(), one[3].cl);
+  const PolarFile back = read_polar_file(run.out / "polar.json");
+  ASSERT_EQ(back.points.size(), 5u);
+  EXPECT_EQ(back.points[3].cl, one[3].cl);
+  EXPECT_EQ(back.points[0].warm_from, one[0].warm_from);
+  EXPECT_EQ(back.title, "test");
+  EXPECT_EQ(back.settings.at("mach").get<double>(), flow.mach);
+  EXPECT_FALSE(back.settings.contains("angles"));
+  EXPECT_THROW(read_polar_file(run.out / "alpha_+1.00" / "report.json"), InputError);
   for (const char* png : {"polar_cl.png", "polar_drag.png", "polar_cm.png"}) {
     const RgbImage img = read_png(run.out / png);
     EXPECT_GT(img.width, 100) << png;

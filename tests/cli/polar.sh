@@ -44,6 +44,12 @@ done
 grep -Eq "^alpha \+1.00: converged; .* from alpha \+0.00; .*\[2 of 3, [0-9.]+ (s|min) left\]$" "$tmp/j1.out" || fail "no angle line: $(cat "$tmp/j1.out")"
 tail -n 1 "$tmp/j1.out" | grep -q "^hymesh polar: 3 angles, 3 converged, 0 not converged, 0 failed" ||
   fail "no closing line: $(cat "$tmp/j1.out")"
+# --replot draws the polar again from its polar.json: the same table, new pictures.
+cp "$tmp/j1/polar.csv" "$tmp/j1.csv"
+rm "$tmp/j1/polar_cl.png"
+timeout 60 "$HYMESH" polar "$tmp/naca.toml" --alpha -1:1:1 -o "$tmp/j1" --replot -q
+cmp -s "$tmp/j1.csv" "$tmp/j1/polar.csv" || fail "--replot changed polar.csv"
+test -s "$tmp/j1/polar_cl.png" || fail "--replot drew no polar_cl.png"
 timeout 120 "$HYMESH" polar "$tmp/naca.toml" --alpha -1:1:1 -o "$tmp/j2" -j 2 --no-plots -q
 timeout 300 mpirun --oversubscribe -np 2 "$HYMESH" polar "$tmp/naca.toml" --alpha -1:1:1 -o "$tmp/mpi" --threads 1 \
   --no-plots > "$tmp/mpi.out"

@@ -66,4 +66,13 @@ std::vector<PolarPoint> run_adapt_polar(const AdaptCase& c, const CyclePlan& pla
 void write_polar_files(const std::filesystem::path& out, std::span<const PolarPoint> points,
                        const std::string& title, const nlohmann::json& settings);
 
+// The points, title and settings of a polar.json; InputError naming the file when it cannot be
+// read as one.
+struct PolarFile {
+  std::vector<PolarPoint> points;
+  std::string title;
+  nlohmann::json settings;
+};
+PolarFile read_polar_file(const std::filesystem::path& polar_json);
+
 }  // namespace hymesh
