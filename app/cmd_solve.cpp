@@ -21,13 +21,13 @@
 #include <stdexcept>
 
 #include "commands.hpp"
+#include "flow_mesh.hpp"
 #include "progress.hpp"
 #include "hymesh/output_folder.hpp"
 #include "hymesh/distributed.hpp"
 #include "hymesh/error.hpp"
 #include "hymesh/flow_config.hpp"
 #include "hymesh/io.hpp"
-#include "hymesh/mesh_case.hpp"
 #include "hymesh/solve_run.hpp"
 #include "hymesh/steady_solver.hpp"
 
@@ -46,20 +46,6 @@ struct SolveArgs {
   bool quiet = false;
 };
 
-// Under mpirun, rank 0 reads or makes the mesh and sends it to the others.
-Mesh mesh_on_ranks(const SolveArgs& a, const FlowConfig& cfg, Progress& progress, std::string& source) {
-  Mesh mesh;
-  if (world_rank() == 0) {
-    MeshCaseOptions mo;
-    mo.pictures = a.plots;
-    mo.on_stage = [&](std::string_view s) { progress.update(s, true); };
-    mo.on_line = [&](std::string_view l) { progress.line(l); };
-    mesh = solve_mesh(a.case_path, cfg, a.mesh, a.out, mo, source);
-  }
-  broadcast_mesh(mesh);
-  return mesh;
-}
-
 void run_solve_command(const SolveArgs& a) {
   // Under mpirun, rank 0 alone prints and writes; every rank solves its part.
   const bool root = world_rank() == 0;
@@ -72,7 +58,7 @@ void run_solve_command(const SolveArgs& a) {
   o.out = a.out;
   o.restart = a.restart;
   o.plots = a.plots;
-  const Mesh mesh = mesh_on_ranks(a, cfg, progress, o.mesh_source);
+  const Mesh mesh = flow_mesh({a.case_path, a.mesh, a.out, a.plots, "hymesh solve"}, cfg, progress, o.mesh_source);
   // The closing line is a line whether or not stdout is a terminal: a redirected run's log ends
   // with its outcome.
   o.on_line = [&](std::string_view l) { progress.line(l); };

@@ -140,6 +140,10 @@ void check_start(const AdaptStart& start) {
 
 }  // namespace
 
+int planned_cycles(const AdaptOptions& options) {
+  return std::min<int>(options.max_cycles, static_cast<int>(options.complexities.size()) + 1);
+}
+
 AdaptResult run_adaptation(const AdaptOptions& options, const AdaptCallbacks& cb, const AdaptStart* start) {
   check_schedule_not_empty(options.complexities.size(), "adapt");
   for (double n : options.complexities) check_complexity(n, "adapt");
@@ -150,8 +154,7 @@ AdaptResult run_adaptation(const AdaptOptions& options, const AdaptCallbacks& cb
   std::vector<Conserved> previous_state;
   std::vector<MetricSource> sources;
   std::vector<Metric> previous_metric;
-  const int cycles = std::min<int>(options.max_cycles,
-                                   static_cast<int>(options.complexities.size()) + 1);
+  const int cycles = planned_cycles(options);
   result.stop_reason = cycles == options.max_cycles ? "max_cycles" : "schedule";
   int first = 0;
   if (start) {

@@ -93,6 +93,12 @@ AdaptCallbacks callbacks(RunState& s) {
   };
   cb.solve = [&s](int cycle, const Mesh& mesh, std::vector<Conserved>& state) {
     stage(s.run, cycle, "solving");
+    if (cycle == 0 && !s.run.initial_state.empty()) {
+      if (s.run.initial_state.size() != static_cast<std::size_t>(mesh.num_cells()))
+        throw std::logic_error(fmt::format("cycle 0: an initial state of {} cells for a mesh of {}",
+                                           s.run.initial_state.size(), mesh.num_cells()));
+      state = s.run.initial_state;
+    }
     s.solution = solve_cycle(s.c.flow, mesh, state, s.c.options.goal, cycle);
     if (s.solution.solve.diverged) {
       const fs::path dir = s.root ? write_failed_cycle(s.run.out, cycle, mesh, s.solution.solve) : fs::path();
@@ -104,23 +110,25 @@ AdaptCallbacks callbacks(RunState& s) {
   };
   cb.write_cycle = [&s](const CycleRecord& r, const Mesh& mesh, std::span<const Conserved> state,
                         std::span<const Metric> metric) {
-    if (!s.root) return;
-    stage(s.run, r.cycle, "writing");
-    nlohmann::json extra = nlohmann::json::object();
-    if (auto it = s.surface.find(r.cycle); it != s.surface.end()) extra["surface_spacing"] = it->second;
-    const CycleData d{r, mesh, state, metric, s.solution, s.made.geometry, s.c.flow};
-    // Made whole under DIR/incomplete/ and renamed into place, so that DIR/cycle-K/ is always a
-    // complete cycle (adapt_resume.hpp).
-    const fs::path staging = s.run.out / "incomplete";
-    const std::string name = fmt::format("cycle-{}", r.cycle);
-    fs::remove_all(staging / name);
-    s.listed[r.cycle] = write_cycle_files(staging, d, extra);
-    if (s.run.pictures)
-      write_cycle_pictures(staging / name, s.c.geometry, r.cycle, mesh, state, metric, s.solution.outcome.adjoint);
-    fs::remove_all(s.run.out / name);
-    fs::rename(staging / name, s.run.out / name);
-    std::error_code not_empty;
-    fs::remove(staging, not_empty);
+    if (s.root) {
+      stage(s.run, r.cycle, "writing");
+      nlohmann::json extra = nlohmann::json::object();
+      if (auto it = s.surface.find(r.cycle); it != s.surface.end()) extra["surface_spacing"] = it->second;
+      const CycleData d{r, mesh, state, metric, s.solution, s.made.geometry, s.c.flow};
+      // Made whole under DIR/incomplete/ and renamed into place, so that DIR/cycle-K/ is always a
+      // complete cycle (adapt_resume.hpp).
+      const fs::path staging = s.run.out / "incomplete";
+      const std::string name = fmt::format("cycle-{}", r.cycle);
+      fs::remove_all(staging / name);
+      s.listed[r.cycle] = write_cycle_files(staging, d, extra);
+      if (s.run.pictures)
+        write_cycle_pictures(staging / name, s.c.geometry, r.cycle, mesh, state, metric, s.solution.outcome.adjoint);
+      fs::remove_all(s.run.out / name);
+      fs::rename(staging / name, s.run.out / name);
+      std::error_code not_empty;
+      fs::remove(staging, not_empty);
+    }
+    if (s.run.on_cycle) s.run.on_cycle(r, state);
   };
   cb.progress = [&s](const CycleRecord& r) {
     nlohmann::json entry = cycle_json(r);
@@ -172,10 +180,14 @@ AdaptResult run_adapt_case(AdaptCase c, const AdaptRunOptions& run) {
   return result;
 }
 
-AdaptResult run_adapt_files(const AdaptCaseSource& source, const AdaptRunOptions& run) {
+AdaptCase read_adapt_files(const AdaptCaseSource& source) {
   AdaptCase c = read_adapt_case(source);
   c.geometry = one_loop_per_body(std::move(c.geometry));
-  return run_adapt_case(std::move(c), run);
+  return c;
+}
+
+AdaptResult run_adapt_files(const AdaptCaseSource& source, const AdaptRunOptions& run) {
+  return run_adapt_case(read_adapt_files(source), run);
 }
 
 }  // namespace hymesh

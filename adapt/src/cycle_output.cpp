@@ -12,7 +12,7 @@
 #include "hymesh/io.hpp"
 #include "hymesh/metric_field.hpp"
 #include "hymesh/quality_report.hpp"
-#include "hymesh/solution_output.hpp"
+#include "hymesh/solve_folder.hpp"
 #include "hymesh/uniform_refinement.hpp"
 
 namespace hymesh {
@@ -45,25 +45,13 @@ void write_metric_file(const fs::path& path, const CycleData& d) {
 }
 
 void write_solution_files(const fs::path& dir, const CycleData& d) {
-  MeshData data = solution_mesh_data(d.mesh, d.state);
-  data.metadata = {{"solver", "hymesh adapt"},
-                   {"cycle", std::to_string(d.record.cycle)},
-                   {"mach", fmt::format("{}", d.flow.mach)},
-                   {"alpha_deg", fmt::format("{}", d.flow.alpha_deg)},
-                   {"iterations", fmt::format("{}", d.record.iterations)},
-                   {"cl", fmt::format("{:.10g}", d.record.cl)},
-                   {"cd", fmt::format("{:.10g}", d.record.cd)}};
+  const Forces forces{d.record.cl, d.record.cd, d.record.cm};
+  MeshData data = solution_file_data(d.mesh, d.state, d.flow, "hymesh adapt", d.record.iterations, forces);
+  data.metadata.emplace_back("cycle", std::to_string(d.record.cycle));
+  // CGNS first, as `hymesh solve` writes it: the writer that can refuse a mesh.
+  write_mesh_file(dir / "solution.cgns", data);
   write_mesh_file(dir / "solution.h5", data);
   write_mesh_file(dir / "solution.vtu", data);
-}
-
-void write_wall_cp(const fs::path& path, const CycleSolution& s) {
-  write_file_atomically(path, [&](std::ostream& os) {
-    os << "marker,face,x,y,cp\n";
-    for (const WallPoint& w : s.solve.wall_cp)
-      os << fmt::format("{},{},{:.10g},{:.10g},{:.10g}\n", s.geometry.markers[w.marker], w.face,
-                        w.x.x, w.x.y, w.cp);
-  });
 }
 
 // The loops the mesher took from memory: those a refinement split.
@@ -125,7 +113,7 @@ nlohmann::json write_cycle_files(const fs::path& out, const CycleData& d, const 
   write_cycle_mesh(dir / "mesh.h5", d.mesh, r.cycle);
   write_solution_files(dir, d);
   if (!d.metric.empty()) write_metric_file(dir / "metric.h5", d);
-  write_wall_cp(dir / "wall_cp.csv", s);
+  write_wall_cp_csv(dir / "wall_cp.csv", s.geometry, s.solve.wall_cp);
   write_residual_csv(dir / "residual.csv", s.solve.history);
   write_cycle_geometry(dir / "geometry", d.geometry);
   nlohmann::json listed = {{"transfer_residual_orders", s.transfer_orders},

@@ -245,7 +245,7 @@ MeshedCase mesh_case(Case c, const fs::path& dir, const MeshCaseOptions& options
 }
 
 Mesh solve_mesh(const fs::path& case_path, const FlowConfig& flow, const fs::path& mesh_path, const fs::path& dir,
-                MeshCaseOptions options, std::string& source) {
+                MeshCaseOptions options, std::string& source, std::string_view command) {
   if (!mesh_path.empty()) {
     source = mesh_path.string();
     return read_mesh_file(mesh_path).mesh;
@@ -255,9 +255,9 @@ Mesh solve_mesh(const fs::path& case_path, const FlowConfig& flow, const fs::pat
     return generate_flow_mesh(*flow.mesh);
   }
   if (options.on_line)
-    options.on_line(fmt::format("hymesh solve: no --mesh and no [flow.mesh]: meshing the case first, as `hymesh mesh` "
+    options.on_line(fmt::format("{}: no --mesh and no [flow.mesh]: meshing the case first, as `hymesh mesh` "
                                 "does, into {}",
-                                dir.string()));
+                                command, dir.string()));
   options.report_name = "mesh_report.json";  // report.json is the solve's
   try {
     MeshedCase m = mesh_case(case_path, dir, options);

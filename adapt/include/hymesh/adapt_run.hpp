@@ -19,7 +19,9 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <span>
 #include <string_view>
+#include <vector>
 
 #include "hymesh/adapt_case.hpp"
 #include "hymesh/adapt_loop.hpp"
@@ -39,6 +41,13 @@ struct AdaptRunOptions {
   std::function<void(const std::string& line)> on_line;
   // Called as a cycle's stage starts ("meshing", "solving", "writing"), for progress; may be empty.
   std::function<void(int cycle, std::string_view stage)> on_stage;
+  // Cycle 0's initial state, one per cell of its mesh (a neighbouring angle's cycle-0 solution on
+  // the same case, as `hymesh polar --adapt` passes it); empty: the free stream. Of another size
+  // than the mesh: a logic_error.
+  std::vector<Conserved> initial_state;
+  // Called on every rank after each cycle (its files written), with its record and solution; may
+  // be empty.
+  std::function<void(const CycleRecord& record, std::span<const Conserved> state)> on_cycle;
 };
 
 // The schedule of the uniform sequence: one cycle per level, no early stop, the complexities
@@ -50,9 +59,10 @@ AdaptOptions uniform_schedule(AdaptOptions options, std::size_t levels);
 // DIR/cycle-K-failed/. NotConvergedError (after the report is written) when a cycle's solve did
 // not converge.
 AdaptResult run_adapt_case(AdaptCase c, const AdaptRunOptions& run);
-// The run `hymesh adapt` makes of a case's files: read_adapt_case, each loop of a several-loop
-// body file as a body of its own (one_loop_per_body: the loop refines one loop per body), then
-// run_adapt_case.
+// The case `hymesh adapt` runs from a case's files: read_adapt_case, each loop of a several-loop
+// body file as a body of its own (one_loop_per_body: the loop refines one loop per body).
+AdaptCase read_adapt_files(const AdaptCaseSource& source);
+// run_adapt_case of read_adapt_files.
 AdaptResult run_adapt_files(const AdaptCaseSource& source, const AdaptRunOptions& run);
 
 }  // namespace hymesh

@@ -54,9 +54,9 @@ MeshedCase mesh_case(Case c, const std::filesystem::path& dir, const MeshCaseOpt
 // The mesh `hymesh solve` solves on: the file `mesh_path` when given, else the case's [flow.mesh],
 // else the case at `case_path` meshed by mesh_case into `dir` (its report as mesh_report.json,
 // options.on_line told first). `source` names the mesh for the solve's report. An InputError of
-// the meshing is given again naming the flow file.
+// the meshing is given again naming the flow file; `command` begins the line that says so.
 Mesh solve_mesh(const std::filesystem::path& case_path, const FlowConfig& flow,
                 const std::filesystem::path& mesh_path, const std::filesystem::path& dir,
-                MeshCaseOptions options, std::string& source);
+                MeshCaseOptions options, std::string& source, std::string_view command = "hymesh solve");
 
 }  // namespace hymesh
