@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Meshes a circle body of N segments with viscous layers (first height 1e-4, the far field a
 circle of 20 radii) for each --points N with `hymesh mesh` on one thread, and writes the table of
-docs/mesher.md between its <!-- large begin/end --> marks and tests/bench/baselines/large_input.json:
+docs/mesher.md between its <!-- large circles begin/end --> marks and tests/bench/baselines/large_input.json:
 cells, the meshing stages' time and the whole process's (checks, HDF5 and the picture included),
 the time per output cell, the peak resident memory (the report's and /usr/bin/time's), bytes per
 cell, and the memory estimate the pipeline makes before the stitch (pipeline.hpp, MemoryEstimate).
@@ -15,8 +15,9 @@ import os
 import pathlib
 import re
 import subprocess
-import sys
 import time
+
+from doc_marks import write_between_marks
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 
@@ -87,16 +88,6 @@ def table(rows):
     return "\n".join(head + body)
 
 
-def write_docs(text):
-    doc = ROOT / "docs/mesher.md"
-    s = doc.read_text()
-    a, b = "<!-- large begin -->", "<!-- large end -->"
-    if a not in s or b not in s:
-        print(f"{doc}: no {a} ... {b} marks; table not written", file=sys.stderr)
-        return
-    doc.write_text(s[: s.index(a) + len(a)] + "\n" + text + "\n" + s[s.index(b):])
-
-
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("work", type=pathlib.Path)
@@ -113,7 +104,7 @@ def main():
     text = table(rows)
     print(text)
     if not args.no_docs:
-        write_docs(text)
+        write_between_marks(ROOT / "docs/mesher.md", "large", {"circles": text})
         out = ROOT / "tests/bench/baselines/large_input.json"
         json.dump({"command": "scripts/studies/large_input.py WORK", "threads": 1, "rows": rows}, open(out, "w"),
                   indent=1)
