@@ -2,7 +2,7 @@
 
 #include <fmt/format.h>
 #include <fstream>
-#include <regex>
+#include <cctype>
 #include <string>
 
 #include "hymesh/adapt_report.hpp"
@@ -99,17 +99,29 @@ std::optional<ResumePoint> read_resume_point(const fs::path& out, const nlohmann
   return p;
 }
 
+namespace {
+
+// K of a folder named cycle-K or cycle-K-failed (K of at most 6 digits); -1 for any other name.
+int cycle_of_folder(const std::string& name) {
+  const std::string prefix = "cycle-";
+  if (!name.starts_with(prefix)) return -1;
+  std::size_t end = prefix.size();
+  while (end < name.size() && end - prefix.size() < 7 && std::isdigit(static_cast<unsigned char>(name[end]))) ++end;
+  const std::size_t digits = end - prefix.size();
+  if (digits == 0 || digits > 6) return -1;
+  const std::string rest = name.substr(end);
+  if (!rest.empty() && rest != "-failed") return -1;
+  return std::stoi(name.substr(prefix.size(), digits));
+}
+
+}  // namespace
+
 void remove_incomplete_cycles(const fs::path& out, int complete) {
   fs::remove_all(out / "incomplete");
   if (!fs::is_directory(out)) return;
-  static const std::regex cycle_folder(R"(cycle-(\d{1,6})(-failed)?)");
   std::vector<fs::path> stale;
-  for (const fs::directory_entry& e : fs::directory_iterator(out)) {
-    std::smatch m;
-    const std::string name = e.path().filename().string();
-    if (e.is_directory() && std::regex_match(name, m, cycle_folder) && std::stoi(m[1].str()) >= complete)
-      stale.push_back(e.path());
-  }
+  for (const fs::directory_entry& e : fs::directory_iterator(out))
+    if (e.is_directory() && cycle_of_folder(e.path().filename().string()) >= complete) stale.push_back(e.path());
   for (const fs::path& p : stale) fs::remove_all(p);
 }
 
