@@ -90,7 +90,7 @@ void register_solve(CLI::App& app) {
   cmd->add_option("--iterations", a->settings.iterations, "override the iteration limit");
   cmd->add_option("--tolerance", a->settings.tolerance, "override the residual drop asked for, in orders of magnitude");
   cmd->add_option("--preconditioner", a->settings.preconditioner,
-                  "override the case's preconditioner: ilu, mg (agglomeration multigrid), asm, ...");
+                  "override the case's preconditioner: auto (mg on one process, ilu on ranks), ilu, mg (agglomeration multigrid), asm, ...");
   cmd->add_flag("!--no-plots", a->plots, "skip the PNG plots (and, when the case is meshed first, its pictures)");
   cmd->add_flag("-q,--quiet", a->quiet,
                 "print nothing on stdout (no progress, no closing line); errors still go to stderr");

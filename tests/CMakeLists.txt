@@ -41,7 +41,8 @@ hymesh_test_dir(adapt hymesh_adapt)
 # Those that take more than 20 s also carry the label `slow`, so that `ctest -LE slow` is the quick
 # subset; scripts/test runs every test. solve_triangles solves with two threads, which on a
 # machine whose other core is busy waits most of its 45 s (3 s with the cores free).
-set(slow_cli_tests adapt_resume adapt_surface_spacing mpi_solve paraview_client solve_triangles)
+set(slow_cli_tests adapt_resume adapt_surface_spacing mpi_solve paraview_client solve_step_triangles
+    solve_triangles)
 file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
 foreach(script ${cli_tests})
   get_filename_component(name ${script} NAME_WE)

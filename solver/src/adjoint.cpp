@@ -87,7 +87,7 @@ AdjointResult solve_adjoint(const EulerProblem& problem, std::span<const Conserv
     result.drop_orders = opt.drop_orders;
     return result;
   }
-  KrylovOptions ko = opt.krylov;
+  KrylovOptions ko = resolved_krylov_options(opt.krylov, false);
   ko.relative_tolerance = std::pow(10.0, -opt.drop_orders);
   KrylovSolver ksp(P, ko, preconditioner_levels(g, ko.preconditioner));
   ksp.set_matrix(P);

@@ -105,14 +105,16 @@ FlowConfig parse_flow_config(const std::string& text, const std::filesystem::pat
   c.solver.residual_drop_orders = r.positive(*flow, "tolerance", 10.0);
   c.solver.krylov.relative_tolerance = r.positive(*flow, "linear_tolerance", c.solver.krylov.relative_tolerance);
   c.solver.krylov.max_iterations = r.integer(*flow, "linear_iterations", c.solver.krylov.max_iterations, 1, 100000);
+  // auto: the agglomeration multigrid on one process, ILU over MPI ranks (petsc_krylov.hpp).
+  c.solver.krylov.preconditioner = "auto";
   if (auto s = r.string(*flow, "preconditioner")) {
     // The PETSc preconditioners that take the assembled block matrix as it is; any other PCType
     // can still be chosen through PETSC_OPTIONS (petsc_krylov.hpp).
     // mg is the agglomeration multigrid (agglomeration.hpp).
-    static const std::vector<std::string> known{"ilu", "mg", "asm", "bjacobi", "jacobi", "sor", "lu", "none"};
+    static const std::vector<std::string> known{"auto", "ilu", "mg", "asm", "bjacobi", "jacobi", "sor", "lu", "none"};
     if (std::find(known.begin(), known.end(), *s) == known.end())
       throw InputError(r.at(*flow->get("preconditioner")),
-                       fmt::format("preconditioner '{}': use ilu, mg, asm, bjacobi, jacobi, sor, lu or none", *s));
+                       fmt::format("preconditioner '{}': use auto, ilu, mg, asm, bjacobi, jacobi, sor, lu or none", *s));
     c.solver.krylov.preconditioner = *s;
     // The multigrid's Krylov smoothers need a flexible outer method (petsc_krylov.hpp).
     if (*s == "mg") c.solver.krylov.method = "fgmres";

@@ -72,7 +72,9 @@ class NewtonKrylov {
         s_(conserved_scales(problem.reference)),
         J_(cell_graph_pattern(g_)),
         rows_(distributed_rows(domain)),
-        krylov_(J_, opt.krylov, preconditioner_levels(g_, opt.krylov.preconditioner, g_.area), rows_.get()),
+        krylov_options_(resolved_krylov_options(opt.krylov, domain != nullptr)),
+        krylov_(J_, krylov_options_, preconditioner_levels(g_, krylov_options_.preconditioner, g_.area),
+                rows_.get()),
         pseudo_(opt.pseudo_time) {
     R_.resize(nc_);
     R_trial_.resize(nc_);
@@ -121,6 +123,7 @@ class NewtonKrylov {
   BlockCsr J_;
   std::unique_ptr<DistributedRows> rows_;
   JacobianWorkspace jac_ws_;
+  const KrylovOptions krylov_options_;
   KrylovSolver krylov_;
   PseudoTransientController pseudo_;
   ResidualWorkspace ws_, ws_trial_;
@@ -395,7 +398,7 @@ SolveResult NewtonKrylov::run(std::vector<Conserved>& U, int first_iteration, do
     }
     rec.model_mismatch = mismatch;
     const bool take = bad == kNoCell && pseudo_.acceptable(res, res_trial, mismatch);
-    const bool go_on = pseudo_.update(mismatch, lin.relative_residual / opt_.krylov.relative_tolerance, take);
+    const bool go_on = pseudo_.update(mismatch, lin.relative_residual / krylov_options_.relative_tolerance, take);
     adapt_local_steps(bad == kNoCell);
     if (take) {
       U.swap(U_trial_);

@@ -352,6 +352,14 @@ void KrylovSolver::Impl::setup_multigrid(PC pc, const BlockCsr& pattern) {
   }
 }
 
+KrylovOptions resolved_krylov_options(const KrylovOptions& options, bool distributed) {
+  KrylovOptions o = options;
+  if (o.preconditioner != "auto") return o;
+  o.preconditioner = distributed ? "ilu" : "mg";
+  if (!distributed && o.method == "gmres") o.method = "fgmres";
+  return o;
+}
+
 KrylovSolver::KrylovSolver(const BlockCsr& pattern, const KrylovOptions& options, MultigridLevels multigrid,
                            const DistributedRows* rows)
     : impl_(std::make_unique<Impl>()) {

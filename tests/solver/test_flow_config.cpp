@@ -39,6 +39,8 @@ TEST(FlowConfig, SolverKeysReachTheSolverOptions) {
   EXPECT_EQ(mg.solver.krylov.preconditioner, "mg");
   EXPECT_EQ(mg.solver.krylov.method, "fgmres");  // its Krylov smoothers need a flexible method
   EXPECT_EQ(c.solver.krylov.method, "gmres");
+  const FlowConfig d = parse("mach = 0.5\n");
+  EXPECT_EQ(d.solver.krylov.preconditioner, "auto");  // mg on one process, ilu on ranks
   const FlowConfig e = parse("scheme = \"explicit\"\ncfl = 0.5\n");
   EXPECT_EQ(e.solver.scheme, TimeScheme::explicit_rk);
   EXPECT_DOUBLE_EQ(e.solver.cfl, 0.5);

@@ -182,6 +182,26 @@ TEST(PetscKrylov, MultigridNeedsAFlexibleMethod) {
   EXPECT_NO_THROW(KrylovSolver(A, o, preconditioner_levels(rc->geometry, "mg")));
 }
 
+TEST(PetscKrylov, AutoIsTheMultigridOnOneProcessAndIluOnRanks) {
+  KrylovOptions o;
+  o.preconditioner = "auto";
+  const KrylovOptions one = resolved_krylov_options(o, false);
+  EXPECT_EQ(one.preconditioner, "mg");
+  EXPECT_EQ(one.method, "fgmres");
+  const KrylovOptions ranks = resolved_krylov_options(o, true);
+  EXPECT_EQ(ranks.preconditioner, "ilu");
+  EXPECT_EQ(ranks.method, "gmres");
+  o.method = "gcr";  // a flexible method the caller chose stays
+  EXPECT_EQ(resolved_krylov_options(o, false).method, "gcr");
+  o.preconditioner = "asm";  // a concrete choice is kept, on ranks or not
+  EXPECT_EQ(resolved_krylov_options(o, false).preconditioner, "asm");
+  EXPECT_EQ(resolved_krylov_options(o, true).preconditioner, "asm");
+  // Unresolved, "auto" is no PETSc preconditioner.
+  auto rc = test::ramp_case(8, 4, 1);
+  o.preconditioner = "auto";
+  EXPECT_THROW(KrylovSolver(ramp_matrix(*rc, 1.0), o), InputError);
+}
+
 TEST(PetscKrylov, UnknownMethodsAreInputErrors) {
   auto rc = test::ramp_case(8, 4, 1);
   const BlockCsr A = ramp_matrix(*rc, 1.0);

@@ -33,7 +33,8 @@ struct KrylovOptions {
   double relative_tolerance = 1e-2;    // on the unpreconditioned residual (right preconditioning)
   // A PETSc PCType: ilu, asm, bjacobi, none, ..., or mg: agglomeration multigrid on the cell
   // graph (agglomeration.hpp), V-cycles smoothed by mg_smoothing iterations of GMRES on
-  // ILU(ilu_levels) before and after the coarse correction, LU on the coarsest level.
+  // ILU(ilu_levels) before and after the coarse correction, LU on the coarsest level; or auto
+  // (the cases' default, resolved_krylov_options): mg on one process, ilu over MPI ranks.
   std::string preconditioner = "ilu";
   int ilu_levels = 1;                  // fill levels of ILU(k)
   // Ordering of the ILU factorisation (a PETSc MatOrderingType): how much fill ILU(k) drops
@@ -41,6 +42,12 @@ struct KrylovOptions {
   std::string ordering = "rcm";
   int mg_smoothing = 2;
 };
+
+// The options with preconditioner "auto" made concrete: on one process the multigrid with a
+// flexible outer method (gmres becomes fgmres), whose cost per cell does not grow with the
+// mesh; over MPI ranks (distributed) ilu, the multigrid running on one rank only. Any other
+// preconditioner is returned as it is.
+KrylovOptions resolved_krylov_options(const KrylovOptions& options, bool distributed);
 
 struct KrylovResult {
   int iterations = 0;
