@@ -30,6 +30,7 @@ import matplotlib.pyplot as plt
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import adapt_ramp_shock  # noqa: E402
+from adapt_drag_study import cycles_of  # noqa: E402
 
 
 def run_variant(case, out, name, extra, common="", hymesh="build/app/hymesh", run=True):
@@ -50,19 +51,6 @@ def run_variant(case, out, name, extra, common="", hymesh="build/app/hymesh", ru
     return d
 
 
-def loop_cycles(d):
-    """The cycles of a finished loop (its report.json), else those an interrupted or running loop
-    has finished so far (their folders' report.json)."""
-    if os.path.exists(os.path.join(d, "report.json")):
-        return json.load(open(os.path.join(d, "report.json")))["cycles"]
-    if not os.path.isdir(d):
-        return []
-    return sorted((json.load(open(os.path.join(d, n, "report.json")))
-                   for n in os.listdir(d) if n.startswith("cycle-")
-                   and os.path.exists(os.path.join(d, n, "report.json"))),
-                  key=lambda c: c["cycle"])
-
-
 SHOCK_ARGS = argparse.Namespace(mach=3.0, y_lo=0.15, y_hi=0.7, x_lo=0.6, x_hi=0.95)
 
 
@@ -70,7 +58,7 @@ def variant_rows(d, ramp):
     """One row per cycle: cells, forces, the solve's iterations and convergence, times; on ramp30
     also the shock of adapt_ramp_shock.py."""
     rows = []
-    for c in loop_cycles(d):
+    for c in cycles_of(d):
         row = {k: c[k] for k in ("cycle", "cells", "cl", "cd", "iterations", "converged", "time_s",
                                  "residual_drop_orders")}
         row["solve_s"] = c["stage_time_s"]["solve"]
