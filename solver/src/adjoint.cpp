@@ -70,9 +70,11 @@ AdjointResult solve_adjoint(const EulerProblem& problem, std::span<const Conserv
   std::vector<Conserved> R(static_cast<std::size_t>(nc));
   compute_residual(problem, U, R, ws);
 
-  BlockCsr J = cell_graph_pattern(g);
-  assemble_jacobian(problem, U, {}, J);
-  const BlockCsr T = transpose_blocks(J);
+  const BlockCsr T = [&] {
+    BlockCsr J = cell_graph_pattern(g);
+    assemble_jacobian(problem, U, {}, J);
+    return transpose_blocks(J);
+  }();
   BlockCsr P = T;
   for (Index c = 0; c < nc; ++c) P.blocks[P.diag[c]] += (ws.spectral[c] / opt.cfl) * Block4::Identity();
 
@@ -89,8 +91,7 @@ AdjointResult solve_adjoint(const EulerProblem& problem, std::span<const Conserv
   }
   KrylovOptions ko = resolved_krylov_options(opt.krylov, false);
   ko.relative_tolerance = std::pow(10.0, -opt.drop_orders);
-  KrylovSolver ksp(P, ko, preconditioner_levels(g, ko.preconditioner));
-  ksp.set_matrix(P);
+  KrylovSolver ksp(std::move(P), ko, preconditioner_levels(g, ko.preconditioner));
   const LinearOperator transposed = [&](std::span<const double> x, std::span<double> y) { multiply(T, x, y); };
   const KrylovResult lin = ksp.solve(transposed, rhs, psi);
   result.linear_iterations = lin.iterations;

@@ -3,6 +3,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <fmt/format.h>
 #include <stdexcept>
 #include "parallel.hpp"
@@ -10,6 +11,44 @@
 namespace hymesh {
 
 using Vec4 = Eigen::Matrix<double, 4, 1>;
+
+BlockArray& BlockArray::operator=(const BlockArray& o) {
+  if (this == &o) return *this;
+  own_.assign(o.begin(), o.end());
+  borrowed_ = nullptr;
+  size_ = 0;
+  return *this;
+}
+
+BlockArray& BlockArray::operator=(BlockArray&& o) noexcept {
+  if (this == &o) return *this;
+  own_ = std::move(o.own_);
+  borrowed_ = o.borrowed_;
+  size_ = o.size_;
+  o.borrowed_ = nullptr;
+  o.size_ = 0;
+  return *this;
+}
+
+void BlockArray::assign(std::size_t n, const Block4& b) {
+  if (!borrowed_) {
+    own_.assign(n, b);
+    return;
+  }
+  if (n != size_) throw std::logic_error("BlockArray::assign: borrowed storage cannot change its size");
+  std::fill(borrowed_, borrowed_ + size_, b);
+}
+
+void BlockArray::use_storage(Block4* storage) {
+  if (storage == nullptr || reinterpret_cast<std::uintptr_t>(storage) % alignof(Block4) != 0)
+    throw std::logic_error("BlockArray::use_storage: storage missing or not aligned for Block4");
+  const std::size_t n = size();
+  std::copy(begin(), end(), storage);
+  own_.clear();
+  own_.shrink_to_fit();
+  borrowed_ = storage;
+  size_ = n;
+}
 
 Index BlockCsr::find(Index i, Index j) const {
   const auto b = cols.begin() + row_offsets[i], e = cols.begin() + row_offsets[i + 1];

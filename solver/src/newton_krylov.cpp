@@ -70,11 +70,10 @@ class NewtonKrylov {
         n_(4 * static_cast<std::size_t>(no_)),
         global_cells_(domain ? static_cast<double>(domain->global_cells()) : static_cast<double>(no_)),
         s_(conserved_scales(problem.reference)),
-        J_(cell_graph_pattern(g_)),
         rows_(distributed_rows(domain)),
         krylov_options_(resolved_krylov_options(opt.krylov, domain != nullptr)),
-        krylov_(J_, krylov_options_, preconditioner_levels(g_, krylov_options_.preconditioner, g_.area),
-                rows_.get()),
+        krylov_(cell_graph_pattern(g_), krylov_options_,
+                preconditioner_levels(g_, krylov_options_.preconditioner, g_.area), rows_.get()),
         pseudo_(opt.pseudo_time) {
     R_.resize(nc_);
     R_trial_.resize(nc_);
@@ -87,6 +86,8 @@ class NewtonKrylov {
     local_.assign(nc_, 1.0);
     rhs_.resize(n_);
     dU_.resize(n_);
+    // One gradient operator for the three workspaces (about 140 bytes per cell each).
+    if (p_.disc.order >= 2) ws_.lsq = ws_trial_.lsq = ws_mf_.lsq = gradient_operator(p_);
   }
 
   // Iterates from U, numbering the iterations from first_iteration (the iteration limit counts
@@ -120,7 +121,6 @@ class NewtonKrylov {
   const std::size_t n_;          // Krylov unknowns of this rank
   const double global_cells_;    // over all ranks
   const std::array<double, 4> s_;
-  BlockCsr J_;
   std::unique_ptr<DistributedRows> rows_;
   JacobianWorkspace jac_ws_;
   const KrylovOptions krylov_options_;
@@ -297,14 +297,16 @@ KrylovResult NewtonKrylov::solve_linear(std::span<const Conserved> U) {
   u_rms_ = std::sqrt(sum(u2) / (4.0 * global_cells_));
 #pragma omp parallel for schedule(static) if (nc_ > kMinParallelLoop)
   for (Index c = 0; c < nc_; ++c) diag_[c] = ws_.spectral[c] / (cfl * local_[c]);
-  assemble_jacobian(p_, U, diag_, J_, jac_ws_);
+  // Assembled into the Krylov solver's own matrix, which PETSc reads in place.
+  BlockCsr& J = krylov_.matrix();
+  assemble_jacobian(p_, U, diag_, J, jac_ws_);
   // Scaled blocks (A_row S)^-1 B S: entry (a, b) times s_b / (A_row s_a).
 #pragma omp parallel for schedule(static) if (nc_ > kMinParallelLoop)
   for (Index row = 0; row < nc_; ++row)
-    for (Index k = J_.row_offsets[row]; k < J_.row_offsets[row + 1]; ++k)
+    for (Index k = J.row_offsets[row]; k < J.row_offsets[row + 1]; ++k)
       for (int a = 0; a < 4; ++a)
-        for (int b = 0; b < 4; ++b) J_.blocks[k](a, b) *= s_[b] / (g_.area[row] * s_[a]);
-  krylov_.set_matrix(J_);
+        for (int b = 0; b < 4; ++b) J.blocks[k](a, b) *= s_[b] / (g_.area[row] * s_[a]);
+  krylov_.matrix_changed();
   for (Index c = 0; c < no_; ++c)
     for (int k = 0; k < 4; ++k) rhs_[4 * static_cast<std::size_t>(c) + k] = -R_[c][k] / (g_.area[c] * s_[k]);
   const LinearOperator A = [&](std::span<const double> x, std::span<double> y) { matrix_free_product(U, x, y); };

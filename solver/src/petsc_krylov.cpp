@@ -96,37 +96,42 @@ void ensure_petsc() {
 
 namespace {
 
-// A sequential BAIJ matrix (block size 4) of the pattern's sparsity, values zero.
-Mat create_block_matrix(const BlockCsr& pattern) {
-  std::vector<PetscInt> ia(pattern.row_offsets.begin(), pattern.row_offsets.end());
-  std::vector<PetscInt> ja(pattern.cols.begin(), pattern.cols.end());
-  const PetscInt n = 4 * static_cast<PetscInt>(pattern.rows());
+static_assert(sizeof(Block4) == 16 * sizeof(PetscScalar) && !(Block4::Flags & Eigen::RowMajorBit),
+              "a BAIJ matrix's values are BlockCsr blocks: 16 contiguous values, column by column");
+
+// A sequential BAIJ matrix (block size 4) of B's pattern and values, whose value array B's blocks
+// then use as their storage (BlockArray::use_storage): one copy of the matrix, not two (16
+// doubles per block, about 0.6 kB per cell on the finest level of a hybrid mesh). PETSc 3.18
+// cannot take a user's array for block sizes above 1 (MatCreateSeqBAIJWithArrays), so PETSc
+// owns the array and B borrows it; A must outlive B's use of its blocks.
+Mat wrap_block_matrix(BlockCsr& B) {
+  std::vector<PetscInt> ia(B.row_offsets.begin(), B.row_offsets.end());
+  std::vector<PetscInt> ja(B.cols.begin(), B.cols.end());
+  const PetscInt n = 4 * static_cast<PetscInt>(B.rows());
   Mat A = nullptr;
   HYMESH_PETSC(MatCreate(PETSC_COMM_SELF, &A));
   HYMESH_PETSC(MatSetSizes(A, n, n, n, n));
   HYMESH_PETSC(MatSetType(A, MATSEQBAIJ));
   HYMESH_PETSC(MatSeqBAIJSetPreallocationCSR(A, 4, ia.data(), ja.data(), nullptr));
   HYMESH_PETSC(MatSetOption(A, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE));
+  PetscScalar* a = nullptr;
+  HYMESH_PETSC(MatSeqBAIJGetArray(A, &a));
+  B.blocks.use_storage(reinterpret_cast<Block4*>(a));
+  HYMESH_PETSC(MatSeqBAIJRestoreArray(A, &a));
   return A;
 }
 
-// A's values from B (same pattern); assembly marks A changed, so that the next solve rebuilds
-// the preconditioners built on it.
-void copy_blocks(const BlockCsr& B, Mat A) {
-  PetscScalar* a = nullptr;
-  HYMESH_PETSC(MatSeqBAIJGetArray(A, &a));
-  // PETSc keeps BAIJ blocks column-major in CSR order; ours are row-major in the same order.
-  const Index nb = static_cast<Index>(B.blocks.size());
-#pragma omp parallel for schedule(static) if (nb > kMinParallelLoop)
-  for (Index k = 0; k < nb; ++k) {
-    const Block4& M = B.blocks[k];
-    PetscScalar* d = a + 16 * static_cast<std::size_t>(k);
-    for (int j = 0; j < 4; ++j)
-      for (int i = 0; i < 4; ++i) d[4 * j + i] = M(i, j);
-  }
-  HYMESH_PETSC(MatSeqBAIJRestoreArray(A, &a));
+// A's values (written in place through B, which borrows them) have changed: restoring the
+// array and assembling are PETSc's public ways of saying so, so that the next solve rebuilds
+// the preconditioners built on A.
+void blocks_changed(Mat A, const BlockCsr& B) {
   HYMESH_PETSC(MatAssemblyBegin(A, MAT_FINAL_ASSEMBLY));
   HYMESH_PETSC(MatAssemblyEnd(A, MAT_FINAL_ASSEMBLY));
+  PetscScalar* a = nullptr;
+  HYMESH_PETSC(MatSeqBAIJGetArray(A, &a));
+  const bool moved = reinterpret_cast<const PetscScalar*>(B.blocks.data()) != a;
+  HYMESH_PETSC(MatSeqBAIJRestoreArray(A, &a));
+  if (moved) throw std::logic_error("KrylovSolver: PETSc moved a matrix's values away from the blocks that borrow them");
 }
 
 // This rank's rows of a matrix distributed over the world (petsc_krylov.hpp: DistributedRows):
@@ -228,6 +233,9 @@ struct KrylovSolver::Impl {
   MPI_Comm comm = PETSC_COMM_SELF;
   bool distributed = false;
   DistributedLayout layout;
+  // The preconditioning matrix in our layout: on one process PETSc's P reads it in place
+  // (wrap_block_matrix), over ranks its owned rows are copied into P.
+  BlockCsr matrix;
   Mat P = nullptr;
   Mat shell = nullptr;
   KSP ksp = nullptr;
@@ -254,7 +262,8 @@ struct KrylovSolver::Impl {
     if (weighted_restriction) MatDestroy(&weighted_restriction);
   }
 
-  void setup_multigrid(PC pc, const BlockCsr& pattern);
+  void setup_multigrid(PC pc);
+  void matrix_changed();
 
   void use_operators(bool matrix_free) {
     if (matrix_free == shell_in_use && ksp) return;
@@ -303,14 +312,16 @@ struct KrylovSolver::Impl {
   }
 };
 
-void KrylovSolver::Impl::setup_multigrid(PC pc, const BlockCsr& pattern) {
+void KrylovSolver::Impl::setup_multigrid(PC pc) {
   const PetscInt L = static_cast<PetscInt>(levels.size()) + 1;
+  // Reserved: the coarse matrices read their BlockCsr's arrays in place.
+  coarse.reserve(levels.size());
   for (std::size_t k = 0; k < levels.size(); ++k) {
-    const BlockCsr& finer = k == 0 ? pattern : coarse[k - 1];
+    const BlockCsr& finer = k == 0 ? matrix : coarse[k - 1];
     if (levels[k].coarse_of.size() != static_cast<std::size_t>(finer.rows()))
       throw std::logic_error("KrylovSolver: an agglomeration level does not match the level above it");
     coarse.push_back(coarse_pattern(finer, levels[k]));
-    coarse_mats.push_back(create_block_matrix(coarse.back()));
+    coarse_mats.push_back(wrap_block_matrix(coarse.back()));
     interpolation.push_back(create_interpolation(levels[k]));
   }
   if (!levels.empty() && !row_weights.empty()) weighted_restriction = create_interpolation(levels[0], row_weights);
@@ -360,11 +371,13 @@ KrylovOptions resolved_krylov_options(const KrylovOptions& options, bool distrib
   return o;
 }
 
-KrylovSolver::KrylovSolver(const BlockCsr& pattern, const KrylovOptions& options, MultigridLevels multigrid,
+KrylovSolver::KrylovSolver(BlockCsr matrix, const KrylovOptions& options, MultigridLevels multigrid,
                            const DistributedRows* rows)
     : impl_(std::make_unique<Impl>()) {
   ensure_petsc();
   Impl& m = *impl_;
+  m.matrix = std::move(matrix);
+  const BlockCsr& pattern = m.matrix;
   m.options = options;
   m.pattern_rows = pattern.rows();
   m.distributed = rows != nullptr;
@@ -388,7 +401,7 @@ KrylovSolver::KrylovSolver(const BlockCsr& pattern, const KrylovOptions& options
     m.P = create_distributed_matrix(m.layout, m.rows);
     HYMESH_PETSC(MatCreateShell(m.comm, 4 * m.rows, 4 * m.rows, PETSC_DETERMINE, PETSC_DETERMINE, &m.op, &m.shell));
   } else {
-    m.P = create_block_matrix(pattern);
+    m.P = wrap_block_matrix(m.matrix);
     HYMESH_PETSC(MatCreateShell(m.comm, 4 * m.rows, 4 * m.rows, 4 * m.rows, 4 * m.rows, &m.op, &m.shell));
   }
   HYMESH_PETSC(MatShellSetOperation(m.shell, MATOP_MULT, reinterpret_cast<void (*)(void)>(shell_multiply)));
@@ -432,30 +445,42 @@ KrylovSolver::KrylovSolver(const BlockCsr& pattern, const KrylovOptions& options
       throw std::logic_error("KrylovSolver: one multigrid row weight per block row");
     m.levels = std::move(multigrid.levels);
     m.row_weights = std::move(multigrid.row_weights);
-    m.setup_multigrid(pc, pattern);
+    m.setup_multigrid(pc);
   }
   HYMESH_PETSC(KSPSetFromOptions(m.ksp));
   m.shell_in_use = false;
+  m.matrix_changed();
 }
 
 KrylovSolver::~KrylovSolver() = default;
 
-void KrylovSolver::set_matrix(const BlockCsr& P) {
-  Impl& m = *impl_;
-  if (P.rows() != m.pattern_rows) throw std::logic_error("KrylovSolver::set_matrix: another pattern");
-  if (m.distributed) {
-    copy_distributed_blocks(P, m.layout, m.P);
+void KrylovSolver::Impl::matrix_changed() {
+  if (distributed) {
+    copy_distributed_blocks(matrix, layout, P);
     return;
   }
-  copy_blocks(P, m.P);
-  for (std::size_t k = 0; k < m.levels.size(); ++k) {
+  blocks_changed(P, matrix);
+  for (std::size_t k = 0; k < levels.size(); ++k) {
     if (k == 0)
-      galerkin_sum(P, m.levels[0], m.coarse[0], m.row_weights);
+      galerkin_sum(matrix, levels[0], coarse[0], row_weights);
     else
-      galerkin_sum(m.coarse[k - 1], m.levels[k], m.coarse[k]);
-    copy_blocks(m.coarse[k], m.coarse_mats[k]);
+      galerkin_sum(coarse[k - 1], levels[k], coarse[k]);
+    blocks_changed(coarse_mats[k], coarse[k]);
   }
 }
+
+void KrylovSolver::set_matrix(const BlockCsr& P) {
+  Impl& m = *impl_;
+  if (P.rows() != m.pattern_rows || P.blocks.size() != m.matrix.blocks.size())
+    throw std::logic_error("KrylovSolver::set_matrix: another pattern");
+  // Copied into the existing blocks: PETSc holds their address.
+  std::copy(P.blocks.begin(), P.blocks.end(), m.matrix.blocks.begin());
+  m.matrix_changed();
+}
+
+BlockCsr& KrylovSolver::matrix() { return impl_->matrix; }
+
+void KrylovSolver::matrix_changed() { impl_->matrix_changed(); }
 
 void KrylovSolver::set_relative_tolerance(double rtol) {
   HYMESH_PETSC(KSPSetTolerances(impl_->ksp, rtol, 1e-300, 1e30, impl_->options.max_iterations));

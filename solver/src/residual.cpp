@@ -61,6 +61,13 @@ double limiter_velocity_scale(const Primitive& ref) {
 
 }  // namespace
 
+std::shared_ptr<const LsqGradient> gradient_operator(const EulerProblem& problem) {
+  std::vector<char> skip(problem.boundary.size(), 0);
+  if (!problem.disc.wall_faces_in_gradient)
+    for (std::size_t m = 0; m < skip.size(); ++m) skip[m] = problem.boundary[m].kind == BcKind::slip_wall;
+  return std::make_shared<const LsqGradient>(build_lsq_gradient(*problem.geometry, problem.disc.stencil, skip));
+}
+
 void compute_residual(const EulerProblem& problem, std::span<const Conserved> U, std::span<Conserved> R,
                       ResidualWorkspace& ws) {
   const FvGeometry& g = *problem.geometry;
@@ -78,20 +85,14 @@ void compute_residual(const EulerProblem& problem, std::span<const Conserved> U,
   for (Index c = 0; c < nc; ++c) ws.W[c] = to_primitive(U[c]);
 
   if (second) {
-    if (!ws.lsq_ready) {
-      std::vector<char> skip(problem.boundary.size(), 0);
-      if (!disc.wall_faces_in_gradient)
-        for (std::size_t m = 0; m < skip.size(); ++m) skip[m] = problem.boundary[m].kind == BcKind::slip_wall;
-      ws.lsq = build_lsq_gradient(g, disc.stencil, skip);
-      ws.lsq_ready = true;
-    }
+    if (!ws.lsq) ws.lsq = gradient_operator(problem);
 #pragma omp parallel for schedule(static) if (nf - ni > kMinParallelLoop)
     for (Index f = ni; f < nf; ++f) {
       const BoundaryCondition& bc = problem.boundary[g.faces.marker[f]];
       ws.face_W[f] = to_primitive(boundary_face_state(bc, U[g.faces.left[f]], g.normal[f], g.face_center[f], f));
     }
     ws.grad.resize(nc);
-    compute_gradients(ws.lsq, ws.W, ws.face_W, ws.grad);
+    compute_gradients(*ws.lsq, ws.W, ws.face_W, ws.grad);
     ws.phi.resize(nc);
     if (!disc.limiter) {
       std::fill(ws.phi.begin(), ws.phi.end(), LimiterValues{1.0, 1.0, 1.0, 1.0});

@@ -162,7 +162,6 @@ void run(benchmark::State& st, Kind scheme, long key) {
   const Index nc = s.geometry.num_cells();
   ResidualWorkspace ws;
   std::vector<Conserved> R(nc);
-  BlockCsr J;
   JacobianWorkspace jws;
   std::vector<double> diag, rhs, dU, dt_over_area;
   std::vector<Conserved> U, U0, U1;
@@ -170,7 +169,6 @@ void run(benchmark::State& st, Kind scheme, long key) {
   reset_peak_memory();
   std::unique_ptr<KrylovSolver> ksp;
   if (scheme != Kind::explicit_rk) {
-    J = cell_graph_pattern(s.geometry);
     KrylovOptions ko;
     ko.restart = 40;
     ko.max_iterations = 80;
@@ -178,7 +176,8 @@ void run(benchmark::State& st, Kind scheme, long key) {
     ko.ilu_levels = 0;
     ko.preconditioner = scheme == Kind::ilu ? "ilu" : "mg";
     ko.method = scheme == Kind::ilu ? "gmres" : "fgmres";
-    ksp = std::make_unique<KrylovSolver>(J, ko, preconditioner_levels(s.geometry, ko.preconditioner));
+    ksp = std::make_unique<KrylovSolver>(cell_graph_pattern(s.geometry), ko,
+                                         preconditioner_levels(s.geometry, ko.preconditioner));
     diag.resize(nc);
     rhs.resize(4 * static_cast<std::size_t>(nc));
     dU.resize(rhs.size());
@@ -211,11 +210,11 @@ void run(benchmark::State& st, Kind scheme, long key) {
         for (int k = 0; k < 4; ++k) rhs[4 * static_cast<std::size_t>(c) + k] = -R[c][k];
       }
       const auto t1 = Clock::now();
-      assemble_jacobian(p, s.state, diag, J, jws);
+      assemble_jacobian(p, s.state, diag, ksp->matrix(), jws);  // PETSc's own values, as the solver does
       const auto t2 = Clock::now();
-      ksp->set_matrix(J);
+      ksp->matrix_changed();
       const auto t3 = Clock::now();
-      // PETSc factorises inside the solve: the "ilu" share is the copy into its matrix.
+      // PETSc factorises inside the solve: the "ilu" share is the coarse levels' sums.
       linear += ksp->solve({}, rhs, dU).iterations;
       const auto t4 = Clock::now();
       t_res += seconds(t0, t1);

@@ -77,3 +77,27 @@ TEST(BlockSparse, MultiplyMatchesTheDenseProduct) {
   const Eigen::VectorXd want = dense * x;
   for (Index k = 0; k < n; ++k) EXPECT_NEAR(y[k], want[k], 1e-13) << k;
 }
+
+// Borrowed blocks are read and written in place; a copy of them owns its own; the borrowed
+// storage cannot change size.
+TEST(BlockSparse, BorrowedBlocksStayInTheirStorageAndCopiesOwnTheirs) {
+  BlockArray a;
+  a.assign(3, Block4::Identity());
+  std::vector<Block4> storage(3, Block4::Zero());
+  a.use_storage(storage.data());
+  EXPECT_TRUE(a.borrowed());
+  EXPECT_EQ(a.data(), storage.data());
+  EXPECT_TRUE(storage[2].isIdentity(0.0));  // the values moved into the storage
+  a[1] *= 3.0;
+  EXPECT_EQ(storage[1](0, 0), 3.0);
+  BlockArray copy = a;
+  EXPECT_FALSE(copy.borrowed());
+  copy[1].setZero();
+  EXPECT_EQ(storage[1](0, 0), 3.0);
+  a.assign(3, Block4::Zero());
+  EXPECT_TRUE(storage[0].isZero(0.0));
+  EXPECT_THROW(a.assign(4, Block4::Zero()), std::logic_error);
+  BlockArray moved = std::move(a);
+  EXPECT_EQ(moved.data(), storage.data());
+  EXPECT_THROW(moved.use_storage(nullptr), std::logic_error);
+}

@@ -84,6 +84,38 @@ TEST(PetscKrylov, SolvesTheBlockSystemToItsTolerance) {
   EXPECT_LE(relative_error(A, x, b, false), 1e-7);
 }
 
+// The solver's own matrix is PETSc's (one copy, petsc_krylov.hpp): after new values are
+// written into matrix() and announced, the solver behaves exactly as one built on those values,
+// on one level and with the multigrid's coarse levels (the same iterations, the same answer),
+// which it does only if the matrix and the preconditioners built on it all took them.
+TEST(PetscKrylov, ValuesWrittenIntoItsMatrixAreTheOnesSolved) {
+  auto rc = test::ramp_case(24, 16, 1);
+  const BlockCsr A = ramp_matrix(*rc, 1e3);
+  BlockCsr B = A;  // A with its diagonal blocks tripled: a change no scaling of A reproduces
+  for (Index c = 0; c < B.rows(); ++c) B.blocks[B.diag[c]] *= 3.0;
+  const std::vector<double> b = random_rhs(A, 3);
+  for (const std::string pc : {"ilu", "mg"}) {
+    KrylovOptions o = to_tolerance(1e-9, 400);
+    o.preconditioner = pc;
+    if (pc == "mg") o.method = "fgmres";
+    KrylovSolver reused(cell_graph_pattern(rc->geometry), o, preconditioner_levels(rc->geometry, pc));
+    EXPECT_TRUE(reused.matrix().blocks.borrowed()) << pc;
+    std::vector<double> x(b.size()), y(b.size());
+    for (const BlockCsr* M : {&A, static_cast<const BlockCsr*>(&B)}) {
+      std::copy(M->blocks.begin(), M->blocks.end(), reused.matrix().blocks.begin());
+      reused.matrix_changed();
+      ASSERT_TRUE(reused.solve({}, b, x).converged) << pc;
+    }
+    KrylovSolver fresh(B, o, preconditioner_levels(rc->geometry, pc));
+    const KrylovResult rf = fresh.solve({}, b, y);
+    const KrylovResult rr = reused.solve({}, b, x);
+    ASSERT_TRUE(rf.converged) << pc;
+    EXPECT_EQ(rr.iterations, rf.iterations) << pc;
+    for (std::size_t i = 0; i < x.size(); ++i) ASSERT_NEAR(x[i], y[i], 1e-12 * (1.0 + std::abs(y[i]))) << pc << " " << i;
+    EXPECT_LE(relative_error(B, x, b, false), 1e-7) << pc;
+  }
+}
+
 TEST(PetscKrylov, AnOperatorIsSolvedWithTheMatrixAsPreconditioner) {
   auto rc = test::ramp_case(24, 16, 1);
   const BlockCsr A = ramp_matrix(*rc, 1e2);

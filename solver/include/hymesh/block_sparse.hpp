@@ -4,6 +4,7 @@
 // holds the Krylov solvers and preconditioners).
 //
 // Vectors are flat: 4 values per block row.
+#include <cstddef>
 #include <functional>
 #include <span>
 #include <vector>
@@ -13,11 +14,46 @@
 
 namespace hymesh {
 
+// The blocks of a BlockCsr, in its own storage or in storage that another library owns and
+// that outlives it (a PETSc matrix's values, petsc_krylov.hpp: one copy of the matrix instead of
+// two). A copy always owns its blocks; only use_storage borrows.
+class BlockArray {
+ public:
+  BlockArray() = default;
+  BlockArray(const BlockArray& o) : own_(o.begin(), o.end()) {}
+  BlockArray(BlockArray&& o) noexcept : own_(std::move(o.own_)), borrowed_(o.borrowed_), size_(o.size_) {
+    o.borrowed_ = nullptr;
+    o.size_ = 0;
+  }
+  BlockArray& operator=(const BlockArray& o);
+  BlockArray& operator=(BlockArray&& o) noexcept;
+
+  std::size_t size() const { return borrowed_ ? size_ : own_.size(); }
+  Block4* data() { return borrowed_ ? borrowed_ : own_.data(); }
+  const Block4* data() const { return borrowed_ ? borrowed_ : own_.data(); }
+  Block4& operator[](std::size_t k) { return data()[k]; }
+  const Block4& operator[](std::size_t k) const { return data()[k]; }
+  Block4* begin() { return data(); }
+  Block4* end() { return data() + size(); }
+  const Block4* begin() const { return data(); }
+  const Block4* end() const { return data() + size(); }
+  // n blocks equal to b; borrowed storage keeps its size (std::logic_error for another n).
+  void assign(std::size_t n, const Block4& b);
+  // Moves the blocks into `storage` (size() blocks, aligned for Block4) and uses it from then on.
+  void use_storage(Block4* storage);
+  bool borrowed() const { return borrowed_ != nullptr; }
+
+ private:
+  std::vector<Block4> own_;
+  Block4* borrowed_ = nullptr;
+  std::size_t size_ = 0;  // of the borrowed storage
+};
+
 struct BlockCsr {
   std::vector<Index> row_offsets;  // size rows + 1
   std::vector<Index> cols;         // sorted within each row
   std::vector<Index> diag;         // position of the diagonal block of each row
-  std::vector<Block4> blocks;
+  BlockArray blocks;
   Index rows() const { return static_cast<Index>(row_offsets.size()) - 1; }
   // Position of block (i, j), or -1.
   Index find(Index i, Index j) const;

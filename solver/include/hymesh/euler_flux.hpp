@@ -7,8 +7,10 @@
 
 namespace hymesh {
 
-// Row-major 4x4 block: the Jacobian of a flux with respect to a conserved state.
-using Block4 = Eigen::Matrix<double, 4, 4, Eigen::RowMajor>;
+// A 4x4 block: the Jacobian of a flux with respect to a conserved state. Stored column by
+// column, as PETSc's BAIJ matrices store their blocks, so that the preconditioning matrix is
+// shared with PETSc without a copy (petsc_krylov.hpp).
+using Block4 = Eigen::Matrix<double, 4, 4>;
 
 // F(U) . n for a (not necessarily unit) normal n.
 Conserved euler_flux(const Conserved& U, Vec2 n);

@@ -70,14 +70,15 @@ struct DistributedRows {
 
 class KrylovSolver {
  public:
-  // The preconditioning matrix takes `pattern`'s sparsity (square, 4x4 blocks, sorted
-  // columns, every row holding its diagonal block). `multigrid` holds the agglomerations of the
-  // multigrid preconditioner, from the pattern's rows down, and the rows' weights
+  // The preconditioning matrix is `matrix`, its sparsity and values (square, 4x4 blocks,
+  // sorted columns, every row holding its diagonal block; pass it moved to keep one copy).
+  // `multigrid` holds the agglomerations of the
+  // multigrid preconditioner, from the matrix's rows down, and the rows' weights
   // (preconditioner_levels; with no levels, "mg" is LU); other preconditioners ignore it.
   // Throws InputError for unknown methods or a malformed pattern.
   // With `rows`, the matrix and vectors are distributed over PETSc's world communicator (a
   // collective call), and solve's vectors are this rank's part (4 owned_rows values).
-  KrylovSolver(const BlockCsr& pattern, const KrylovOptions& options, MultigridLevels multigrid = {},
+  KrylovSolver(BlockCsr matrix, const KrylovOptions& options, MultigridLevels multigrid = {},
                const DistributedRows* rows = nullptr);
   ~KrylovSolver();
   KrylovSolver(const KrylovSolver&) = delete;
@@ -86,6 +87,11 @@ class KrylovSolver {
   // New values of the preconditioning matrix (same pattern as at construction); the
   // preconditioner is rebuilt from them at the next solve.
   void set_matrix(const BlockCsr& P);
+  // The preconditioning matrix itself, to assemble into without a copy (on one process PETSc
+  // reads its blocks in place): change its values, never its pattern or its arrays' sizes, then
+  // call matrix_changed before the next solve.
+  BlockCsr& matrix();
+  void matrix_changed();
   void set_relative_tolerance(double rtol);
 
   // Solves A x = b from x = 0: A the operator when given, else the matrix itself. Never

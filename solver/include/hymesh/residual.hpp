@@ -24,6 +24,7 @@
 //     std::vector<Conserved> U(geo.num_cells(), ...);       // initial state
 //     SolveResult r = solve_steady(problem, SolverOptions{}, U);   (steady_solver.hpp)
 //     std::vector<Conserved> R = compute_residual(problem, U);     // one evaluation
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -72,9 +73,15 @@ struct ResidualWorkspace {
   std::vector<double> face_speed;       // per face: max wave speed times length
   std::vector<double> spectral;         // per cell: sum of face_speed
   std::vector<double> wall_pressure;    // per face: pressure used at wall faces
-  LsqGradient lsq;
-  bool lsq_ready = false;
+  // The least-squares gradient operator of the problem (gradient_operator), built by the first
+  // second-order evaluation when not given; workspaces of one problem share it.
+  std::shared_ptr<const LsqGradient> lsq;
 };
+
+// The least-squares gradient operator of a problem's geometry, stencil and wall treatment
+// (Discretization::wall_faces_in_gradient): what compute_residual builds into a workspace with
+// none, to give several workspaces of one problem at once.
+std::shared_ptr<const LsqGradient> gradient_operator(const EulerProblem& problem);
 
 // R (size num_cells) from U. OpenMP over faces then cells; the face fluxes are computed into a
 // face array and gathered per cell in a fixed order, so the result does not depend on the
