@@ -1,7 +1,8 @@
 #pragma once
 // Block-sparse (4x4 blocks) matrices in CSR form on the cell adjacency graph: the layout the
-// Jacobian is assembled in (jacobian.hpp) before PETSc takes it (petsc_krylov.hpp, which also
-// holds the Krylov solvers and preconditioners).
+// Jacobian is assembled in (jacobian.hpp). On one process the Krylov solver's matrix keeps its
+// blocks in PETSc's own BAIJ value array, in the same order and layout (petsc_krylov.hpp, which
+// also holds the Krylov solvers and preconditioners), so the matrix exists once.
 //
 // Vectors are flat: 4 values per block row.
 #include <cstddef>
