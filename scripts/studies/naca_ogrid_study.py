@@ -43,6 +43,22 @@ ROOT = os.path.dirname(os.path.dirname(HERE))
 PUBLISHED = {"05": {"cl": 0.1798, "cd": 0.0}, "08": {"cl": 0.348, "cd": 0.022}}
 
 
+def unfinished(log):
+    """What a level without a report.json did: not run, or (its log's last progress line) where it
+    ended, stopped or failed before the solver wrote its report."""
+    if not os.path.exists(log):
+        return "not run"
+    last = None
+    with open(log) as f:
+        for line in f:
+            m = re.match(r"iter\s+(\d+)\s+residual\s+\S+\s+drop\s+([-\d.]+)", line.strip())
+            if m:
+                last = m
+    if last is None:
+        return "no report (see its log)"
+    return f"no report: its log ends at iteration {last.group(1)}, {float(last.group(2)):.2f} orders down"
+
+
 def case_text(mach, level, radius, iterations, airfoil, preconditioner):
     path = os.path.join(ROOT, "cases", "naca0012", f"flow_m{mach}.toml")
     with open(path) as f:
@@ -146,9 +162,8 @@ def main():
         for level in levels:
             r = results.get((mach, level))
             if r is None:
-                ran = os.path.exists(os.path.join(args.work, f"log_m{mach}_n{level}.txt"))
                 lines.append(f"| 0.{mach[1]} | {level} | {(2 * level + (args.airfoil == 'naca0012_blunt')) * level:,} | "
-                             f"{'failed (see its log)' if ran else 'not run'} | | | | | | |")
+                             f"{unfinished(os.path.join(args.work, f'log_m{mach}_n{level}.txt'))} | | | | | | |")
                 continue
             if r.get("diverged"):
                 lines.append(f"| 0.{mach[1]} | {level} | {r['cells']:,} | diverged: {r['message']} "

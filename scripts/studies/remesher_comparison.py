@@ -357,14 +357,19 @@ def main():
     tables = {"cycles": "\n".join(adapt_variants.table_lines(labelled, ramp, ref)),
               "iterations": "\n".join(iterations_table(table, order)),
               "quality": "\n".join(quality_table(table, order))}
-    if ref:
-        tables["reach"] = "\n".join(reach_table(table, order, refs))
+    # Without a reference the marks still get their tables (or say why there are none), so that
+    # no table of an earlier run is left behind beside this run's.
+    if not ramp:
+        tables["reach"] = ("\n".join(reach_table(table, order, refs)) if ref else
+                           "No CD* to measure the variants against: the uniform levels give no Richardson limit "
+                           "and no --cd-ref or --reference was given.")
     levels = a.uniform_levels.split(",")  # the uniform run's cycle k is its k-th level
-    if uniform and ref:
+    if uniform:
         tables["uniform"] = "\n".join(
             ["| level | cells | CL | CD | CD error (counts) | iterations | converged |", "|---|---|---|---|---|---|---|"]
-            + [f"| {levels[u['cycle']] if u['cycle'] < len(levels) else '?'} | {u['cells']:,} | {u['cl']:.5f} | {u['cd']:.6f} | {u['cd_error_counts']:+.2f} "
-               f"| {u['iterations']} | {u['converged']} |" for u in uniform]
+            + [f"| {levels[u['cycle']] if u['cycle'] < len(levels) else '?'} | {u['cells']:,} | {u['cl']:.5f} | {u['cd']:.6f} | "
+               + (f"{u['cd_error_counts']:+.2f}" if ref else "-")
+               + f" | {u['iterations']} | {u['converged']} |" for u in uniform]
             + ["", f"Richardson from these levels: observed order {rich['order']:.2f}, CD* = {rich['limit']:.6f}."
                if rich else "No Richardson limit from these levels (fewer than three, or not monotone)."])
     figures = []
