@@ -297,7 +297,7 @@ KrylovResult NewtonKrylov::solve_linear(std::span<const Conserved> U) {
   u_rms_ = std::sqrt(sum(u2) / (4.0 * global_cells_));
 #pragma omp parallel for schedule(static) if (nc_ > kMinParallelLoop)
   for (Index c = 0; c < nc_; ++c) diag_[c] = ws_.spectral[c] / (cfl * local_[c]);
-  // Assembled into the Krylov solver's own matrix, which PETSc reads in place.
+  // Assembled into the Krylov solver's own matrix, whose blocks are PETSc's.
   BlockCsr& J = krylov_.matrix();
   assemble_jacobian(p_, U, diag_, J, jac_ws_);
   // Scaled blocks (A_row S)^-1 B S: entry (a, b) times s_b / (A_row s_a).

@@ -233,7 +233,7 @@ struct KrylovSolver::Impl {
   MPI_Comm comm = PETSC_COMM_SELF;
   bool distributed = false;
   DistributedLayout layout;
-  // The preconditioning matrix in our layout: on one process PETSc's P reads it in place
+  // The preconditioning matrix in our layout: on one process its blocks live in P's value array
   // (wrap_block_matrix), over ranks its owned rows are copied into P.
   BlockCsr matrix;
   Mat P = nullptr;
