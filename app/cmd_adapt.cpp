@@ -79,6 +79,11 @@ void run_adapt(AdaptArgs a) {
                                 eta.empty() ? "" : fmt::format("  ({} of at most {} cycles done, {})", done, cycles, eta)),
                     true);
   };
+  // Between the stage lines: the solver's iterations, rewritten in place on a terminal and every
+  // few seconds into a log, so that a long solve shows how far it is.
+  a.run.on_iteration = [&progress](int cycle, std::string_view text) {
+    progress.update(fmt::format("cycle {}: solving, {}", cycle, text));
+  };
   run_adapt_case(std::move(c), a.run);
 }
 

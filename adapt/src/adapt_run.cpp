@@ -14,6 +14,7 @@
 #include "hymesh/cycle_pictures.hpp"
 #include "hymesh/cycle_solve.hpp"
 #include "hymesh/distributed.hpp"
+#include "hymesh/solve_run.hpp"
 
 namespace hymesh {
 
@@ -99,7 +100,12 @@ AdaptCallbacks callbacks(RunState& s) {
                                            s.run.initial_state.size(), mesh.num_cells()));
       state = s.run.initial_state;
     }
-    s.solution = solve_cycle(s.c.flow, mesh, state, s.c.options.goal, cycle);
+    FlowConfig flow = s.c.flow;
+    if (s.root && s.run.on_iteration)
+      flow.solver.on_iteration = [&s, cycle](int it, double res, double drop, double cfl, const Forces& f) {
+        s.run.on_iteration(cycle, iteration_text(it, res, drop, cfl, f));
+      };
+    s.solution = solve_cycle(flow, mesh, state, s.c.options.goal, cycle);
     if (s.solution.solve.diverged) {
       const fs::path dir = s.root ? write_failed_cycle(s.run.out, cycle, mesh, s.solution.solve) : fs::path();
       throw std::runtime_error(fmt::format("cycle {}: the solution diverged: {} (its mesh and "

@@ -10,6 +10,7 @@
 #include "hymesh/distributed.hpp"
 #include "hymesh/error.hpp"
 #include "hymesh/solve_folder.hpp"
+#include "hymesh/solve_run.hpp"
 #include "hymesh/xy_plot.hpp"
 
 namespace hymesh {
@@ -49,8 +50,7 @@ PolarPoint solve_angle(const FlowConfig& base, const Mesh& mesh, const std::stri
   const std::string folder = polar_folder_name(alpha);
   if (run.jobs == 1 && run.on_update)
     flow.solver.on_iteration = [&](int it, double res, double drop, double cfl, const Forces& f) {
-      run.on_update(fmt::format("alpha {:+.2f}: iter {:4d}  residual {:.3e}  drop {:5.2f}  CFL {:9.3g}  CL {:.6f}  "
-                                "CD {:.6f}", alpha, it, res, drop, cfl, f.cl, f.cd));
+      run.on_update(fmt::format("alpha {:+.2f}: {}", alpha, iteration_text(it, res, drop, cfl, f)));
     };
   std::vector<Conserved> state = start;
   const CycleSolution s = solve_cycle(flow, mesh, state, MetricGoal::density, 0);

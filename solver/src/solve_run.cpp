@@ -62,6 +62,11 @@ FlowConfig parse_solve_config(const std::string& text, const fs::path& name, con
   return with_settings(parse_flow_config(text, name, settings_overrides(s)), s);
 }
 
+std::string iteration_text(int iteration, double residual, double drop_orders, double cfl, const Forces& forces) {
+  return fmt::format("iter {:6d}  residual {:.3e}  drop {:5.2f}  CFL {:9.3g}  CL {:.6f}  CD {:.6f}", iteration, residual,
+                     drop_orders, cfl, forces.cl, forces.cd);
+}
+
 SolveRun run_solve(const FlowConfig& cfg, const Mesh& mesh, const SolveRunOptions& a) {
   const bool root = world_rank() == 0;
   const auto line = [&](const std::string& text) {
@@ -92,9 +97,7 @@ SolveRun run_solve(const FlowConfig& cfg, const Mesh& mesh, const SolveRunOption
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const std::string eta = time_left_text(left.update(it, drop, elapsed));
     if (a.on_iteration)
-      a.on_iteration(fmt::format("iter {:6d}  residual {:.3e}  drop {:5.2f}  CFL {:9.3g}  CL {:.6f}  CD {:.6f}{}{}", it,
-                                 res, drop, cfl, f.cl, f.cd, eta.empty() ? "" : "  ", eta),
-                     first);
+      a.on_iteration(iteration_text(it, res, drop, cfl, f) + (eta.empty() ? "" : "  " + eta), first);
     first = false;
   };
   line(fmt::format("hymesh solve: {} cells, {} faces, M {} alpha {} deg, {} {}, {} threads{}", g.num_cells(),

@@ -69,6 +69,12 @@ script -qec "'$HYMESH' solve '$tmp/naca.toml' -o '$tmp/tty' --threads 1 --no-plo
 tr '\r' '\n' < "$tmp/tty.out" | grep -Eq "^iter +[0-9]+  residual .*  CD [0-9.]+  [0-9.]+ (s|min) left" ||
   fail "terminal: no iteration line with the time left: $(tr '\r' '\n' < "$tmp/tty.out")"
 
+# hymesh adapt on a terminal: the solver's iterations between the stage lines.
+script -qec "'$HYMESH' adapt '$SRC/cases/ramp30' -o '$tmp/adapt_tty' --cycles 1 --iterations 20 --threads 1 --no-pictures" \
+  /dev/null > "$tmp/adapt_tty.out" || true
+tr '\r' '\n' < "$tmp/adapt_tty.out" | grep -Eq "^cycle 0: solving, iter +[0-9]+  residual .*  CL [-0-9.]+  CD [-0-9.]+" ||
+  fail "adapt on a terminal: no iteration line: $(tr '\r' '\n' < "$tmp/adapt_tty.out")"
+
 # Two cycles: the second cycle's stages say how many are done and the time left.
 cp -r "$SRC/cases/ramp30" "$tmp/ramp"
 sed -i -e 's/^complexities = .*/complexities = [400]/' -e 's/^h_min = .*/h_min = 1.0e-2/' "$tmp/ramp/case.toml"

@@ -41,6 +41,9 @@ struct AdaptRunOptions {
   std::function<void(const std::string& line)> on_line;
   // Called as a cycle's stage starts ("meshing", "solving", "writing"), for progress; may be empty.
   std::function<void(int cycle, std::string_view stage)> on_stage;
+  // Called on rank 0 at each solver iteration of a cycle with its text (solve_run.hpp's
+  // iteration_text), for progress; may be empty.
+  std::function<void(int cycle, std::string_view text)> on_iteration;
   // Cycle 0's initial state, one per cell of its mesh (a neighbouring angle's cycle-0 solution on
   // the same case, as `hymesh polar --adapt` passes it); empty: the free stream. Of another size
   // than the mesh: a logic_error.

@@ -57,6 +57,9 @@ struct SolveRun {
   nlohmann::json report;         // what report.json holds
 };
 
+// One iteration's progress text: "iter N  residual R  drop D  CFL C  CL L  CD D".
+std::string iteration_text(int iteration, double residual, double drop_orders, double cfl, const Forces& forces);
+
 // Solves on `mesh` and writes the files into options.out. InputError for a restart whose cell
 // count or state does not fit, or a marker without a boundary entry. Diverging or not converging
 // is said by the result, not thrown.
